@@ -1,0 +1,27 @@
+//! ffpick — vision-sensorless bin picking with compliant F-Fingers (Ohara, Koyama, Harada).
+//!
+//! Pure core (no terminal, serial or network): [`profile`], [`sensor`], [`control`], [`grasp`],
+//! [`pose`], [`motion`], [`movestop`], [`trace`], [`estimate`], [`pipeline`], [`campaign`].
+//! Rig traits: [`rig`]. Edges: [`sim`] (rapier3d), [`hw`] (b-CAP COBOTTA, TK-01 serial),
+//! [`dataset`] and [`records`] (files), [`tui`] (ratatui), [`bench`].
+
+pub mod bench;
+pub mod campaign;
+pub mod control;
+pub mod dataset;
+pub mod estimate;
+pub mod grasp;
+pub mod hashing;
+pub mod hw;
+pub mod motion;
+pub mod movestop;
+pub mod pipeline;
+pub mod pose;
+pub mod profile;
+pub mod records;
+pub mod rig;
+pub mod rng;
+pub mod sensor;
+pub mod sim;
+pub mod trace;
+pub mod tui;

@@ -1,0 +1,73 @@
+//! The `ffpick` command line. Library modules use thiserror; anyhow lives only here and in `cli`.
+
+mod cli;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Vision-sensorless bin picking of small bolts with compliant F-Fingers read by TK-01 proximity
+/// sensors: teach-and-run TUI, physics simulation (rapier3d) and DENSO COBOTTA rig.
+#[derive(Debug, Parser)]
+#[command(name = "ffpick", version, about, long_about = None)]
+struct Cli {
+    /// Profile for the TUI when no subcommand is given.
+    #[arg(long, default_value = ffpick::profile::DEFAULT_PROFILE)]
+    profile: PathBuf,
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Open the teach-and-run terminal UI (the default).
+    Tui(cli::tui::Args),
+    /// Validate a profile and print it fully resolved.
+    Check(cli::check::Args),
+    /// Capture labelled move-and-stop samples into a dataset.
+    Capture(cli::capture::Args),
+    /// Train the bolt-count SVM on a dataset and report its accuracy.
+    Train(cli::train::Args),
+    /// Classify one recorded move-and-stop trace with a model.
+    Estimate(cli::estimate::Args),
+    /// Run an N-trial pick campaign (paper Table II).
+    Campaign(cli::campaign::Args),
+    /// Re-run a simulated campaign from its record and check every task.
+    Replay(cli::replay::Args),
+    /// Print a campaign record's summary and draw its charts.
+    Report(cli::report::Args),
+    /// Measure control, estimation, simulation and campaign speed on this machine.
+    Bench(cli::bench::Args),
+    /// Run one simulated move-and-stop or blind pick and write its trace.
+    Sim(cli::sim::Args),
+    /// Serve a virtual COBOTTA (b-CAP + TK-01 pseudo-terminals) backed by the simulation.
+    SimCobotta(cli::sim_cobotta::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    cli::logging::init();
+    let command = cli.command.unwrap_or(Command::Tui(cli::tui::Args {
+        profile: cli.profile,
+    }));
+    let result = match command {
+        Command::Tui(a) => cli::tui::run(a),
+        Command::Check(a) => cli::check::run(a),
+        Command::Capture(a) => cli::capture::run(a),
+        Command::Train(a) => cli::train::run(a),
+        Command::Estimate(a) => cli::estimate::run(a),
+        Command::Campaign(a) => cli::campaign::run(a),
+        Command::Replay(a) => cli::replay::run(a),
+        Command::Report(a) => cli::report::run(a),
+        Command::Bench(a) => cli::bench::run(a),
+        Command::Sim(a) => cli::sim::run(a),
+        Command::SimCobotta(a) => cli::sim_cobotta::run(a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("ffpick: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

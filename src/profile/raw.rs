@@ -1,0 +1,266 @@
+//! The profile's sections exactly as written in TOML. Units are in the key names.
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawProfile {
+    pub object: ObjectSection,
+    pub finger: FingerSection,
+    pub sensor: SensorSection,
+    pub control: ControlSection,
+    pub grasp: GraspSection,
+    pub move_stop: MoveStopSection,
+    pub estimator: EstimatorSection,
+    pub rig: RigSection,
+    pub safety: SafetySection,
+    pub campaign: CampaignSection,
+}
+
+/// The picked part (paper Table I).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectSection {
+    pub name: String,
+    pub screw_diameter_mm: f64,
+    pub head_diameter_mm: f64,
+    pub head_height_mm: f64,
+    /// Shaft length under the head.
+    pub length_mm: f64,
+    pub mass_g: f64,
+    /// Coulomb friction coefficient of the part against fingertips and other parts.
+    pub friction: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SheetShape {
+    Bar,
+    Cross,
+}
+
+/// The F-Finger: compliant sheet and aluminium fingertip.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FingerSection {
+    pub sheet: SheetShape,
+    pub sheet_thickness_mm: f64,
+    /// Fingertip plate x (width), y (thickness, the grasp direction), z (height).
+    pub tip_size_mm: [f64; 3],
+    pub tip_mass_g: f64,
+    /// Distance from the sheet (sensor) down to the fingertip centre.
+    pub tip_hang_mm: f64,
+    pub tip_friction: f64,
+    pub bar: SheetSection,
+    pub cross: SheetSection,
+}
+
+/// Spring-dampers of the three compliant DoFs of one sheet shape.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SheetSection {
+    /// Rotation about hand x (t1, the grasp-force direction), N·m/rad and N·m·s/rad.
+    pub t1_stiffness_nm_per_rad: f64,
+    pub t1_damping_nms_per_rad: f64,
+    /// Rotation about hand y (t2, rings on the move-and-stop).
+    pub t2_stiffness_nm_per_rad: f64,
+    pub t2_damping_nms_per_rad: f64,
+    /// Translation along hand z (d, depression).
+    pub d_stiffness_n_per_m: f64,
+    pub d_damping_ns_per_m: f64,
+}
+
+/// TK-01 proximity sensor model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorSection {
+    pub period_ms: f64,
+    pub tilt_range_deg: f64,
+    pub tilt_step_deg: f64,
+    pub depression_min_mm: f64,
+    pub depression_max_mm: f64,
+    pub depression_step_mm: f64,
+    /// Reading of an unloaded finger (the sheet's rest gap seen by the sensor).
+    pub depression_rest_mm: f64,
+    pub tilt_noise_deg: f64,
+    pub depression_noise_mm: f64,
+}
+
+/// 5-DoF feedback, paper Eqs. 1–5. Gains are per 5 ms cycle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControlSection {
+    /// mm of hand x per degree of (t21 + t22).
+    pub kx: f64,
+    /// mm of hand y per degree of (t11 + t12).
+    pub ky: f64,
+    /// mm of hand z per mm of (d1 + d2 − d_ref).
+    pub kz: f64,
+    /// degrees of rotation about hand x per mm of (d1 − d2).
+    pub krx: f64,
+    /// degrees of rotation about hand z per degree of (t21 − t22).
+    pub krz: f64,
+    /// Target total depression d1 + d2, mm.
+    pub d_ref_mm: f64,
+    /// Per-cycle limits on the commanded change.
+    pub max_step_mm: f64,
+    pub max_step_deg: f64,
+    /// Blind descent speed limit, mm/s (caps ΔDz per cycle).
+    pub approach_speed_mm_s: f64,
+    /// Feedback has converged when |d1 + d2 − d_ref| stays under this …
+    pub converge_tol_mm: f64,
+    /// … for this many consecutive cycles.
+    pub converge_cycles: u32,
+    /// Give up the descent after this long (simulated or real seconds).
+    pub feedback_timeout_s: f64,
+    /// Start height of the descent above the bin floor, mm.
+    pub approach_height_mm: f64,
+}
+
+/// Closing, grasp detection (Eq. 6) and lifting.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GraspSection {
+    /// Eq. 6: grasped when √(t11² + d1² + t12² + d2²) exceeds this.
+    pub l2_threshold: f64,
+    /// Jaw opening during the descent, mm between fingertips.
+    pub open_width_mm: f64,
+    /// Gripper force limit while closing, N.
+    pub close_force_n: f64,
+    /// Jaw closing speed, mm/s.
+    pub close_speed_mm_s: f64,
+    /// Lift after closing, mm.
+    pub lift_mm: f64,
+    pub lift_speed_mm_s: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Axis {
+    X,
+    Y,
+}
+
+/// The "move and stop" excitation for count estimation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MoveStopSection {
+    pub speed_mm_s: f64,
+    pub distance_mm: f64,
+    pub accel_mm_s2: f64,
+    /// Hand axis of the move (the paper's x, orthogonal to the grasp).
+    pub axis: Axis,
+    /// Quiet time held before the move starts, s.
+    pub pre_s: f64,
+    /// Length of the recorded window from the start of the move, s.
+    pub window_s: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Window {
+    Hann,
+    Rect,
+}
+
+/// Count estimator: FFT band features and RBF SVM.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EstimatorSection {
+    pub band_hz: [f64; 2],
+    /// Channel names among t11, t12, t21, t22, d1, d2.
+    pub channels: Vec<String>,
+    pub window: Window,
+    pub c: f64,
+    pub gamma: f64,
+    pub train_fraction: f64,
+    pub cv_folds: u32,
+    pub split_seed: u64,
+    /// Trained model file used by the pipeline.
+    pub model: String,
+    /// Dataset folder under recordings/datasets/.
+    pub dataset: String,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RigKind {
+    Sim,
+    Cobotta,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigSection {
+    pub kind: RigKind,
+    /// The bin picked from and the bin placed into (known positions and sizes, paper §III-B).
+    pub bin: BinSection,
+    pub output_bin: BinSection,
+    /// The simulated world; also backs the virtual COBOTTA of a cobotta profile.
+    pub sim: Option<SimRigSection>,
+    pub cobotta: Option<CobottaRigSection>,
+}
+
+/// A rectangular bin: floor centre in the robot base frame and inner size.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BinSection {
+    pub center_mm: [f64; 3],
+    pub size_mm: [f64; 3],
+    /// Rotation of the bin about base z, degrees.
+    pub yaw_deg: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimRigSection {
+    pub seed: u64,
+    pub bolts: u32,
+    /// Physics step and substeps (a substep ≤ 0.25 ms keeps held bolts from creeping).
+    pub dt_ms: f64,
+    pub substeps: u32,
+    /// Angular damping on bolts, a stand-in for rolling resistance that rapier lacks.
+    pub bolt_angular_damping: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CobottaRigSection {
+    /// b-CAP server, host:port.
+    pub bcap_addr: String,
+    pub controller_host: String,
+    /// One serial port per finger (finger 1, finger 2).
+    pub sensor_ports: [String; 2],
+    pub baud: u32,
+    /// Frame format of the TK-01 stream: "csv" = one ASCII line `t1,t2,d` per sample.
+    pub frame: String,
+    /// ExtSpeed [speed, accel, decel] in %.
+    pub ext_speed_pct: [f64; 3],
+    /// b-CAP reply timeout, ms.
+    pub timeout_ms: u64,
+}
+
+/// Limits enforced on every rig.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SafetySection {
+    pub workspace_min_mm: [f64; 3],
+    pub workspace_max_mm: [f64; 3],
+    pub max_speed_mm_s: f64,
+    pub max_accel_mm_s2: f64,
+    /// No fresh sensor sample for longer than this while moving ⇒ halt.
+    pub watchdog_ms: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CampaignSection {
+    pub trials: u32,
+    /// Paper Table II's two conditions: 5-DoF only (false) or 5-DoF + estimation (true).
+    pub estimation: bool,
+    pub seed: u64,
+    /// Picks attempted per task before it is given up.
+    pub max_attempts: u32,
+    /// Time budget per task, s.
+    pub task_budget_s: f64,
+}

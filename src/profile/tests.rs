@@ -1,0 +1,76 @@
+use super::*;
+
+fn shipped(name: &str) -> Profile {
+    let path = format!("{}/profiles/{name}", env!("CARGO_MANIFEST_DIR"));
+    Profile::load(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn shipped_profiles_load_with_the_papers_numbers() {
+    let m6 = shipped("m6-sim.toml");
+    assert_eq!(m6.object().name, "M6");
+    assert_eq!(m6.object().mass_g, 4.8);
+    assert_eq!(m6.move_stop().speed_mm_s, 240.0);
+    assert_eq!(m6.move_stop().distance_mm, 100.0);
+    assert_eq!(m6.estimator().band_hz, [2.0, 20.0]);
+    assert_eq!(m6.estimator().train_fraction, 0.75);
+    assert_eq!(m6.sensor().period_ms, 5.0);
+    assert_eq!(m6.finger().sheet, SheetShape::Bar);
+    let m3 = shipped("m3-sim.toml");
+    assert_eq!(
+        (m3.object().screw_diameter_mm, m3.object().mass_g),
+        (3.0, 1.0)
+    );
+    for p in ["m6-cobotta.toml", "m3-cobotta.toml"] {
+        assert_eq!(shipped(p).rig().kind, RigKind::Cobotta);
+    }
+}
+
+#[test]
+fn range_error_names_file_key_value_and_rule() {
+    let m6 = shipped("m6-sim.toml");
+    let err = m6.edited(|r| r.control.kz = -3.0).unwrap_err();
+    let msg = err.to_string();
+    assert!(msg.ends_with("control.kz = -3.0: must be > 0"), "{msg}");
+    assert!(msg.contains("m6-sim.toml"), "{msg}");
+    assert_eq!(err.key(), Some("control.kz"));
+}
+
+#[test]
+fn unknown_key_and_wrong_type_are_parse_errors_naming_the_key() {
+    let text = std::fs::read_to_string(format!(
+        "{}/profiles/m6-sim.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let unknown = text.replace("kz = 0.2", "kz = 0.2\nkzz = 1.0");
+    let msg = Profile::from_toml(&unknown, "x.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(msg.starts_with("x.toml:") && msg.contains("kzz"), "{msg}");
+    let wrong = text.replace("kz = 0.2", "kz = \"fast\"");
+    let msg = Profile::from_toml(&wrong, "x.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("kz"), "{msg}");
+}
+
+#[test]
+fn set_gain_validates_and_leaves_the_profile_unchanged_on_error() {
+    let mut p = shipped("m6-sim.toml");
+    p.set_gain(Gain::Kx, 0.05).unwrap();
+    assert_eq!(p.control().kx, 0.05);
+    assert_eq!(p.gain(Gain::Kx), 0.05);
+    let before = p.clone();
+    assert!(p.set_gain(Gain::GraspThreshold, 0.0).is_err());
+    assert_eq!(p, before);
+}
+
+#[test]
+fn resolved_profile_round_trips_through_toml() {
+    let p = shipped("m3-sim.toml");
+    let again = Profile::from_toml(&p.to_toml(), "again.toml").unwrap();
+    assert_eq!(again.raw(), p.raw());
+    assert_eq!(again.hash(), p.hash());
+    assert_ne!(p.section_hash("estimator"), p.section_hash("control"));
+}

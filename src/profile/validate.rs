@@ -1,0 +1,403 @@
+//! Second step of profile loading: range checks with messages that name file, key and value.
+
+use super::Profile;
+use super::raw::*;
+use std::path::Path;
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ProfileError {
+    #[error("{file}: cannot read: {reason}")]
+    Io { file: String, reason: String },
+    /// Syntax errors, unknown keys, missing keys and wrong types (toml's message names the key).
+    #[error("{file}:{line}:{column}: {message}")]
+    Parse {
+        file: String,
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    #[error("{file}: {key} = {value}: {rule}")]
+    Invalid {
+        file: String,
+        key: String,
+        value: String,
+        rule: String,
+    },
+}
+
+impl ProfileError {
+    pub(super) fn parse(path: &Path, text: &str, e: &toml::de::Error) -> ProfileError {
+        let (line, column) = e.span().map(|s| line_col(text, s.start)).unwrap_or((0, 0));
+        let snippet = text
+            .lines()
+            .nth(line.saturating_sub(1))
+            .unwrap_or("")
+            .trim();
+        let mut message = e.message().trim().to_string();
+        // Name the table too: toml's message has the key but not always where it lives.
+        let table = text
+            .lines()
+            .take(line)
+            .filter_map(|l| l.trim().strip_prefix('[').and_then(|r| r.split(']').next()))
+            .last();
+        if let Some(table) = table {
+            message = format!("[{table}] {message}");
+        }
+        if !snippet.is_empty() {
+            message = format!("{message} (at `{snippet}`)");
+        }
+        ProfileError::Parse {
+            file: path.display().to_string(),
+            line,
+            column,
+            message,
+        }
+    }
+
+    /// The offending key, when the error is about one value.
+    pub fn key(&self) -> Option<&str> {
+        match self {
+            ProfileError::Invalid { key, .. } => Some(key),
+            _ => None,
+        }
+    }
+}
+
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.len() - before.rfind('\n').map(|i| i + 1).unwrap_or(0) + 1;
+    (line, column)
+}
+
+/// Collects the first failing rule.
+struct Checker<'a> {
+    file: &'a Path,
+    error: Option<ProfileError>,
+}
+
+impl Checker<'_> {
+    fn fail(&mut self, key: &str, value: impl std::fmt::Display, rule: impl Into<String>) {
+        if self.error.is_none() {
+            self.error = Some(ProfileError::Invalid {
+                file: self.file.display().to_string(),
+                key: key.to_string(),
+                value: value.to_string(),
+                rule: rule.into(),
+            });
+        }
+    }
+    fn finite(&mut self, key: &str, v: f64) -> bool {
+        if !v.is_finite() {
+            self.fail(key, v, "must be a finite number");
+            return false;
+        }
+        true
+    }
+    fn positive(&mut self, key: &str, v: f64) {
+        if self.finite(key, v) && v <= 0.0 {
+            self.fail(key, fmt_f(v), "must be > 0");
+        }
+    }
+    fn non_negative(&mut self, key: &str, v: f64) {
+        if self.finite(key, v) && v < 0.0 {
+            self.fail(key, fmt_f(v), "must be >= 0");
+        }
+    }
+    fn within(&mut self, key: &str, v: f64, lo: f64, hi: f64) {
+        if self.finite(key, v) && !(lo..=hi).contains(&v) {
+            self.fail(key, fmt_f(v), format!("must be within {lo}..={hi}"));
+        }
+    }
+    fn count(&mut self, key: &str, v: u64, lo: u64, hi: u64) {
+        if !(lo..=hi).contains(&v) {
+            self.fail(key, v, format!("must be within {lo}..={hi}"));
+        }
+    }
+    fn bin(&mut self, key: &str, b: &BinSection) {
+        for (i, v) in b.center_mm.iter().enumerate() {
+            self.finite(&format!("{key}.center_mm[{i}]"), *v);
+        }
+        for (i, v) in b.size_mm.iter().enumerate() {
+            self.positive(&format!("{key}.size_mm[{i}]"), *v);
+        }
+        self.within(&format!("{key}.yaw_deg"), b.yaw_deg, -180.0, 180.0);
+    }
+}
+
+/// Debug-format floats so `-3.0` stays `-3.0` in messages.
+fn fmt_f(v: f64) -> String {
+    format!("{v:?}")
+}
+
+pub const CHANNEL_NAMES: [&str; 6] = ["t11", "t12", "t21", "t22", "d1", "d2"];
+
+impl RawProfile {
+    /// Check every value; the first failing rule is reported.
+    pub fn validate(self, file: &Path) -> Result<Profile, ProfileError> {
+        let mut c = Checker { file, error: None };
+        let o = &self.object;
+        if o.name.trim().is_empty() {
+            c.fail("object.name", "\"\"", "must not be empty");
+        }
+        c.positive("object.screw_diameter_mm", o.screw_diameter_mm);
+        c.positive("object.head_diameter_mm", o.head_diameter_mm);
+        if o.head_diameter_mm <= o.screw_diameter_mm {
+            c.fail(
+                "object.head_diameter_mm",
+                fmt_f(o.head_diameter_mm),
+                "must be larger than object.screw_diameter_mm",
+            );
+        }
+        c.positive("object.head_height_mm", o.head_height_mm);
+        c.positive("object.length_mm", o.length_mm);
+        c.within("object.mass_g", o.mass_g, 0.01, 1000.0);
+        c.within("object.friction", o.friction, 0.0, 2.0);
+
+        let f = &self.finger;
+        c.within("finger.sheet_thickness_mm", f.sheet_thickness_mm, 0.1, 20.0);
+        for (i, v) in f.tip_size_mm.iter().enumerate() {
+            c.positive(&format!("finger.tip_size_mm[{i}]"), *v);
+        }
+        c.positive("finger.tip_mass_g", f.tip_mass_g);
+        c.positive("finger.tip_hang_mm", f.tip_hang_mm);
+        c.within("finger.tip_friction", f.tip_friction, 0.0, 2.0);
+        for (name, s) in [("bar", &f.bar), ("cross", &f.cross)] {
+            c.positive(
+                &format!("finger.{name}.t1_stiffness_nm_per_rad"),
+                s.t1_stiffness_nm_per_rad,
+            );
+            c.non_negative(
+                &format!("finger.{name}.t1_damping_nms_per_rad"),
+                s.t1_damping_nms_per_rad,
+            );
+            c.positive(
+                &format!("finger.{name}.t2_stiffness_nm_per_rad"),
+                s.t2_stiffness_nm_per_rad,
+            );
+            c.non_negative(
+                &format!("finger.{name}.t2_damping_nms_per_rad"),
+                s.t2_damping_nms_per_rad,
+            );
+            c.positive(
+                &format!("finger.{name}.d_stiffness_n_per_m"),
+                s.d_stiffness_n_per_m,
+            );
+            c.non_negative(
+                &format!("finger.{name}.d_damping_ns_per_m"),
+                s.d_damping_ns_per_m,
+            );
+        }
+
+        let s = &self.sensor;
+        c.within("sensor.period_ms", s.period_ms, 0.5, 100.0);
+        c.positive("sensor.tilt_range_deg", s.tilt_range_deg);
+        c.positive("sensor.tilt_step_deg", s.tilt_step_deg);
+        c.non_negative("sensor.depression_min_mm", s.depression_min_mm);
+        c.positive("sensor.depression_step_mm", s.depression_step_mm);
+        if s.depression_max_mm <= s.depression_min_mm {
+            c.fail(
+                "sensor.depression_max_mm",
+                fmt_f(s.depression_max_mm),
+                "must be larger than sensor.depression_min_mm",
+            );
+        }
+        c.within(
+            "sensor.depression_rest_mm",
+            s.depression_rest_mm,
+            s.depression_min_mm,
+            s.depression_max_mm,
+        );
+        c.non_negative("sensor.tilt_noise_deg", s.tilt_noise_deg);
+        c.non_negative("sensor.depression_noise_mm", s.depression_noise_mm);
+
+        let k = &self.control;
+        c.positive("control.kx", k.kx);
+        c.positive("control.ky", k.ky);
+        c.positive("control.kz", k.kz);
+        c.positive("control.krx", k.krx);
+        c.positive("control.krz", k.krz);
+        c.within(
+            "control.d_ref_mm",
+            k.d_ref_mm,
+            0.0,
+            2.0 * s.depression_max_mm,
+        );
+        c.positive("control.max_step_mm", k.max_step_mm);
+        c.positive("control.max_step_deg", k.max_step_deg);
+        c.within(
+            "control.approach_speed_mm_s",
+            k.approach_speed_mm_s,
+            0.1,
+            250.0,
+        );
+        c.positive("control.converge_tol_mm", k.converge_tol_mm);
+        c.count(
+            "control.converge_cycles",
+            k.converge_cycles as u64,
+            1,
+            10_000,
+        );
+        c.positive("control.feedback_timeout_s", k.feedback_timeout_s);
+        c.positive("control.approach_height_mm", k.approach_height_mm);
+
+        let g = &self.grasp;
+        c.positive("grasp.l2_threshold", g.l2_threshold);
+        c.within("grasp.open_width_mm", g.open_width_mm, 0.0, 30.0);
+        c.within("grasp.close_force_n", g.close_force_n, 0.01, 20.0);
+        c.positive("grasp.close_speed_mm_s", g.close_speed_mm_s);
+        c.positive("grasp.lift_mm", g.lift_mm);
+        c.positive("grasp.lift_speed_mm_s", g.lift_speed_mm_s);
+
+        let m = &self.move_stop;
+        c.within("move_stop.speed_mm_s", m.speed_mm_s, 1.0, 1000.0);
+        c.positive("move_stop.distance_mm", m.distance_mm);
+        c.positive("move_stop.accel_mm_s2", m.accel_mm_s2);
+        c.non_negative("move_stop.pre_s", m.pre_s);
+        c.within("move_stop.window_s", m.window_s, 0.1, 10.0);
+        let move_s =
+            crate::motion::Trapezoid::new(m.distance_mm, m.speed_mm_s, m.accel_mm_s2).duration();
+        if m.window_s < move_s {
+            c.fail(
+                "move_stop.window_s",
+                fmt_f(m.window_s),
+                format!(
+                    "must cover the whole move ({move_s:.3} s) so the stop's ringing is recorded"
+                ),
+            );
+        }
+
+        let e = &self.estimator;
+        let nyquist = 500.0 / s.period_ms;
+        c.non_negative("estimator.band_hz[0]", e.band_hz[0]);
+        if e.band_hz[1] <= e.band_hz[0] || e.band_hz[1] > nyquist {
+            c.fail(
+                "estimator.band_hz[1]",
+                fmt_f(e.band_hz[1]),
+                format!("must be above band_hz[0] and at most the Nyquist rate {nyquist} Hz"),
+            );
+        }
+        if e.channels.is_empty() {
+            c.fail("estimator.channels", "[]", "must name at least one channel");
+        }
+        for ch in &e.channels {
+            if !CHANNEL_NAMES.contains(&ch.as_str()) {
+                c.fail(
+                    "estimator.channels",
+                    format!("{ch:?}"),
+                    format!("must be among {}", CHANNEL_NAMES.join(", ")),
+                );
+            }
+        }
+        c.positive("estimator.c", e.c);
+        c.positive("estimator.gamma", e.gamma);
+        c.within("estimator.train_fraction", e.train_fraction, 0.1, 0.95);
+        c.count("estimator.cv_folds", e.cv_folds as u64, 2, 20);
+        if e.model.trim().is_empty() {
+            c.fail("estimator.model", "\"\"", "must be a file path");
+        }
+        if e.dataset.trim().is_empty() || e.dataset.contains('/') {
+            c.fail(
+                "estimator.dataset",
+                format!("{:?}", e.dataset),
+                "must be a plain folder name",
+            );
+        }
+
+        let r = &self.rig;
+        c.bin("rig.bin", &r.bin);
+        c.bin("rig.output_bin", &r.output_bin);
+        if let Some(sim) = &r.sim {
+            c.count("rig.sim.bolts", sim.bolts as u64, 0, 1000);
+            c.within("rig.sim.dt_ms", sim.dt_ms, 0.1, 5.0);
+            c.count("rig.sim.substeps", sim.substeps as u64, 1, 64);
+            c.non_negative("rig.sim.bolt_angular_damping", sim.bolt_angular_damping);
+        }
+        match r.kind {
+            RigKind::Sim => {
+                if r.sim.is_none() {
+                    c.fail(
+                        "rig.sim",
+                        "missing",
+                        "rig.kind = \"sim\" needs a [rig.sim] table",
+                    );
+                }
+            }
+            RigKind::Cobotta => match &r.cobotta {
+                None => c.fail(
+                    "rig.cobotta",
+                    "missing",
+                    "rig.kind = \"cobotta\" needs a [rig.cobotta] table",
+                ),
+                Some(cb) => {
+                    if cb.bcap_addr.parse::<std::net::SocketAddr>().is_err()
+                        && !cb.bcap_addr.contains(':')
+                    {
+                        c.fail(
+                            "rig.cobotta.bcap_addr",
+                            format!("{:?}", cb.bcap_addr),
+                            "must be host:port",
+                        );
+                    }
+                    for (i, p) in cb.sensor_ports.iter().enumerate() {
+                        if p.trim().is_empty() {
+                            c.fail(
+                                &format!("rig.cobotta.sensor_ports[{i}]"),
+                                "\"\"",
+                                "must name a serial port",
+                            );
+                        }
+                    }
+                    c.count("rig.cobotta.baud", cb.baud as u64, 1200, 4_000_000);
+                    if cb.frame != "csv" {
+                        c.fail(
+                            "rig.cobotta.frame",
+                            format!("{:?}", cb.frame),
+                            "must be \"csv\"",
+                        );
+                    }
+                    for (i, v) in cb.ext_speed_pct.iter().enumerate() {
+                        c.within(&format!("rig.cobotta.ext_speed_pct[{i}]"), *v, 1.0, 100.0);
+                    }
+                    c.count("rig.cobotta.timeout_ms", cb.timeout_ms, 10, 600_000);
+                }
+            },
+        }
+
+        let sf = &self.safety;
+        for i in 0..3 {
+            if sf.workspace_min_mm[i] >= sf.workspace_max_mm[i] || sf.workspace_max_mm[i].is_nan() {
+                c.fail(
+                    &format!("safety.workspace_max_mm[{i}]"),
+                    fmt_f(sf.workspace_max_mm[i]),
+                    "must be larger than safety.workspace_min_mm",
+                );
+            }
+        }
+        c.within("safety.max_speed_mm_s", sf.max_speed_mm_s, 1.0, 1000.0);
+        c.positive("safety.max_accel_mm_s2", sf.max_accel_mm_s2);
+        c.within(
+            "safety.watchdog_ms",
+            sf.watchdog_ms,
+            2.0 * s.period_ms,
+            1000.0,
+        );
+        if m.speed_mm_s > sf.max_speed_mm_s {
+            c.fail(
+                "move_stop.speed_mm_s",
+                fmt_f(m.speed_mm_s),
+                "must not exceed safety.max_speed_mm_s",
+            );
+        }
+
+        let cp = &self.campaign;
+        c.count("campaign.trials", cp.trials as u64, 1, 1_000_000);
+        c.count("campaign.max_attempts", cp.max_attempts as u64, 1, 100);
+        c.positive("campaign.task_budget_s", cp.task_budget_s);
+
+        match c.error {
+            Some(e) => Err(e),
+            None => Ok(Profile::from_checked(self, file.to_path_buf())),
+        }
+    }
+}

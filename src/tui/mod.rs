@@ -1,0 +1,2 @@
+//! The teach-and-run terminal UI (ratatui).
+//! (Issue 6 — not built yet.)

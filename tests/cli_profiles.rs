@@ -1,0 +1,71 @@
+//! `ffpick check` through the built binary: shipped profiles pass, every bad profile fails with a
+//! message naming its key (the `# expect:` line of each file).
+
+use std::path::Path;
+use std::process::Command;
+
+fn check(path: &Path) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_ffpick"))
+        .arg("check")
+        .arg(path)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run ffpick");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn shipped_profiles_are_accepted() {
+    for name in ["m6-sim", "m3-sim", "m6-cobotta", "m3-cobotta"] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("profiles/{name}.toml"));
+        let (ok, stdout, stderr) = check(&path);
+        assert!(ok, "{name}: {stderr}");
+        assert!(
+            stdout.contains("[control]") && stdout.contains(": ok"),
+            "{stdout}"
+        );
+    }
+}
+
+#[test]
+fn every_bad_profile_is_rejected_naming_its_key() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_profiles");
+    let mut seen = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let expect = text
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("# expect: "))
+            .unwrap_or_else(|| panic!("{}: first line must be `# expect: KEY`", path.display()));
+        let (ok, _, stderr) = check(&path);
+        assert!(!ok, "{} was accepted", path.display());
+        let file = path.file_name().unwrap().to_str().unwrap();
+        assert!(
+            stderr.contains(file),
+            "{file}: message does not name the file: {stderr}"
+        );
+        assert!(
+            stderr.contains(expect),
+            "{file}: message does not name `{expect}`: {stderr}"
+        );
+        assert_eq!(
+            stderr.lines().count(),
+            1,
+            "{file}: one clear line wanted: {stderr}"
+        );
+        seen += 1;
+    }
+    assert!(seen >= 10, "only {seen} bad profiles");
+}
+
+#[test]
+fn missing_file_is_a_clear_error() {
+    let (ok, _, stderr) = check(Path::new("profiles/nope.toml"));
+    assert!(!ok && stderr.contains("profiles/nope.toml"), "{stderr}");
+}
