@@ -1,5 +1,6 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::Arc;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -8,6 +9,10 @@ pub struct Args {
     pub profile: PathBuf,
 }
 
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    super::not_built("tui")
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    // Refuse a bad profile before the terminal is taken over, so the message stays readable.
+    let profile = super::load_profile(&args.profile)?;
+    tracing::info!("tui on {}", args.profile.display());
+    ffpick::tui::run(profile, Arc::new(ffpick::tui::real::RealServices))?;
+    Ok(ExitCode::SUCCESS)
 }

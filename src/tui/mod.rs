@@ -1,2 +1,24 @@
-//! The teach-and-run terminal UI (ratatui).
-//! (Issue 6 — not built yet.)
+//! The teach-and-run terminal UI (ratatui): Live, Gains, Capture, Train and Campaign panes.
+//!
+//! Shape: keys become [`app::Action`]s ([`keymap::map_key`]); [`app::update`] changes the state;
+//! [`ui::draw`] reads it. The rig and the long jobs run on worker threads ([`worker`]) behind the
+//! [`services::Services`] seam and report through one [`event::AppEvent`] channel; the run loop
+//! ([`run::run_loop`]) is generic over the ratatui backend, so tests drive it on a `TestBackend`.
+
+pub mod app;
+pub mod event;
+pub mod keymap;
+pub mod real;
+pub mod run;
+pub mod services;
+pub mod shared;
+pub mod spectrum;
+pub mod state;
+pub mod ui;
+pub mod worker;
+
+pub use app::{Action, App, Command, Pane, apply_event, update};
+pub use event::AppEvent;
+pub use keymap::map_key;
+pub use run::{handle_event, run, run_loop};
+pub use services::Services;

@@ -1,0 +1,607 @@
+//! The UI state machine: keys become [`Action`]s, `update` applies them, `apply_event` applies what
+//! the workers report. Neither draws nor blocks; requests for the workers go to `outbox`.
+
+use super::event::{AppEvent, Job};
+use super::shared::{LiveProfile, RunControl};
+use super::spectrum::amplitude_spectrum;
+use super::state::*;
+use crate::grasp::l2_norm;
+use crate::profile::{Gain, Profile};
+use crate::rig::GraspPose;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Pane {
+    Live,
+    Gains,
+    Capture,
+    Train,
+    Campaign,
+}
+
+impl Pane {
+    pub const ALL: [Pane; 5] = [
+        Pane::Live,
+        Pane::Gains,
+        Pane::Capture,
+        Pane::Train,
+        Pane::Campaign,
+    ];
+
+    pub fn title(self) -> &'static str {
+        match self {
+            Pane::Live => "Live",
+            Pane::Gains => "Gains",
+            Pane::Capture => "Capture",
+            Pane::Train => "Train",
+            Pane::Campaign => "Campaign",
+        }
+    }
+
+    pub fn index(self) -> usize {
+        Pane::ALL.iter().position(|p| *p == self).unwrap_or(0)
+    }
+}
+
+/// What a key means, independent of the terminal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Action {
+    Quit,
+    /// Answer to the open yes/no question.
+    Confirm(bool),
+    NextPane,
+    PrevPane,
+    Goto(Pane),
+    ToggleHelp,
+    Up,
+    Down,
+    /// Start typing a value for the selected gain.
+    Edit,
+    /// Text input: a typed character, backspace, Enter, Esc.
+    Char(char),
+    Backspace,
+    Submit,
+    Cancel,
+    /// Nudge the selected gain one step up (+1) or down (−1).
+    Nudge(i8),
+    SaveProfile,
+    CycleChannel,
+    CaptureNext,
+    CaptureDiscard,
+    Retrain,
+    CampaignSetTrials,
+    CampaignToggleEstimation,
+    CampaignStart,
+    CampaignPause,
+    CampaignStop,
+}
+
+/// A request for the rig worker or the training thread.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    Capture {
+        count: u32,
+        pose: Option<GraspPose>,
+    },
+    DiscardLast,
+    Train,
+    StartCampaign {
+        trials: u32,
+        estimation: bool,
+    },
+    /// Halt the rig, flush, shut down; the worker answers `WorkerStopped`.
+    Shutdown,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum InputTarget {
+    Gain(Gain),
+    SavePath,
+    Trials,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Input {
+    pub target: InputTarget,
+    pub buffer: String,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Confirm {
+    Overwrite(PathBuf),
+    QuitWhileBusy,
+}
+
+impl Confirm {
+    pub fn question(&self) -> String {
+        match self {
+            Confirm::Overwrite(p) => format!("{} exists. Overwrite it? (y/n)", p.display()),
+            Confirm::QuitWhileBusy => {
+                "A job is running. Abandon the task in flight and quit? (y/n)".to_string()
+            }
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Status {
+    Notice(String),
+    Error(String),
+}
+
+pub struct App {
+    /// The profile as edited (validated after every change).
+    pub profile: Profile,
+    /// The same profile shared with the workers.
+    pub live_profile: LiveProfile,
+    pub control: RunControl,
+    pub pane: Pane,
+    pub help: bool,
+    pub input: Option<Input>,
+    pub confirm: Option<Confirm>,
+    pub status: Option<Status>,
+    /// The rig's description once the worker has opened it.
+    pub rig: Option<String>,
+    pub live: LiveState,
+    pub gains: GainsState,
+    pub capture: CaptureState,
+    pub train: TrainState,
+    pub campaign: CampaignState,
+    pub outbox: Vec<Command>,
+    /// `q` was pressed: waiting for the worker to shut the rig down.
+    pub quitting: bool,
+    /// The run loop may leave.
+    pub exit: bool,
+}
+
+/// Nudge step of each gain (same unit as the gain).
+pub fn nudge_step(g: Gain) -> f64 {
+    match g {
+        Gain::Kx | Gain::Ky => 0.005,
+        Gain::Kz => 0.05,
+        Gain::Krx => 0.05,
+        Gain::Krz => 0.01,
+        Gain::DRef => 0.05,
+        Gain::GraspThreshold => 0.1,
+    }
+}
+
+/// Round to a multiple of `step`, without binary noise (0.025, not 0.025000000000000001).
+fn snap(v: f64, step: f64) -> f64 {
+    let decimals = (-step.log10()).ceil().max(0.0) as i32 + 1;
+    let scale = 10f64.powi(decimals);
+    ((v / step).round() * step * scale).round() / scale
+}
+
+/// Where Save proposes to write: `<stem>-tuned.toml` beside the source.
+pub fn default_save_path(source: &Path) -> PathBuf {
+    let stem = source
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("profile");
+    let stem = stem.strip_suffix("-tuned").unwrap_or(stem);
+    source.with_file_name(format!("{stem}-tuned.toml"))
+}
+
+impl App {
+    pub fn new(profile: Profile) -> App {
+        let campaign = CampaignState::new(profile.campaign().trials, profile.campaign().estimation);
+        App {
+            live_profile: LiveProfile::new(profile.clone()),
+            profile,
+            control: RunControl::default(),
+            pane: Pane::Live,
+            help: false,
+            input: None,
+            confirm: None,
+            status: None,
+            rig: None,
+            live: LiveState::default(),
+            gains: GainsState::default(),
+            capture: CaptureState {
+                channel: 2,
+                ..CaptureState::default()
+            },
+            train: TrainState::default(),
+            campaign,
+            outbox: Vec::new(),
+            quitting: false,
+            exit: false,
+        }
+    }
+
+    pub fn notice(&mut self, text: impl Into<String>) {
+        self.status = Some(Status::Notice(text.into()));
+    }
+
+    pub fn error(&mut self, text: impl Into<String>) {
+        self.status = Some(Status::Error(text.into()));
+    }
+
+    /// A capture or campaign holds the rig.
+    pub fn rig_busy(&self) -> bool {
+        self.capture.busy || self.campaign.active()
+    }
+
+    pub fn selected_gain(&self) -> Gain {
+        Gain::ALL[self.gains.selected.min(Gain::ALL.len() - 1)]
+    }
+
+    /// Try a new gain value: validated by the profile, published to the workers at once.
+    pub fn set_gain(&mut self, g: Gain, v: f64) -> bool {
+        match self.profile.set_gain(g, v) {
+            Ok(()) => {
+                self.live_profile.set(self.profile.clone());
+                self.gains.refusal = None;
+                self.gains.unsaved = true;
+                self.notice(format!("{} = {v} (in use from the next cycle)", g.key()));
+                true
+            }
+            Err(e) => {
+                let reason = e.to_string();
+                self.error(format!("refused {} = {v}: {reason}", g.key()));
+                self.gains.refusal = Some(reason);
+                false
+            }
+        }
+    }
+
+    fn quit(&mut self) {
+        self.quitting = true;
+        self.control.abort();
+        self.outbox.push(Command::Shutdown);
+        self.notice("stopping the rig…");
+    }
+
+    fn save_to(&mut self, path: PathBuf) {
+        let text = format!(
+            "# ffpick profile saved by the TUI (edited from {})\n{}",
+            self.profile.source.display(),
+            self.profile.to_toml()
+        );
+        let result = std::fs::write(&path, text)
+            .map_err(|e| e.to_string())
+            .and_then(|()| Profile::load(&path).map_err(|e| e.to_string()));
+        match result {
+            Ok(_) => {
+                self.profile.source = path.clone();
+                self.live_profile.set(self.profile.clone());
+                self.gains.unsaved = false;
+                self.notice(format!("saved {}", path.display()));
+                self.gains.saved_to = Some(path);
+            }
+            Err(e) => self.error(format!("could not save {}: {e}", path.display())),
+        }
+    }
+
+    fn submit_input(&mut self, input: Input) {
+        let text = input.buffer.trim().to_string();
+        match input.target {
+            InputTarget::Gain(g) => match text.parse::<f64>() {
+                Ok(v) if v.is_finite() => {
+                    if !self.set_gain(g, v) {
+                        // Keep the field open so the value can be corrected.
+                        self.input = Some(Input {
+                            target: InputTarget::Gain(g),
+                            buffer: text,
+                        });
+                    }
+                }
+                _ => {
+                    let reason = format!("not a number: {text:?}");
+                    self.error(format!("refused {}: {reason}", g.key()));
+                    self.gains.refusal = Some(reason);
+                    self.input = Some(Input {
+                        target: InputTarget::Gain(g),
+                        buffer: text,
+                    });
+                }
+            },
+            InputTarget::SavePath => {
+                if text.is_empty() {
+                    self.error("save: no file name");
+                    return;
+                }
+                let path = PathBuf::from(text);
+                if path.exists() {
+                    self.confirm = Some(Confirm::Overwrite(path));
+                } else {
+                    self.save_to(path);
+                }
+            }
+            InputTarget::Trials => match text.parse::<u32>() {
+                Ok(n) if (1..=100_000).contains(&n) => {
+                    self.campaign.trials = n;
+                    self.notice(format!("campaign: {n} tasks"));
+                }
+                _ => self.error(format!(
+                    "trials must be a whole number 1–100000, not {text:?}"
+                )),
+            },
+        }
+    }
+}
+
+/// Apply one user action.
+pub fn update(app: &mut App, action: Action) {
+    if let Some(c) = app.confirm.take() {
+        if let Action::Confirm(yes) = action {
+            match (c, yes) {
+                (Confirm::Overwrite(p), true) => app.save_to(p),
+                (Confirm::QuitWhileBusy, true) => app.quit(),
+                (_, false) => app.notice("cancelled"),
+            }
+        } else {
+            app.confirm = Some(c);
+        }
+        return;
+    }
+    if let Some(mut input) = app.input.take() {
+        match action {
+            Action::Char(ch) => {
+                if input.buffer.len() < 200 {
+                    input.buffer.push(ch);
+                }
+                app.input = Some(input);
+            }
+            Action::Backspace => {
+                input.buffer.pop();
+                app.input = Some(input);
+            }
+            Action::Submit => app.submit_input(input),
+            Action::Cancel => {
+                app.gains.refusal = None;
+                app.notice("edit cancelled");
+            }
+            Action::Quit => app.input = Some(input),
+            _ => app.input = Some(input),
+        }
+        return;
+    }
+    match action {
+        Action::Quit => {
+            if app.quitting {
+                return;
+            }
+            if app.rig_busy() {
+                app.confirm = Some(Confirm::QuitWhileBusy);
+            } else {
+                app.quit();
+            }
+        }
+        Action::Confirm(_) | Action::Char(_) | Action::Backspace | Action::Submit => {}
+        Action::Cancel => app.help = false,
+        Action::ToggleHelp => app.help = !app.help,
+        Action::NextPane => app.pane = Pane::ALL[(app.pane.index() + 1) % Pane::ALL.len()],
+        Action::PrevPane => {
+            app.pane = Pane::ALL[(app.pane.index() + Pane::ALL.len() - 1) % Pane::ALL.len()]
+        }
+        Action::Goto(p) => app.pane = p,
+        Action::Up => app.gains.selected = app.gains.selected.saturating_sub(1),
+        Action::Down => app.gains.selected = (app.gains.selected + 1).min(Gain::ALL.len() - 1),
+        Action::Edit => {
+            let g = app.selected_gain();
+            app.input = Some(Input {
+                target: InputTarget::Gain(g),
+                buffer: format!("{}", app.profile.gain(g)),
+            });
+        }
+        Action::Nudge(dir) => {
+            let g = app.selected_gain();
+            let step = nudge_step(g);
+            let v = snap(app.profile.gain(g) + dir as f64 * step, step);
+            app.set_gain(g, v);
+        }
+        Action::SaveProfile => {
+            app.input = Some(Input {
+                target: InputTarget::SavePath,
+                buffer: default_save_path(&app.profile.source).display().to_string(),
+            });
+        }
+        Action::CycleChannel => match app.pane {
+            Pane::Capture => app.capture.channel = (app.capture.channel + 1) % 6,
+            _ => app.live.channel = (app.live.channel + 1) % CHART_CHANNELS.len(),
+        },
+        Action::CaptureNext => {
+            if app.rig_busy() {
+                app.error("the rig is busy (capture or campaign running)");
+            } else if app.capture.dataset.is_none() {
+                app.error("the dataset is not loaded yet");
+            } else if let Some((count, pose)) = app.capture.next_step() {
+                app.capture.busy = true;
+                app.outbox.push(Command::Capture { count, pose });
+                app.notice("capturing…");
+            } else {
+                app.notice("the plan is complete; press t on the Train pane to retrain");
+            }
+        }
+        Action::CaptureDiscard => {
+            if app.rig_busy() {
+                app.error("the rig is busy (capture or campaign running)");
+            } else if app.capture.dataset.as_ref().is_none_or(|d| d.total == 0) {
+                app.error("nothing to discard");
+            } else {
+                app.capture.busy = true;
+                app.outbox.push(Command::DiscardLast);
+            }
+        }
+        Action::Retrain => {
+            if app.train.busy {
+                app.notice("training is already running");
+            } else {
+                app.train.busy = true;
+                app.train.error = None;
+                app.outbox.push(Command::Train);
+                app.notice("training in the background…");
+            }
+        }
+        Action::CampaignSetTrials => {
+            if app.campaign.active() {
+                app.error("stop the campaign first");
+            } else {
+                app.input = Some(Input {
+                    target: InputTarget::Trials,
+                    buffer: app.campaign.trials.to_string(),
+                });
+            }
+        }
+        Action::CampaignToggleEstimation => {
+            if app.campaign.active() {
+                app.error("stop the campaign first");
+            } else {
+                app.campaign.estimation = !app.campaign.estimation;
+            }
+        }
+        Action::CampaignStart => {
+            if app.campaign.active() {
+                app.notice("the campaign is already running");
+            } else if app.rig_busy() {
+                app.error("the rig is busy (capture running)");
+            } else {
+                let c = &mut app.campaign;
+                c.phase = CampaignPhase::Starting;
+                c.total = c.trials;
+                c.stats = CampaignStats::default();
+                c.log.clear();
+                c.wall_s = 0.0;
+                c.dir = None;
+                app.control.reset();
+                app.outbox.push(Command::StartCampaign {
+                    trials: c.trials,
+                    estimation: c.estimation,
+                });
+                app.notice("starting the campaign…");
+            }
+        }
+        Action::CampaignPause => match app.campaign.phase {
+            CampaignPhase::Running | CampaignPhase::Starting => {
+                app.control.pause(true);
+                app.campaign.phase = CampaignPhase::Paused;
+                app.notice("paused after the task in flight");
+            }
+            CampaignPhase::Paused => {
+                app.control.pause(false);
+                app.campaign.phase = CampaignPhase::Running;
+                app.notice("resumed");
+            }
+            _ => app.notice("no campaign is running"),
+        },
+        Action::CampaignStop => {
+            if app.campaign.active() {
+                app.control.stop();
+                app.campaign.phase = CampaignPhase::Stopping;
+                app.notice("stopping after the task in flight…");
+            } else {
+                app.notice("no campaign is running");
+            }
+        }
+    }
+}
+
+/// Apply one report from a worker.
+pub fn apply_event(app: &mut App, ev: AppEvent) {
+    match ev {
+        AppEvent::Key(_) | AppEvent::Resize => {}
+        AppEvent::RigReady { describe } => {
+            app.notice(format!("rig ready: {describe}"));
+            app.rig = Some(describe);
+        }
+        AppEvent::Samples {
+            samples,
+            pose,
+            health,
+        } => {
+            let keep = (3.0 / app.profile.period_s()).round().max(10.0) as usize;
+            app.live.received += samples.len() as u64;
+            for s in samples {
+                app.live.history.push_back(s);
+            }
+            while app.live.history.len() > keep {
+                app.live.history.pop_front();
+            }
+            app.live.last = app.live.history.back().copied();
+            app.live.pose = Some(pose);
+            app.live.health = health;
+        }
+        AppEvent::Phase(p) => app.live.phase = p,
+        AppEvent::Dataset(d) => app.capture.dataset = Some(d),
+        AppEvent::Captured(c) => {
+            app.notice(format!("captured {} ({})", c.label, c.id));
+            app.capture.spectra = (0..6)
+                .map(|i| amplitude_spectrum(&c.trace.channel(i), c.trace.period_s))
+                .collect();
+            app.capture.last = Some(c);
+        }
+        AppEvent::Trained(t) => {
+            app.notice(format!(
+                "model trained: test {:.1} %, swapped into the pipeline",
+                t.test_accuracy * 100.0
+            ));
+            app.train.result = Some(t);
+            app.train.runs += 1;
+        }
+        AppEvent::CampaignStarted {
+            dir,
+            trials,
+            estimation,
+        } => {
+            let c = &mut app.campaign;
+            if c.phase == CampaignPhase::Starting {
+                c.phase = CampaignPhase::Running;
+            }
+            c.total = trials;
+            c.estimation = estimation;
+            c.push_log(format!("record: {}", dir.display()));
+            c.dir = Some(dir);
+        }
+        AppEvent::CampaignTask { line, wall_s } => {
+            let c = &mut app.campaign;
+            c.stats.add(&line);
+            c.wall_s = wall_s;
+            c.push_log(task_log_line(&line));
+        }
+        AppEvent::CampaignFinished { dir, stopped } => {
+            let c = &mut app.campaign;
+            c.phase = CampaignPhase::Finished { stopped };
+            c.push_log(format!(
+                "{} after {} of {} tasks",
+                if stopped { "stopped" } else { "finished" },
+                c.stats.tasks,
+                c.total
+            ));
+            app.notice(format!("campaign record written to {}", dir.display()));
+        }
+        AppEvent::JobEnded { job, error } => {
+            match job {
+                Job::Capture | Job::Discard => app.capture.busy = false,
+                Job::Train => {
+                    app.train.busy = false;
+                    app.train.error = error.clone();
+                }
+                Job::Campaign => {
+                    if app.campaign.active() {
+                        app.campaign.phase = CampaignPhase::Finished { stopped: true };
+                    }
+                }
+                Job::Rig => app.rig = Some("no rig".to_string()),
+            }
+            if let Some(e) = error {
+                app.error(format!("{}: {e}", job.name()));
+            }
+        }
+        AppEvent::Notice(n) => app.notice(n),
+        AppEvent::WorkerStopped => {
+            app.capture.busy = false;
+            if app.quitting {
+                app.exit = true;
+            }
+        }
+    }
+}
+
+/// The latest Eq. 6 norm and whether it exceeds the (edited) threshold.
+pub fn live_l2(app: &App) -> Option<(f64, bool)> {
+    let s = app.live.last.as_ref()?;
+    let l2 = l2_norm(s);
+    Some((l2, l2 > app.profile.grasp().l2_threshold))
+}

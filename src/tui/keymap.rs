@@ -1,0 +1,114 @@
+//! Keys → [`Action`]s. Depends on the app's mode (question, text input, help, pane) only, so it is
+//! tested without a terminal. [`HELP`] lists every binding for the `?` overlay.
+
+use super::app::{Action, App, Pane};
+use crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
+
+/// (where, keys, what) — the `?` overlay, in this order.
+pub const HELP: &[(&str, &str, &str)] = &[
+    ("any", "Tab / Shift-Tab", "next / previous pane"),
+    ("any", "1 2 3 4 5", "Live, Gains, Capture, Train, Campaign"),
+    ("any", "?", "this help (Esc closes)"),
+    ("any", "q / Ctrl-C", "quit: halt the rig, flush records"),
+    ("Live", "c", "chart channel (t11…d2, l2)"),
+    ("Gains", "Up Down / k j", "select a value"),
+    (
+        "Gains",
+        "Enter / e",
+        "type a value (Enter applies, Esc cancels)",
+    ),
+    ("Gains", "+ -  / Right Left", "nudge one step"),
+    ("Gains", "s", "save the profile (asks before overwriting)"),
+    ("Capture", "Space / n", "take the next sample of the plan"),
+    ("Capture", "x / Backspace", "discard the last sample"),
+    ("Capture", "c", "trace channel"),
+    (
+        "Train",
+        "t / Enter",
+        "retrain in the background, swap the model in",
+    ),
+    ("Campaign", "n", "number of tasks"),
+    ("Campaign", "e", "with / without estimation"),
+    ("Campaign", "s / Enter", "start"),
+    ("Campaign", "p / Space", "pause / resume"),
+    ("Campaign", "x", "stop after the task in flight"),
+    ("question", "y / n", "answer (Esc = no)"),
+];
+
+pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
+    if key.kind == KeyEventKind::Release {
+        return None;
+    }
+    let ctrl = key.modifiers.contains(KeyModifiers::CONTROL);
+    if ctrl && key.code == KeyCode::Char('c') {
+        return Some(Action::Quit);
+    }
+    if app.confirm.is_some() {
+        return match key.code {
+            KeyCode::Char('y') | KeyCode::Char('Y') => Some(Action::Confirm(true)),
+            KeyCode::Char('n') | KeyCode::Char('N') | KeyCode::Esc => Some(Action::Confirm(false)),
+            _ => None,
+        };
+    }
+    if app.input.is_some() {
+        return match key.code {
+            KeyCode::Enter => Some(Action::Submit),
+            KeyCode::Esc => Some(Action::Cancel),
+            KeyCode::Backspace => Some(Action::Backspace),
+            KeyCode::Char(c) if !ctrl => Some(Action::Char(c)),
+            _ => None,
+        };
+    }
+    if app.help {
+        return match key.code {
+            KeyCode::Esc | KeyCode::Char('?') => Some(Action::ToggleHelp),
+            KeyCode::Char('q') => Some(Action::Quit),
+            _ => None,
+        };
+    }
+    let global = match key.code {
+        KeyCode::Char('q') => Some(Action::Quit),
+        KeyCode::Char('?') => Some(Action::ToggleHelp),
+        KeyCode::Tab => Some(Action::NextPane),
+        KeyCode::BackTab => Some(Action::PrevPane),
+        KeyCode::Char(d @ '1'..='5') => Some(Action::Goto(Pane::ALL[(d as u8 - b'1') as usize])),
+        KeyCode::Esc => Some(Action::Cancel),
+        _ => None,
+    };
+    if global.is_some() {
+        return global;
+    }
+    match app.pane {
+        Pane::Live => match key.code {
+            KeyCode::Char('c') => Some(Action::CycleChannel),
+            _ => None,
+        },
+        Pane::Gains => match key.code {
+            KeyCode::Up | KeyCode::Char('k') => Some(Action::Up),
+            KeyCode::Down | KeyCode::Char('j') => Some(Action::Down),
+            KeyCode::Enter | KeyCode::Char('e') => Some(Action::Edit),
+            KeyCode::Char('+') | KeyCode::Char('=') | KeyCode::Right => Some(Action::Nudge(1)),
+            KeyCode::Char('-') | KeyCode::Left => Some(Action::Nudge(-1)),
+            KeyCode::Char('s') => Some(Action::SaveProfile),
+            _ => None,
+        },
+        Pane::Capture => match key.code {
+            KeyCode::Char(' ') | KeyCode::Char('n') => Some(Action::CaptureNext),
+            KeyCode::Char('x') | KeyCode::Backspace => Some(Action::CaptureDiscard),
+            KeyCode::Char('c') => Some(Action::CycleChannel),
+            _ => None,
+        },
+        Pane::Train => match key.code {
+            KeyCode::Char('t') | KeyCode::Enter => Some(Action::Retrain),
+            _ => None,
+        },
+        Pane::Campaign => match key.code {
+            KeyCode::Char('n') => Some(Action::CampaignSetTrials),
+            KeyCode::Char('e') => Some(Action::CampaignToggleEstimation),
+            KeyCode::Char('s') | KeyCode::Enter => Some(Action::CampaignStart),
+            KeyCode::Char('p') | KeyCode::Char(' ') => Some(Action::CampaignPause),
+            KeyCode::Char('x') => Some(Action::CampaignStop),
+            _ => None,
+        },
+    }
+}

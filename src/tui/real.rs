@@ -1,0 +1,52 @@
+//! [`Services`] on the real library: the rig the profile names, the profile's dataset and model,
+//! the campaign runner and its records.
+
+use super::event::{CapturedView, DatasetView, TrainView};
+use super::services::{CampaignCtx, Services};
+use crate::counting::CountEstimator;
+use crate::profile::Profile;
+use crate::rig::{GraspPose, Rig};
+use std::sync::Arc;
+
+#[derive(Debug, Default)]
+pub struct RealServices;
+
+fn missing(what: &str) -> String {
+    format!("{what} is not built into this ffpick yet")
+}
+
+impl Services for RealServices {
+    fn open_rig(&self, _profile: &Profile) -> Result<Box<dyn Rig>, String> {
+        Err(missing("the rig"))
+    }
+
+    fn dataset(&self, _profile: &Profile) -> Result<DatasetView, String> {
+        Err(missing("dataset capture"))
+    }
+
+    fn capture(
+        &self,
+        _rig: &mut dyn Rig,
+        _profile: &Profile,
+        _count: u32,
+        _pose: Option<GraspPose>,
+    ) -> Result<(CapturedView, DatasetView), String> {
+        Err(missing("dataset capture"))
+    }
+
+    fn discard_last(&self, _profile: &Profile) -> Result<(String, DatasetView), String> {
+        Err(missing("dataset capture"))
+    }
+
+    fn load_model(&self, _profile: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, String> {
+        Ok(None)
+    }
+
+    fn train(&self, _profile: &Profile) -> Result<(TrainView, Arc<dyn CountEstimator>), String> {
+        Err(missing("training"))
+    }
+
+    fn campaign(&self, _rig: &mut dyn Rig, _ctx: &CampaignCtx) -> Result<(), String> {
+        Err(missing("the campaign runner"))
+    }
+}

@@ -1,0 +1,51 @@
+//! The seam between the UI workers and the rest of ffpick: opening a rig, capture and datasets,
+//! training, campaigns. [`real::RealServices`](super::real::RealServices) wires the library;
+//! tests plug in doubles, so the UI is tested without physics.
+
+use super::event::{AppEvent, CapturedView, DatasetView, TrainView};
+use super::shared::{LiveProfile, ModelSlot, RunControl};
+use crate::counting::CountEstimator;
+use crate::profile::Profile;
+use crate::rig::{GraspPose, Rig};
+use std::sync::Arc;
+use std::sync::mpsc::Sender;
+
+/// What a campaign implementation gets besides the rig.
+pub struct CampaignCtx {
+    pub trials: u32,
+    pub estimation: bool,
+    /// Read at every task start: edited gains apply from the next task (or cycle) on.
+    pub profile: LiveProfile,
+    pub model: ModelSlot,
+    pub control: RunControl,
+    /// For `CampaignStarted`, `CampaignTask`, `CampaignFinished` and `Phase` events.
+    pub events: Sender<AppEvent>,
+}
+
+pub trait Services: Send + Sync + 'static {
+    fn open_rig(&self, profile: &Profile) -> Result<Box<dyn Rig>, String>;
+
+    /// The dataset named by the profile, as plan progress (an absent dataset is empty).
+    fn dataset(&self, profile: &Profile) -> Result<DatasetView, String>;
+
+    /// Take one labelled move-and-stop sample and append it to the dataset.
+    fn capture(
+        &self,
+        rig: &mut dyn Rig,
+        profile: &Profile,
+        count: u32,
+        pose: Option<GraspPose>,
+    ) -> Result<(CapturedView, DatasetView), String>;
+
+    /// Remove the newest sample; returns its id and the dataset after.
+    fn discard_last(&self, profile: &Profile) -> Result<(String, DatasetView), String>;
+
+    /// The model file the profile names, if there is one.
+    fn load_model(&self, profile: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, String>;
+
+    /// Retrain on the profile's dataset, write the model file, return it.
+    fn train(&self, profile: &Profile) -> Result<(TrainView, Arc<dyn CountEstimator>), String>;
+
+    /// Run a campaign to its end, a stop, or an abort, writing its record.
+    fn campaign(&self, rig: &mut dyn Rig, ctx: &CampaignCtx) -> Result<(), String>;
+}

@@ -1,0 +1,108 @@
+//! Handles shared between the UI thread and the workers. The UI writes, a worker reads at the
+//! start of every capture, task or cycle, so an edit reaches the running controller at once.
+
+use crate::counting::CountEstimator;
+use crate::profile::Profile;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, RwLock};
+
+/// The profile as currently edited in the Gains pane. Cloning shares it.
+#[derive(Clone)]
+pub struct LiveProfile {
+    inner: Arc<RwLock<Arc<Profile>>>,
+    version: Arc<AtomicU64>,
+}
+
+impl LiveProfile {
+    pub fn new(profile: Profile) -> LiveProfile {
+        LiveProfile {
+            inner: Arc::new(RwLock::new(Arc::new(profile))),
+            version: Arc::new(AtomicU64::new(0)),
+        }
+    }
+
+    /// The newest profile (cheap: an `Arc` clone).
+    pub fn get(&self) -> Arc<Profile> {
+        match self.inner.read() {
+            Ok(p) => p.clone(),
+            Err(poisoned) => poisoned.into_inner().clone(),
+        }
+    }
+
+    /// Publish a (validated) profile; bumps the version a worker can poll per cycle.
+    pub fn set(&self, profile: Profile) {
+        let mut slot = match self.inner.write() {
+            Ok(g) => g,
+            Err(poisoned) => poisoned.into_inner(),
+        };
+        *slot = Arc::new(profile);
+        self.version.fetch_add(1, Ordering::Release);
+    }
+
+    /// Increases on every `set`; a cycle loop re-reads the profile only when it changed.
+    pub fn version(&self) -> u64 {
+        self.version.load(Ordering::Acquire)
+    }
+}
+
+/// The count estimator the pipeline uses; Train swaps a new one in.
+#[derive(Clone, Default)]
+pub struct ModelSlot {
+    inner: Arc<Mutex<Option<Arc<dyn CountEstimator>>>>,
+}
+
+impl ModelSlot {
+    pub fn get(&self) -> Option<Arc<dyn CountEstimator>> {
+        match self.inner.lock() {
+            Ok(m) => m.clone(),
+            Err(poisoned) => poisoned.into_inner().clone(),
+        }
+    }
+
+    pub fn set(&self, model: Arc<dyn CountEstimator>) {
+        match self.inner.lock() {
+            Ok(mut m) => *m = Some(model),
+            Err(poisoned) => *poisoned.into_inner() = Some(model),
+        }
+    }
+}
+
+/// Pause and stop flags of a running job (campaign or capture), set by the UI.
+#[derive(Clone, Default)]
+pub struct RunControl {
+    paused: Arc<AtomicBool>,
+    stop: Arc<AtomicBool>,
+    /// Quit: abandon even the task in flight (the rig is halted right away).
+    abort: Arc<AtomicBool>,
+}
+
+impl RunControl {
+    pub fn pause(&self, on: bool) {
+        self.paused.store(on, Ordering::SeqCst);
+    }
+    pub fn is_paused(&self) -> bool {
+        self.paused.load(Ordering::SeqCst)
+    }
+    /// Stop after the task in flight.
+    pub fn stop(&self) {
+        self.stop.store(true, Ordering::SeqCst);
+        self.paused.store(false, Ordering::SeqCst);
+    }
+    pub fn is_stopped(&self) -> bool {
+        self.stop.load(Ordering::SeqCst) || self.is_aborted()
+    }
+    /// Stop now, mid-task.
+    pub fn abort(&self) {
+        self.abort.store(true, Ordering::SeqCst);
+        self.stop();
+    }
+    pub fn is_aborted(&self) -> bool {
+        self.abort.load(Ordering::SeqCst)
+    }
+    /// Clear the flags before a new job.
+    pub fn reset(&self) {
+        self.paused.store(false, Ordering::SeqCst);
+        self.stop.store(false, Ordering::SeqCst);
+        self.abort.store(false, Ordering::SeqCst);
+    }
+}

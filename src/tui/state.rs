@@ -1,0 +1,222 @@
+//! Per-pane state. Drawing reads these; only `update` and `apply_event` write them.
+
+use super::event::{CapturedView, DatasetView, TaskLine, TrainView};
+use crate::pose::Pose;
+use crate::rig::{GraspPose, LinkHealth};
+use crate::sensor::Sample;
+use std::collections::VecDeque;
+use std::path::PathBuf;
+
+/// Channels the Live chart can show: the six TK-01 channels, then the Eq. 6 l2 norm.
+pub const CHART_CHANNELS: [&str; 7] = ["t11", "t12", "t21", "t22", "d1", "d2", "l2"];
+
+#[derive(Debug, Clone, Default)]
+pub struct LiveState {
+    /// The last few seconds of samples, oldest first.
+    pub history: VecDeque<Sample>,
+    pub last: Option<Sample>,
+    pub pose: Option<Pose>,
+    pub health: LinkHealth,
+    /// Pipeline (or capture) state as the worker last reported it.
+    pub phase: String,
+    /// Index into [`CHART_CHANNELS`].
+    pub channel: usize,
+    /// Samples received since start.
+    pub received: u64,
+}
+
+#[derive(Debug, Clone, Default)]
+pub struct GainsState {
+    /// Index into `Gain::ALL`.
+    pub selected: usize,
+    /// Why the last edit was refused.
+    pub refusal: Option<String>,
+    /// Edits not yet saved to a file.
+    pub unsaved: bool,
+    pub saved_to: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Default)]
+pub struct CaptureState {
+    pub dataset: Option<DatasetView>,
+    pub last: Option<CapturedView>,
+    /// Amplitude spectrum of each of the six channels of `last`.
+    pub spectra: Vec<Vec<(f64, f64)>>,
+    pub busy: bool,
+    /// Trace channel shown (index into the six channels); default t21.
+    pub channel: usize,
+}
+
+impl CaptureState {
+    /// The first unfinished cell of the plan.
+    pub fn next_step(&self) -> Option<(u32, Option<GraspPose>)> {
+        let ds = self.dataset.as_ref()?;
+        ds.rows
+            .iter()
+            .find(|r| !r.done())
+            .map(|r| (r.count, r.pose))
+    }
+
+    pub fn progress(&self) -> (u32, u32) {
+        self.dataset.as_ref().map_or((0, 0), |d| {
+            (
+                d.rows.iter().map(|r| r.have.min(r.want)).sum(),
+                d.rows.iter().map(|r| r.want).sum(),
+            )
+        })
+    }
+}
+
+#[derive(Debug, Clone, Default)]
+pub struct TrainState {
+    pub busy: bool,
+    pub result: Option<TrainView>,
+    pub error: Option<String>,
+    /// Training runs finished in this session.
+    pub runs: u32,
+}
+
+/// Running totals of a campaign: the paper's Table II row and Fig. 15 confusion.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CampaignStats {
+    pub tasks: u32,
+    pub successes: u32,
+    pub placed_one: u32,
+    pub placed_zero: u32,
+    pub placed_multiple: u32,
+    pub time_sum_s: f64,
+    /// Rows: true count 0, 1, 2+; columns: estimated.
+    pub confusion: [[u32; 3]; 3],
+    pub estimates: u32,
+    pub estimates_correct: u32,
+}
+
+impl CampaignStats {
+    pub fn add(&mut self, t: &TaskLine) {
+        self.tasks += 1;
+        self.successes += t.success as u32;
+        match t.placed {
+            0 => self.placed_zero += 1,
+            1 => self.placed_one += 1,
+            _ => self.placed_multiple += 1,
+        }
+        self.time_sum_s += t.time_s;
+        for &(est, truth) in &t.estimates {
+            if let Some(truth) = truth {
+                let (r, c) = (truth.min(2) as usize, est.min(2) as usize);
+                self.confusion[r][c] += 1;
+                self.estimates += 1;
+                self.estimates_correct += (r == c) as u32;
+            }
+        }
+    }
+
+    pub fn success_rate(&self) -> Option<f64> {
+        (self.tasks > 0).then(|| self.successes as f64 / self.tasks as f64)
+    }
+
+    pub fn mean_time_s(&self) -> Option<f64> {
+        (self.tasks > 0).then(|| self.time_sum_s / self.tasks as f64)
+    }
+
+    pub fn estimation_accuracy(&self) -> Option<f64> {
+        (self.estimates > 0).then(|| self.estimates_correct as f64 / self.estimates as f64)
+    }
+
+    /// Successful picks per hour of rig time.
+    pub fn picks_per_hour(&self) -> Option<f64> {
+        (self.time_sum_s > 0.0).then(|| self.successes as f64 * 3600.0 / self.time_sum_s)
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum CampaignPhase {
+    Idle,
+    /// Asked the worker to start; waiting for it.
+    Starting,
+    Running,
+    Paused,
+    /// Stop requested; finishing the task in flight.
+    Stopping,
+    Finished {
+        stopped: bool,
+    },
+}
+
+#[derive(Debug, Clone)]
+pub struct CampaignState {
+    pub trials: u32,
+    pub estimation: bool,
+    pub phase: CampaignPhase,
+    pub dir: Option<PathBuf>,
+    /// Trials of the run in progress (or last run).
+    pub total: u32,
+    pub stats: CampaignStats,
+    /// Newest last.
+    pub log: VecDeque<String>,
+    pub wall_s: f64,
+}
+
+impl CampaignState {
+    pub fn new(trials: u32, estimation: bool) -> CampaignState {
+        CampaignState {
+            trials,
+            estimation,
+            phase: CampaignPhase::Idle,
+            dir: None,
+            total: 0,
+            stats: CampaignStats::default(),
+            log: VecDeque::new(),
+            wall_s: 0.0,
+        }
+    }
+
+    pub fn active(&self) -> bool {
+        matches!(
+            self.phase,
+            CampaignPhase::Starting
+                | CampaignPhase::Running
+                | CampaignPhase::Paused
+                | CampaignPhase::Stopping
+        )
+    }
+
+    /// Wall-clock seconds left, from the mean wall time per finished task.
+    pub fn eta_s(&self) -> Option<f64> {
+        let done = self.stats.tasks;
+        (done > 0 && self.active())
+            .then(|| self.wall_s / done as f64 * self.total.saturating_sub(done) as f64)
+    }
+
+    pub fn push_log(&mut self, line: String) {
+        self.log.push_back(line);
+        while self.log.len() > 200 {
+            self.log.pop_front();
+        }
+    }
+}
+
+/// One line of the per-task log.
+pub fn task_log_line(t: &TaskLine) -> String {
+    let est: Vec<String> = t
+        .estimates
+        .iter()
+        .map(|(e, truth)| match truth {
+            Some(tr) => format!("{e}/{tr}"),
+            None => format!("{e}/?"),
+        })
+        .collect();
+    format!(
+        "#{:<4} {:4} {:<12} {:6.1} s  {} att  est/true {}",
+        t.index + 1,
+        if t.success { "OK" } else { "FAIL" },
+        t.outcome,
+        t.time_s,
+        t.attempts,
+        if est.is_empty() {
+            "-".to_string()
+        } else {
+            est.join(" ")
+        }
+    )
+}

@@ -1,0 +1,131 @@
+//! Campaign: N and condition, start/pause/stop, progress with ETA, the live Table II row, the
+//! in-pipeline confusion matrix and the per-task log.
+
+use super::widgets::{confusion_lines, duration, pct};
+use crate::tui::app::App;
+use crate::tui::state::CampaignPhase;
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::{Modifier, Style};
+use ratatui::text::Line;
+use ratatui::widgets::{Block, Cell, Gauge, Paragraph, Row, Table};
+
+pub fn draw(f: &mut Frame, area: Rect, app: &App) {
+    let [settings, progress, table, bottom] = Layout::vertical([
+        Constraint::Length(4),
+        Constraint::Length(3),
+        Constraint::Length(4),
+        Constraint::Min(5),
+    ])
+    .areas(area);
+    let c = &app.campaign;
+    let state = match &c.phase {
+        CampaignPhase::Idle => "IDLE (s starts)".to_string(),
+        CampaignPhase::Starting => "STARTING…".to_string(),
+        CampaignPhase::Running => "RUNNING (p pauses, x stops)".to_string(),
+        CampaignPhase::Paused => "PAUSED (p resumes)".to_string(),
+        CampaignPhase::Stopping => "STOPPING after the task in flight…".to_string(),
+        CampaignPhase::Finished { stopped: true } => "STOPPED".to_string(),
+        CampaignPhase::Finished { stopped: false } => "FINISHED".to_string(),
+    };
+    let cond = if c.estimation {
+        "5-DoF + estimation"
+    } else {
+        "5-DoF only"
+    };
+    let lines = vec![
+        Line::from(format!(
+            " tasks {}   condition {cond}   state {state}",
+            c.trials
+        )),
+        Line::from(format!(
+            " record {}",
+            c.dir
+                .as_ref()
+                .map_or("-".to_string(), |d| d.display().to_string())
+        )),
+    ];
+    f.render_widget(
+        Paragraph::new(lines).block(Block::bordered().title(" Campaign (paper Table II) ")),
+        settings,
+    );
+
+    let done = c.stats.tasks;
+    let total = c.total.max(1);
+    let ratio = (done as f64 / total as f64).clamp(0.0, 1.0);
+    let eta = c
+        .eta_s()
+        .map_or(String::new(), |s| format!("  ETA {}", duration(s)));
+    f.render_widget(
+        Gauge::default()
+            .block(Block::bordered().title(" Progress "))
+            .ratio(ratio)
+            .use_unicode(true)
+            .label(format!(
+                "{done}/{} tasks ({:.0} %){eta}",
+                c.total,
+                ratio * 100.0
+            )),
+        progress,
+    );
+
+    let s = &c.stats;
+    let bold = Style::default().add_modifier(Modifier::BOLD);
+    let row = Row::new([
+        Cell::from(cond),
+        Cell::from(s.mean_time_s().map_or("-".into(), |t| format!("{t:.1}"))),
+        Cell::from(pct(s.success_rate())),
+        Cell::from(format!(
+            "{}/{}/{}",
+            s.placed_one, s.placed_zero, s.placed_multiple
+        )),
+        Cell::from(pct(s.estimation_accuracy())),
+        Cell::from(s.picks_per_hour().map_or("-".into(), |p| format!("{p:.0}"))),
+    ]);
+    f.render_widget(
+        Table::new(
+            [row],
+            [
+                Constraint::Length(19),
+                Constraint::Length(8),
+                Constraint::Length(8),
+                Constraint::Length(9),
+                Constraint::Length(8),
+                Constraint::Min(7),
+            ],
+        )
+        .header(
+            Row::new([
+                "condition",
+                "time s",
+                "success",
+                "1/0/≥2",
+                "est.acc",
+                "picks/h",
+            ])
+            .style(bold),
+        )
+        .block(Block::bordered().title(" Table II row (mean task time in rig seconds) ")),
+        table,
+    );
+
+    let [matrix, log] =
+        Layout::horizontal([Constraint::Length(38), Constraint::Min(20)]).areas(bottom);
+    f.render_widget(
+        Paragraph::new(confusion_lines(&s.confusion))
+            .block(Block::bordered().title(" In-pipeline estimates ")),
+        matrix,
+    );
+    let room = log.height.saturating_sub(2) as usize;
+    let start = c.log.len().saturating_sub(room);
+    let lines: Vec<Line> = c
+        .log
+        .iter()
+        .skip(start)
+        .map(|l| Line::from(l.clone()))
+        .collect();
+    f.render_widget(
+        Paragraph::new(lines).block(Block::bordered().title(" Tasks ")),
+        log,
+    );
+}

@@ -1,0 +1,231 @@
+//! Live: six TK-01 gauges with saturation, the Eq. 6 l2 norm against the threshold, pipeline
+//! state and hand pose, loop health, and a scrolling chart of one channel.
+
+use super::widgets::bar;
+use crate::grasp::l2_norm;
+use crate::sensor::{CHANNELS, Sample};
+use crate::tui::app::{App, live_l2};
+use crate::tui::state::CHART_CHANNELS;
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::{Modifier, Style};
+use ratatui::symbols::Marker;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType, Paragraph};
+
+/// Gauge order on screen: finger 1's then finger 2's tilts, then the depressions (issue order).
+const GAUGES: [&str; 6] = ["t11", "t12", "d1", "t21", "t22", "d2"];
+
+pub fn draw(f: &mut Frame, area: Rect, app: &App) {
+    let [top, chart] = Layout::vertical([Constraint::Length(10), Constraint::Min(5)]).areas(area);
+    let [gauges, side] =
+        Layout::horizontal([Constraint::Percentage(55), Constraint::Percentage(45)]).areas(top);
+    let [pipe, health] =
+        Layout::vertical([Constraint::Length(5), Constraint::Length(5)]).areas(side);
+    draw_gauges(f, gauges, app);
+    draw_pipeline(f, pipe, app);
+    draw_health(f, health, app);
+    draw_chart(f, chart, app);
+}
+
+fn draw_gauges(f: &mut Frame, area: Rect, app: &App) {
+    let s = app.profile.sensor();
+    let block = Block::bordered().title(format!(
+        " Sensors  tilt ±{:.1}°  d {:.2}–{:.2} mm ",
+        s.tilt_range_deg, s.depression_min_mm, s.depression_max_mm
+    ));
+    let inner_w = area.width.saturating_sub(2) as usize;
+    // name 4, value 8, bar, flag 5
+    let bar_w = inner_w.saturating_sub(4 + 8 + 1 + 4).max(4);
+    let mut lines = Vec::new();
+    let Some(sample) = app.live.last.as_ref() else {
+        lines.push(Line::from(" waiting for the first sample…"));
+        f.render_widget(Paragraph::new(lines).block(block), area);
+        return;
+    };
+    let values = sample.channels();
+    for name in GAUGES {
+        let i = CHANNELS.iter().position(|c| *c == name).unwrap_or(0);
+        let v = values[i];
+        let is_d = name.starts_with('d');
+        let (val, b) = if is_d {
+            (
+                format!("{v:5.2}mm"),
+                bar(
+                    v,
+                    s.depression_min_mm,
+                    s.depression_max_mm,
+                    bar_w,
+                    None,
+                    None,
+                ),
+            )
+        } else {
+            (
+                format!("{v:+5.1}° "),
+                bar(
+                    v,
+                    -s.tilt_range_deg,
+                    s.tilt_range_deg,
+                    bar_w,
+                    Some(0.0),
+                    None,
+                ),
+            )
+        };
+        let sat = sample.is_saturated(i);
+        let flag = if sat { " SAT" } else { "    " };
+        let style = if sat {
+            Style::default().add_modifier(Modifier::BOLD | Modifier::REVERSED)
+        } else {
+            Style::default()
+        };
+        lines.push(Line::from(vec![
+            Span::raw(format!("{name:<4}{val:>8} ")),
+            Span::raw(b),
+            Span::styled(flag, style),
+        ]));
+    }
+    if let Some((l2, over)) = live_l2(app) {
+        let thr = app.profile.grasp().l2_threshold;
+        let hi = (thr * 2.0).max(l2);
+        let flag = if over { " OVER" } else { " below" };
+        lines.push(Line::from(vec![
+            Span::styled(
+                format!("l2  {l2:6.2}   "),
+                Style::default().add_modifier(Modifier::BOLD),
+            ),
+            Span::raw(bar(l2, 0.0, hi, bar_w, None, Some(thr))),
+            Span::styled(
+                flag,
+                if over {
+                    Style::default().add_modifier(Modifier::BOLD | Modifier::REVERSED)
+                } else {
+                    Style::default()
+                },
+            ),
+        ]));
+        lines.push(Line::from(format!(
+            "    Eq.6 threshold {thr:.2} (┃): {}",
+            if over { "grasp detected" } else { "no grasp" }
+        )));
+    }
+    f.render_widget(Paragraph::new(lines).block(block), area);
+}
+
+fn draw_pipeline(f: &mut Frame, area: Rect, app: &App) {
+    let phase = if app.live.phase.is_empty() {
+        "-"
+    } else {
+        &app.live.phase
+    };
+    let pose = match app.live.pose {
+        Some(p) => vec![
+            Line::from(format!(" hand x{:7.1} y{:7.1} z{:6.1} mm", p.x, p.y, p.z)),
+            Line::from(format!(
+                "      rx{:6.1} ry{:6.1} rz{:6.1} °",
+                p.rx, p.ry, p.rz
+            )),
+        ],
+        None => vec![Line::from(" hand  -")],
+    };
+    let mut lines = vec![Line::from(vec![
+        Span::raw(" state "),
+        Span::styled(
+            phase.to_string(),
+            Style::default().add_modifier(Modifier::BOLD),
+        ),
+    ])];
+    lines.extend(pose);
+    f.render_widget(
+        Paragraph::new(lines).block(Block::bordered().title(" Pipeline ")),
+        area,
+    );
+}
+
+fn draw_health(f: &mut Frame, area: Rect, app: &App) {
+    let h = &app.live.health;
+    let bad = h.frames_malformed + h.frames_out_of_range + h.frames_dropped;
+    let lines = if h.frames_ok == 0 && bad == 0 {
+        vec![
+            Line::from(format!(" samples {} (simulated link)", app.live.received)),
+            Line::from(" no frame statistics on this rig"),
+        ]
+    } else {
+        vec![
+            Line::from(format!(
+                " {:6.1} Hz  jitter p99 {:5.2} ms",
+                h.rate_hz, h.jitter_p99_ms
+            )),
+            Line::from(format!(
+                " ok {} bad {} range {} drop {}",
+                h.frames_ok, h.frames_malformed, h.frames_out_of_range, h.frames_dropped
+            )),
+            Line::from(format!(
+                " missed cycles {}{}",
+                h.missed_cycles,
+                if bad > 0 { "  FRAME ERRORS" } else { "" }
+            )),
+        ]
+    };
+    f.render_widget(
+        Paragraph::new(lines).block(Block::bordered().title(" Loop health ")),
+        area,
+    );
+}
+
+fn channel_value(s: &Sample, ch: usize) -> f64 {
+    if ch < 6 { s.channels()[ch] } else { l2_norm(s) }
+}
+
+fn draw_chart(f: &mut Frame, area: Rect, app: &App) {
+    let ch = app.live.channel.min(CHART_CHANNELS.len() - 1);
+    let name = CHART_CHANNELS[ch];
+    let s = app.profile.sensor();
+    let hist = &app.live.history;
+    let t_end = hist.back().map_or(0.0, |x| x.t);
+    let window = 3.0;
+    let data: Vec<(f64, f64)> = hist
+        .iter()
+        .map(|x| (x.t - t_end, channel_value(x, ch)))
+        .collect();
+    let thr = app.profile.grasp().l2_threshold;
+    let (lo, hi, unit) = match name {
+        "l2" => (0.0, data.iter().map(|p| p.1).fold(thr * 2.0, f64::max), ""),
+        n if n.starts_with('d') => (s.depression_min_mm, s.depression_max_mm, " mm"),
+        _ => (-s.tilt_range_deg, s.tilt_range_deg, "°"),
+    };
+    let thr_line: Vec<(f64, f64)> = (0..=60)
+        .map(|i| (-window + i as f64 * window / 60.0, thr))
+        .collect();
+    let mut sets = vec![
+        Dataset::default()
+            .name(name)
+            .marker(Marker::Braille)
+            .graph_type(GraphType::Line)
+            .data(&data),
+    ];
+    if name == "l2" {
+        sets.push(
+            Dataset::default()
+                .name("threshold ·")
+                .marker(Marker::Dot)
+                .graph_type(GraphType::Scatter)
+                .data(&thr_line),
+        );
+    }
+    let title = format!(" {name}{unit}, last {window:.0} s of rig time  (c: next channel) ");
+    let chart = Chart::new(sets)
+        .block(Block::bordered().title(title))
+        .x_axis(
+            Axis::default()
+                .bounds([-window, 0.0])
+                .labels([format!("-{window:.0} s"), "now".to_string()]),
+        )
+        .y_axis(
+            Axis::default()
+                .bounds([lo, hi])
+                .labels([format!("{lo:.1}"), format!("{hi:.1}")]),
+        );
+    f.render_widget(chart, area);
+}
