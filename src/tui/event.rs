@@ -27,6 +27,22 @@ impl PlanRow {
         }
     }
 
+    /// At most 26 characters, for the checklist.
+    pub fn short_label(&self) -> String {
+        match (self.count, self.pose) {
+            (1, Some(p)) => {
+                let (part, lie) = match p {
+                    GraspPose::HeadHorizontal => ("head", "horiz."),
+                    GraspPose::HeadVertical => ("head", "vert."),
+                    GraspPose::ShaftHorizontal => ("shaft", "horiz."),
+                    GraspPose::ShaftVertical => ("shaft", "vert."),
+                };
+                format!("1 bolt, pose {} {part} {lie}", p.number())
+            }
+            _ => self.label(),
+        }
+    }
+
     pub fn done(&self) -> bool {
         self.have >= self.want
     }

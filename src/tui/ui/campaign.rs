@@ -110,7 +110,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
     );
 
     let [matrix, log] =
-        Layout::horizontal([Constraint::Length(38), Constraint::Min(20)]).areas(bottom);
+        Layout::horizontal([Constraint::Length(36), Constraint::Min(20)]).areas(bottom);
     f.render_widget(
         Paragraph::new(confusion_lines(&s.confusion))
             .block(Block::bordered().title(" In-pipeline estimates ")),

@@ -46,8 +46,7 @@ fn draw_plan(f: &mut Frame, area: Rect, app: &App) {
             for (i, r) in ds.rows.iter().enumerate() {
                 let mark = if r.done() { "[x]" } else { "[ ]" };
                 let arrow = if Some(i) == next { "▶" } else { " " };
-                let mut label = r.label();
-                label.truncate(26);
+                let label = r.short_label();
                 let line = format!("{arrow}{mark} {label:<26} {:>2}/{:<2}", r.have, r.want);
                 lines.push(if Some(i) == next {
                     Line::styled(line, Style::default().add_modifier(Modifier::BOLD))

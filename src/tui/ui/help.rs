@@ -5,10 +5,10 @@ use ratatui::Frame;
 use ratatui::layout::{Constraint, Rect};
 use ratatui::widgets::{Block, Cell, Clear, Row, Table};
 
-pub fn draw(f: &mut Frame, body: Rect) {
-    let h = (HELP.len() as u16 + 3).min(body.height);
-    let w = 76.min(body.width);
-    let area = body.centered(Constraint::Length(w), Constraint::Length(h));
+pub fn draw(f: &mut Frame, screen: Rect) {
+    let h = (HELP.len() as u16 + 3).min(screen.height);
+    let w = 76.min(screen.width);
+    let area = screen.centered(Constraint::Length(w), Constraint::Length(h));
     let rows = HELP
         .iter()
         .map(|(at, keys, what)| Row::new([Cell::from(*at), Cell::from(*keys), Cell::from(*what)]));

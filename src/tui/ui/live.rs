@@ -35,8 +35,8 @@ fn draw_gauges(f: &mut Frame, area: Rect, app: &App) {
         s.tilt_range_deg, s.depression_min_mm, s.depression_max_mm
     ));
     let inner_w = area.width.saturating_sub(2) as usize;
-    // name 4, value 8, bar, flag 5
-    let bar_w = inner_w.saturating_sub(4 + 8 + 1 + 4).max(4);
+    // name 4, value 8, space, bar, flag 5
+    let bar_w = inner_w.saturating_sub(4 + 8 + 1 + 5).max(4);
     let mut lines = Vec::new();
     let Some(sample) = app.live.last.as_ref() else {
         lines.push(Line::from(" waiting for the first sample…"));
@@ -46,7 +46,8 @@ fn draw_gauges(f: &mut Frame, area: Rect, app: &App) {
     let values = sample.channels();
     for name in GAUGES {
         let i = CHANNELS.iter().position(|c| *c == name).unwrap_or(0);
-        let v = values[i];
+        // No "-0.0" on screen.
+        let v = if values[i] == 0.0 { 0.0 } else { values[i] };
         let is_d = name.starts_with('d');
         let (val, b) = if is_d {
             (
@@ -74,7 +75,7 @@ fn draw_gauges(f: &mut Frame, area: Rect, app: &App) {
             )
         };
         let sat = sample.is_saturated(i);
-        let flag = if sat { " SAT" } else { "    " };
+        let flag = if sat { " SAT " } else { "     " };
         let style = if sat {
             Style::default().add_modifier(Modifier::BOLD | Modifier::REVERSED)
         } else {
@@ -106,8 +107,8 @@ fn draw_gauges(f: &mut Frame, area: Rect, app: &App) {
             ),
         ]));
         lines.push(Line::from(format!(
-            "    Eq.6 threshold {thr:.2} (┃): {}",
-            if over { "grasp detected" } else { "no grasp" }
+            "    Eq.6 threshold ┃ {thr:.2}: {}",
+            if over { "GRASPED" } else { "not grasped" }
         )));
     }
     f.render_widget(Paragraph::new(lines).block(block), area);

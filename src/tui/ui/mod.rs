@@ -34,7 +34,7 @@ pub fn draw(f: &mut Frame, app: &App) {
     draw_prompt(f, prompt, app);
     draw_status(f, status, app);
     if app.help {
-        help::draw(f, body);
+        help::draw(f, f.area());
     }
     if let Some(c) = &app.confirm {
         let q = c.question();

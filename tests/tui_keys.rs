@@ -1,0 +1,319 @@
+//! Key handling without a terminal: keys → actions → state and worker commands.
+
+use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use ffpick::profile::{Gain, Profile};
+use ffpick::tui::app::{Confirm, InputTarget, Status};
+use ffpick::tui::event::{AppEvent, TaskLine};
+use ffpick::tui::state::CampaignPhase;
+use ffpick::tui::{App, Command, Pane, handle_event};
+use std::path::PathBuf;
+
+fn app() -> App {
+    App::new(Profile::load("profiles/m6-sim.toml").unwrap())
+}
+
+fn key(app: &mut App, code: KeyCode) {
+    handle_event(app, AppEvent::Key(KeyEvent::new(code, KeyModifiers::NONE)));
+}
+
+fn chars(app: &mut App, s: &str) {
+    for c in s.chars() {
+        key(app, KeyCode::Char(c));
+    }
+}
+
+/// Open the selected gain's field, clear it, type `v`, press Enter.
+fn type_gain(app: &mut App, v: &str) {
+    key(app, KeyCode::Enter);
+    for _ in 0..20 {
+        key(app, KeyCode::Backspace);
+    }
+    chars(app, v);
+    key(app, KeyCode::Enter);
+}
+
+#[test]
+fn typing_a_gain_reaches_the_shared_profile() {
+    let mut a = app();
+    key(&mut a, KeyCode::Char('2'));
+    assert_eq!(a.pane, Pane::Gains);
+    key(&mut a, KeyCode::Down); // ky
+    type_gain(&mut a, "0.03");
+    assert!(a.input.is_none());
+    assert_eq!(a.profile.gain(Gain::Ky), 0.03);
+    // The worker's handle sees it at once.
+    assert_eq!(a.live_profile.get().gain(Gain::Ky), 0.03);
+    assert!(a.live_profile.version() > 0);
+    assert!(a.gains.unsaved);
+}
+
+#[test]
+fn nudging_moves_by_one_step() {
+    let mut a = app();
+    key(&mut a, KeyCode::Char('2'));
+    let kx = a.profile.gain(Gain::Kx);
+    key(&mut a, KeyCode::Char('+'));
+    key(&mut a, KeyCode::Char('+'));
+    key(&mut a, KeyCode::Char('-'));
+    assert_eq!(a.profile.gain(Gain::Kx), kx + 0.005);
+    assert_eq!(a.live_profile.get().gain(Gain::Kx), 0.025);
+}
+
+#[test]
+fn a_bad_value_is_refused_with_the_reason() {
+    let mut a = app();
+    key(&mut a, KeyCode::Char('2'));
+    key(&mut a, KeyCode::Down);
+    key(&mut a, KeyCode::Down); // kz
+    let before = a.profile.gain(Gain::Kz);
+    type_gain(&mut a, "-1");
+    assert_eq!(
+        a.profile.gain(Gain::Kz),
+        before,
+        "a refused value changes nothing"
+    );
+    assert_eq!(a.live_profile.get().gain(Gain::Kz), before);
+    let reason = a.gains.refusal.clone().expect("a reason");
+    assert!(reason.contains("control.kz"), "{reason}");
+    assert!(matches!(&a.status, Some(Status::Error(e)) if e.contains("refused")));
+    // The field stays open for a correction; Esc leaves it.
+    assert!(matches!(
+        a.input.as_ref().map(|i| &i.target),
+        Some(InputTarget::Gain(Gain::Kz))
+    ));
+    key(&mut a, KeyCode::Esc);
+    assert!(a.input.is_none());
+
+    // Not a number at all.
+    type_gain(&mut a, "fast");
+    assert!(a.gains.refusal.as_deref().unwrap().contains("not a number"));
+    assert_eq!(a.profile.gain(Gain::Kz), before);
+}
+
+#[test]
+fn nudging_below_zero_is_refused() {
+    let mut a = app();
+    key(&mut a, KeyCode::Char('2'));
+    for _ in 0..4 {
+        key(&mut a, KeyCode::Down); // krz = 0.05
+    }
+    for _ in 0..10 {
+        key(&mut a, KeyCode::Char('-'));
+    }
+    assert!(a.profile.gain(Gain::Krz) >= 0.0);
+    assert!(a.gains.refusal.is_some());
+}
+
+fn tmp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ffpick-tui-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `s`, replace the proposed file name by `path`, Enter.
+fn save_as(app: &mut App, path: &std::path::Path) {
+    key(app, KeyCode::Char('s'));
+    assert!(app.input.as_ref().unwrap().buffer.ends_with("-tuned.toml"));
+    for _ in 0..300 {
+        key(app, KeyCode::Backspace);
+    }
+    chars(app, path.to_str().unwrap());
+    key(app, KeyCode::Enter);
+}
+
+#[test]
+fn save_writes_a_profile_that_loads_and_asks_before_overwriting() {
+    let dir = tmp_dir("save");
+    let path = dir.join("tuned.toml");
+    let mut a = app();
+    key(&mut a, KeyCode::Char('2'));
+    type_gain(&mut a, "0.03"); // kx
+    save_as(&mut a, &path);
+    let saved = Profile::load(&path).expect("the saved profile validates");
+    assert_eq!(saved.gain(Gain::Kx), 0.03);
+    assert!(!a.gains.unsaved);
+    assert_eq!(a.profile.source, path);
+
+    // In place: the file exists, so it asks; "n" keeps the file, "y" writes.
+    key(&mut a, KeyCode::Char('+'));
+    save_as(&mut a, &path);
+    assert_eq!(a.confirm, Some(Confirm::Overwrite(path.clone())));
+    key(&mut a, KeyCode::Char('n'));
+    assert_eq!(Profile::load(&path).unwrap().gain(Gain::Kx), 0.03);
+    save_as(&mut a, &path);
+    key(&mut a, KeyCode::Char('y'));
+    assert_eq!(Profile::load(&path).unwrap().gain(Gain::Kx), 0.035);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn task(index: u32, success: bool, placed: u32) -> TaskLine {
+    TaskLine {
+        index,
+        success,
+        outcome: format!("placed {placed}"),
+        placed,
+        time_s: 12.0,
+        attempts: 1,
+        estimates: vec![(placed, Some(placed))],
+    }
+}
+
+#[test]
+fn start_pause_and_stop_a_campaign() {
+    let mut a = app();
+    key(&mut a, KeyCode::Char('5'));
+    assert_eq!(a.pane, Pane::Campaign);
+    key(&mut a, KeyCode::Char('n'));
+    for _ in 0..5 {
+        key(&mut a, KeyCode::Backspace);
+    }
+    chars(&mut a, "3");
+    key(&mut a, KeyCode::Enter);
+    key(&mut a, KeyCode::Char('e')); // without estimation
+    key(&mut a, KeyCode::Char('s'));
+    assert_eq!(
+        a.outbox,
+        vec![Command::StartCampaign {
+            trials: 3,
+            estimation: false
+        }]
+    );
+    assert_eq!(a.campaign.phase, CampaignPhase::Starting);
+    a.outbox.clear();
+    // A second start while running does nothing.
+    key(&mut a, KeyCode::Char('s'));
+    assert!(a.outbox.is_empty());
+    handle_event(
+        &mut a,
+        AppEvent::CampaignStarted {
+            dir: "recordings/campaigns/x".into(),
+            trials: 3,
+            estimation: false,
+        },
+    );
+    assert_eq!(a.campaign.phase, CampaignPhase::Running);
+    handle_event(
+        &mut a,
+        AppEvent::CampaignTask {
+            line: task(0, true, 1),
+            wall_s: 2.0,
+        },
+    );
+    assert_eq!(a.campaign.eta_s(), Some(4.0));
+    key(&mut a, KeyCode::Char('p'));
+    assert!(a.control.is_paused());
+    assert_eq!(a.campaign.phase, CampaignPhase::Paused);
+    key(&mut a, KeyCode::Char('p'));
+    assert!(!a.control.is_paused());
+    key(&mut a, KeyCode::Char('x'));
+    assert!(a.control.is_stopped());
+    assert!(
+        !a.control.is_aborted(),
+        "stop lets the task in flight finish"
+    );
+    assert_eq!(a.campaign.phase, CampaignPhase::Stopping);
+    handle_event(
+        &mut a,
+        AppEvent::CampaignTask {
+            line: task(1, false, 2),
+            wall_s: 4.0,
+        },
+    );
+    handle_event(
+        &mut a,
+        AppEvent::CampaignFinished {
+            dir: "recordings/campaigns/x".into(),
+            stopped: true,
+        },
+    );
+    assert_eq!(a.campaign.phase, CampaignPhase::Finished { stopped: true });
+    let s = &a.campaign.stats;
+    assert_eq!(
+        (s.tasks, s.successes, s.placed_one, s.placed_multiple),
+        (2, 1, 1, 1)
+    );
+    assert_eq!(s.confusion[1][1] + s.confusion[2][2], 2);
+    assert_eq!(s.success_rate(), Some(0.5));
+}
+
+#[test]
+fn q_halts_through_the_worker_and_asks_while_busy() {
+    let mut a = app();
+    key(&mut a, KeyCode::Char('5'));
+    key(&mut a, KeyCode::Char('s'));
+    a.outbox.clear();
+    key(&mut a, KeyCode::Char('q'));
+    assert_eq!(a.confirm, Some(Confirm::QuitWhileBusy));
+    key(&mut a, KeyCode::Esc);
+    assert!(!a.quitting);
+    key(&mut a, KeyCode::Char('q'));
+    key(&mut a, KeyCode::Char('y'));
+    assert!(a.quitting && a.control.is_aborted());
+    assert_eq!(a.outbox, vec![Command::Shutdown]);
+    assert!(!a.exit, "waits for the rig to be shut down");
+    handle_event(&mut a, AppEvent::WorkerStopped);
+    assert!(a.exit);
+}
+
+#[test]
+fn help_overlay_and_pane_keys() {
+    let mut a = app();
+    key(&mut a, KeyCode::Char('?'));
+    assert!(a.help);
+    key(&mut a, KeyCode::Char('2')); // ignored under the overlay
+    assert_eq!(a.pane, Pane::Live);
+    key(&mut a, KeyCode::Esc);
+    assert!(!a.help);
+    key(&mut a, KeyCode::Tab);
+    assert_eq!(a.pane, Pane::Gains);
+    key(&mut a, KeyCode::BackTab);
+    key(&mut a, KeyCode::BackTab);
+    assert_eq!(a.pane, Pane::Campaign);
+    // Ctrl-C quits like q.
+    handle_event(
+        &mut a,
+        AppEvent::Key(KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL)),
+    );
+    assert!(a.quitting);
+}
+
+#[test]
+fn capture_keys_follow_the_plan() {
+    use ffpick::tui::event::{DatasetView, paper_plan};
+    let mut a = app();
+    key(&mut a, KeyCode::Char('3'));
+    key(&mut a, KeyCode::Char(' '));
+    assert!(a.outbox.is_empty(), "no dataset yet");
+    let mut rows = paper_plan();
+    rows[0].have = 20;
+    rows[1].have = 2;
+    handle_event(
+        &mut a,
+        AppEvent::Dataset(DatasetView {
+            name: "m6-sim".into(),
+            rows,
+            total: 22,
+        }),
+    );
+    key(&mut a, KeyCode::Char(' '));
+    assert_eq!(
+        a.outbox,
+        vec![Command::Capture {
+            count: 1,
+            pose: Some(ffpick::rig::GraspPose::HeadHorizontal)
+        }]
+    );
+    // Busy: the next key is refused until the capture ends.
+    key(&mut a, KeyCode::Char('x'));
+    assert_eq!(a.outbox.len(), 1);
+    handle_event(
+        &mut a,
+        AppEvent::JobEnded {
+            job: ffpick::tui::event::Job::Capture,
+            error: None,
+        },
+    );
+    key(&mut a, KeyCode::Char('x'));
+    assert_eq!(a.outbox.last(), Some(&Command::DiscardLast));
+}
