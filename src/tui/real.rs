@@ -3,6 +3,7 @@
 
 use super::event::{CapturedView, DatasetView, TrainView};
 use super::services::{CampaignCtx, Services};
+use super::worker::SharedRig;
 use crate::counting::CountEstimator;
 use crate::profile::Profile;
 use crate::rig::{GraspPose, Rig};
@@ -46,7 +47,7 @@ impl Services for RealServices {
         Err(missing("training"))
     }
 
-    fn campaign(&self, _rig: &mut dyn Rig, _ctx: &CampaignCtx) -> Result<(), String> {
+    fn campaign(&self, _rig: SharedRig, _ctx: &CampaignCtx) -> Result<(), String> {
         Err(missing("the campaign runner"))
     }
 }

@@ -4,6 +4,7 @@
 
 use super::event::{AppEvent, CapturedView, DatasetView, TrainView};
 use super::shared::{LiveProfile, ModelSlot, RunControl};
+use super::worker::SharedRig;
 use crate::counting::CountEstimator;
 use crate::profile::Profile;
 use crate::rig::{GraspPose, Rig};
@@ -47,5 +48,6 @@ pub trait Services: Send + Sync + 'static {
     fn train(&self, profile: &Profile) -> Result<(TrainView, Arc<dyn CountEstimator>), String>;
 
     /// Run a campaign to its end, a stop, or an abort, writing its record.
-    fn campaign(&self, rig: &mut dyn Rig, ctx: &CampaignCtx) -> Result<(), String>;
+    /// `rig` is a cloneable handle on the one rig, for the campaign runner's rig factory.
+    fn campaign(&self, rig: SharedRig, ctx: &CampaignCtx) -> Result<(), String>;
 }

@@ -9,8 +9,8 @@ use crate::pose::Pose;
 use crate::rig::{Arm, GraspPose, Gripper, LinkHealth, Rig, RigError, SensorStream};
 use crate::sensor::Sample;
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::sync::Arc;
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender};
+use std::sync::{Arc, Mutex, MutexGuard};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
@@ -118,6 +118,75 @@ impl Rig for TappedRig {
     }
 }
 
+/// The one rig, shared so that a campaign's rig factory can hand it to the runner's thread
+/// (a real COBOTTA takes one connection only). Uncontended: one user at a time.
+#[derive(Clone)]
+pub struct SharedRig(Arc<Mutex<TappedRig>>);
+
+impl SharedRig {
+    pub fn new(rig: TappedRig) -> SharedRig {
+        SharedRig(Arc::new(Mutex::new(rig)))
+    }
+
+    pub fn lock(&self) -> MutexGuard<'_, TappedRig> {
+        self.0.lock().unwrap_or_else(|p| p.into_inner())
+    }
+}
+
+impl SensorStream for SharedRig {
+    fn next_sample(&mut self) -> Result<Sample, RigError> {
+        self.lock().next_sample()
+    }
+    fn link_health(&self) -> LinkHealth {
+        self.lock().link_health()
+    }
+}
+
+impl Arm for SharedRig {
+    fn servo(&mut self, target: Pose) -> Result<(), RigError> {
+        self.lock().servo(target)
+    }
+    fn pose(&self) -> Pose {
+        self.lock().pose()
+    }
+    fn halt(&mut self) -> Result<(), RigError> {
+        self.lock().halt()
+    }
+}
+
+impl Gripper for SharedRig {
+    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        self.lock().open_to(width_mm, speed_mm_s)
+    }
+    fn grip(&mut self, force_n: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        self.lock().grip(force_n, speed_mm_s)
+    }
+    fn jaw_width(&self) -> f64 {
+        self.lock().jaw_width()
+    }
+    fn jaws_busy(&self) -> bool {
+        self.lock().jaws_busy()
+    }
+}
+
+impl Rig for SharedRig {
+    fn describe(&self) -> String {
+        self.lock().describe()
+    }
+    fn begin_task(&mut self, task_seed: u64) -> Result<(), RigError> {
+        self.lock().begin_task(task_seed)
+    }
+    fn stage_grasp(&mut self, count: u32, pose: GraspPose) -> Result<(), RigError> {
+        self.lock().stage_grasp(count, pose)
+    }
+    fn ground_truth(&self) -> Option<crate::rig::GroundTruth> {
+        self.lock().ground_truth()
+    }
+    fn shutdown(&mut self) -> Result<(), RigError> {
+        self.lock().shutdown()
+    }
+}
+
 /// Everything a worker shares with the UI.
 #[derive(Clone)]
 pub struct Shared {
@@ -174,12 +243,16 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
         Ok(None) => {}
         Err(e) => send(AppEvent::Notice(format!("no model yet: {e}"))),
     }
-    let mut rig = match guarded("opening the rig", || sh.services.open_rig(&profile)) {
+    let rig = match guarded("opening the rig", || sh.services.open_rig(&profile)) {
         Ok(r) => {
             send(AppEvent::RigReady {
                 describe: r.describe(),
             });
-            Some(TappedRig::new(r, sh.events.clone(), sh.control.clone()))
+            Some(SharedRig::new(TappedRig::new(
+                r,
+                sh.events.clone(),
+                sh.control.clone(),
+            )))
         }
         Err(e) => {
             send(AppEvent::JobEnded {
@@ -202,8 +275,8 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
         let cmd = match commands.recv_timeout(timeout) {
             Ok(c) => c,
             Err(RecvTimeoutError::Timeout) => {
-                if let Some(r) = rig.as_mut() {
-                    idle_sample(r, &sh);
+                if let Some(r) = rig.as_ref() {
+                    idle_sample(&mut r.lock(), &sh);
                 }
                 continue;
             }
@@ -229,13 +302,16 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
                 });
             }
             Command::Capture { count, pose } => {
-                let error = match rig.as_mut() {
+                let error = match rig.as_ref() {
                     None => Some("no rig (it failed to open; see the status above)".into()),
                     Some(r) => {
                         send(AppEvent::Phase(format!("capture: {count} bolt(s)")));
                         let p = sh.profile.get();
-                        let res = guarded("capture", || sh.services.capture(r, &p, count, pose));
-                        r.flush();
+                        let mut handle = r.clone();
+                        let res = guarded("capture", || {
+                            sh.services.capture(&mut handle, &p, count, pose)
+                        });
+                        r.lock().flush();
                         send(AppEvent::Phase("idle".into()));
                         match res {
                             Ok((c, d)) => {
@@ -253,7 +329,7 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
                 });
             }
             Command::StartCampaign { trials, estimation } => {
-                let error = match rig.as_mut() {
+                let error = match rig.as_ref() {
                     None => Some("no rig (it failed to open; see the status above)".into()),
                     Some(r) => {
                         let ctx = CampaignCtx {
@@ -264,8 +340,8 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
                             control: sh.control.clone(),
                             events: sh.events.clone(),
                         };
-                        let res = guarded("campaign", || sh.services.campaign(r, &ctx));
-                        r.flush();
+                        let res = guarded("campaign", || sh.services.campaign(r.clone(), &ctx));
+                        r.lock().flush();
                         send(AppEvent::Phase("idle".into()));
                         res.err()
                     }
@@ -281,6 +357,7 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
         }
     }
     if let Some(mut r) = rig {
+        r.lock().flush();
         // Halt first so the arm stops even if the orderly shutdown fails.
         if let Err(e) = r.halt() {
             tracing::warn!("halt on quit: {e}");

@@ -1,0 +1,380 @@
+//! The workers and the event loop with test doubles for the rig and the library services:
+//! capture, retrain, a 3-task campaign and a safe quit, all through the one event channel.
+
+use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use ffpick::counting::{CountEstimate, CountEstimator};
+use ffpick::pose::Pose;
+use ffpick::profile::Profile;
+use ffpick::rig::{Arm, GraspPose, Gripper, Rig, RigError, SensorStream};
+use ffpick::sensor::{FingerReading, Sample};
+use ffpick::trace::Trace;
+use ffpick::tui::event::{AppEvent, CapturedView, DatasetView, TaskLine, TrainView, paper_plan};
+use ffpick::tui::services::{CampaignCtx, Services};
+use ffpick::tui::shared::ModelSlot;
+use ffpick::tui::state::CampaignPhase;
+use ffpick::tui::worker::{Shared, SharedRig, spawn_rig_worker, spawn_trainer};
+use ffpick::tui::{App, Command, handle_event, run_loop};
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
+use std::sync::mpsc::{self, Receiver, Sender};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+/// A rig that only counts time: the hand goes where it is told, fingers read a fixed ring.
+struct FakeRig {
+    seq: u64,
+    pose: Pose,
+    shut: Arc<AtomicBool>,
+}
+
+impl SensorStream for FakeRig {
+    fn next_sample(&mut self) -> Result<Sample, RigError> {
+        self.seq += 1;
+        let t = self.seq as f64 * 0.005;
+        let f = FingerReading {
+            t1: 0.5,
+            t2: ((t * 50.0).sin() * 10.0).round() / 10.0,
+            d: 0.4,
+        };
+        Ok(Sample {
+            seq: self.seq,
+            t,
+            fingers: [f, f],
+            saturated: 0,
+        })
+    }
+}
+impl Arm for FakeRig {
+    fn servo(&mut self, target: Pose) -> Result<(), RigError> {
+        self.pose = target;
+        Ok(())
+    }
+    fn pose(&self) -> Pose {
+        self.pose
+    }
+    fn halt(&mut self) -> Result<(), RigError> {
+        Ok(())
+    }
+}
+impl Gripper for FakeRig {
+    fn open_to(&mut self, _: f64, _: f64) -> Result<(), RigError> {
+        Ok(())
+    }
+    fn grip(&mut self, _: f64, _: f64) -> Result<(), RigError> {
+        Ok(())
+    }
+    fn jaw_width(&self) -> f64 {
+        10.0
+    }
+    fn jaws_busy(&self) -> bool {
+        false
+    }
+}
+impl Rig for FakeRig {
+    fn describe(&self) -> String {
+        "fake rig".into()
+    }
+    fn stage_grasp(&mut self, _: u32, _: GraspPose) -> Result<(), RigError> {
+        Ok(())
+    }
+    fn shutdown(&mut self) -> Result<(), RigError> {
+        self.shut.store(true, Ordering::SeqCst);
+        Ok(())
+    }
+}
+
+struct Always1;
+impl CountEstimator for Always1 {
+    fn estimate(&self, _: &Trace) -> Result<CountEstimate, String> {
+        Ok(CountEstimate {
+            count: 1,
+            votes: [0, 2, 1],
+        })
+    }
+    fn model_hash(&self) -> String {
+        "always1".into()
+    }
+}
+
+#[derive(Default)]
+struct Fake {
+    samples: Mutex<Vec<(u32, Option<GraspPose>)>>,
+    shut: Arc<AtomicBool>,
+    tasks_run: AtomicU32,
+}
+
+impl Fake {
+    fn view(&self) -> DatasetView {
+        let s = self.samples.lock().unwrap();
+        let mut rows = paper_plan();
+        for (c, p) in s.iter() {
+            if let Some(r) = rows
+                .iter_mut()
+                .find(|r| r.count == *c && (r.pose.is_none() || r.pose == *p))
+            {
+                r.have += 1;
+            }
+        }
+        DatasetView {
+            name: "fake".into(),
+            rows,
+            total: s.len() as u32,
+        }
+    }
+}
+
+impl Services for Fake {
+    fn open_rig(&self, _: &Profile) -> Result<Box<dyn Rig>, String> {
+        Ok(Box::new(FakeRig {
+            seq: 0,
+            pose: Pose::at(250.0, -60.0, 45.0),
+            shut: self.shut.clone(),
+        }))
+    }
+    fn dataset(&self, _: &Profile) -> Result<DatasetView, String> {
+        Ok(self.view())
+    }
+    fn capture(
+        &self,
+        rig: &mut dyn Rig,
+        profile: &Profile,
+        count: u32,
+        pose: Option<GraspPose>,
+    ) -> Result<(CapturedView, DatasetView), String> {
+        let mut trace = Trace::new(profile.period_s());
+        for _ in 0..320 {
+            trace.push(&rig.next_sample().map_err(|e| e.to_string())?);
+        }
+        self.samples.lock().unwrap().push((count, pose));
+        Ok((
+            CapturedView {
+                label: format!("{count} bolts"),
+                id: "s1".into(),
+                trace,
+            },
+            self.view(),
+        ))
+    }
+    fn discard_last(&self, _: &Profile) -> Result<(String, DatasetView), String> {
+        self.samples.lock().unwrap().pop();
+        Ok(("s1".into(), self.view()))
+    }
+    fn load_model(&self, _: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, String> {
+        Ok(None)
+    }
+    fn train(&self, _: &Profile) -> Result<(TrainView, Arc<dyn CountEstimator>), String> {
+        Ok((
+            TrainView {
+                samples: 1,
+                test_accuracy: 1.0,
+                cv_accuracy: 1.0,
+                confusion: [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+                c: 1.0,
+                gamma: 1.0,
+                model_path: "m".into(),
+                model_hash: "always1".into(),
+            },
+            Arc::new(Always1),
+        ))
+    }
+    fn campaign(&self, mut rig: SharedRig, ctx: &CampaignCtx) -> Result<(), String> {
+        let model = ctx.model.get().ok_or("no model")?;
+        let dir = std::path::PathBuf::from("fake-record");
+        let _ = ctx.events.send(AppEvent::CampaignStarted {
+            dir: dir.clone(),
+            trials: ctx.trials,
+            estimation: ctx.estimation,
+        });
+        let mut stopped = false;
+        for i in 0..ctx.trials {
+            if ctx.control.is_stopped() {
+                stopped = true;
+                break;
+            }
+            for _ in 0..50 {
+                rig.next_sample().map_err(|e| e.to_string())?;
+            }
+            let est = model.estimate(&Trace::default())?.count;
+            self.tasks_run.fetch_add(1, Ordering::SeqCst);
+            let _ = ctx.events.send(AppEvent::CampaignTask {
+                line: TaskLine {
+                    index: i,
+                    success: true,
+                    outcome: "placed".into(),
+                    placed: 1,
+                    time_s: 10.0,
+                    attempts: 1,
+                    estimates: vec![(est, Some(1))],
+                },
+                wall_s: i as f64,
+            });
+        }
+        let _ = ctx.events.send(AppEvent::CampaignFinished { dir, stopped });
+        Ok(())
+    }
+}
+
+struct Harness {
+    app: App,
+    rx: Receiver<AppEvent>,
+    cmd: Sender<Command>,
+    train: Sender<()>,
+    fake: Arc<Fake>,
+}
+
+impl Harness {
+    fn new() -> Harness {
+        let (tx, rx) = mpsc::channel();
+        let app = App::new(Profile::load("profiles/m6-sim.toml").unwrap());
+        let fake = Arc::new(Fake::default());
+        let sh = Shared {
+            services: fake.clone(),
+            profile: app.live_profile.clone(),
+            model: ModelSlot::default(),
+            control: app.control.clone(),
+            events: tx,
+        };
+        let (cmd, cmd_rx) = mpsc::channel();
+        let (train, train_rx) = mpsc::channel();
+        spawn_rig_worker(sh.clone(), cmd_rx).unwrap();
+        spawn_trainer(sh, train_rx).unwrap();
+        Harness {
+            app,
+            rx,
+            cmd,
+            train,
+            fake,
+        }
+    }
+
+    fn dispatch(&mut self) {
+        for c in self.app.outbox.drain(..) {
+            match c {
+                Command::Train => self.train.send(()).unwrap(),
+                c => self.cmd.send(c).unwrap(),
+            }
+        }
+    }
+
+    fn key(&mut self, c: char) {
+        let code = if c == '\n' {
+            KeyCode::Enter
+        } else {
+            KeyCode::Char(c)
+        };
+        handle_event(
+            &mut self.app,
+            AppEvent::Key(KeyEvent::new(code, KeyModifiers::NONE)),
+        );
+        self.dispatch();
+    }
+
+    /// Handle events until `done` holds (a generous bound; the doubles answer in milliseconds).
+    fn until(&mut self, what: &str, done: impl Fn(&App) -> bool) {
+        for _ in 0..10_000 {
+            if done(&self.app) {
+                return;
+            }
+            match self.rx.recv_timeout(Duration::from_secs(10)) {
+                Ok(ev) => {
+                    handle_event(&mut self.app, ev);
+                    self.dispatch();
+                }
+                Err(e) => panic!("waiting for {what}: {e}"),
+            }
+        }
+        panic!("waiting for {what}: too many events");
+    }
+}
+
+#[test]
+fn capture_train_campaign_quit() {
+    let mut h = Harness::new();
+    h.until("the rig", |a| {
+        a.rig.is_some() && a.capture.dataset.is_some()
+    });
+    assert_eq!(h.app.rig.as_deref(), Some("fake rig"));
+    h.until("idle samples", |a| a.live.last.is_some());
+
+    h.key('3');
+    h.key(' ');
+    assert!(h.app.capture.busy);
+    h.until("the capture", |a| !a.capture.busy);
+    assert_eq!(h.app.capture.dataset.as_ref().unwrap().total, 1);
+    assert_eq!(h.app.capture.last.as_ref().unwrap().trace.len(), 320);
+    assert_eq!(h.app.capture.spectra.len(), 6);
+    assert!(
+        h.app.live.received >= 320,
+        "capture samples reach the Live pane"
+    );
+    h.key('x');
+    h.until("the discard", |a| !a.capture.busy);
+    assert_eq!(h.app.capture.dataset.as_ref().unwrap().total, 0);
+
+    // Estimation without a model: the campaign refuses, with the reason in the status bar.
+    h.key('5');
+    h.key('s');
+    h.until("the refusal", |a| !a.campaign.active());
+    assert!(
+        matches!(&h.app.status, Some(ffpick::tui::app::Status::Error(e)) if e.contains("no model"))
+    );
+
+    h.key('4');
+    h.key('t');
+    h.until("training", |a| !a.train.busy);
+    assert!(h.app.train.result.is_some(), "{:?}", h.app.train.error);
+
+    h.key('5');
+    h.key('n');
+    for _ in 0..4 {
+        handle_event(
+            &mut h.app,
+            AppEvent::Key(KeyEvent::new(KeyCode::Backspace, KeyModifiers::NONE)),
+        );
+    }
+    h.key('3');
+    h.key('\n');
+    h.key('s');
+    h.until("the campaign", |a| {
+        a.campaign.phase == CampaignPhase::Finished { stopped: false }
+    });
+    assert_eq!(h.app.campaign.stats.tasks, 3);
+    assert_eq!(h.app.campaign.stats.confusion[1][1], 3);
+    assert_eq!(h.fake.tasks_run.load(Ordering::SeqCst), 3);
+
+    h.key('q');
+    h.until("the shutdown", |a| a.exit);
+    assert!(h.fake.shut.load(Ordering::SeqCst), "q shuts the rig down");
+}
+
+#[test]
+fn run_loop_draws_and_quits_on_a_test_backend() {
+    use ratatui::{Terminal, backend::TestBackend};
+    let mut h = Harness::new();
+    h.until("the rig", |a| a.rig.is_some());
+    let (ktx, krx) = mpsc::channel();
+    // Forward the workers' events, then a 'q', into the loop's one channel.
+    let rx = std::mem::replace(&mut h.rx, krx);
+    let fwd = ktx.clone();
+    std::thread::spawn(move || {
+        while let Ok(ev) = rx.recv() {
+            if fwd.send(ev).is_err() {
+                return;
+            }
+        }
+    });
+    ktx.send(AppEvent::Key(KeyEvent::new(
+        KeyCode::Char('q'),
+        KeyModifiers::NONE,
+    )))
+    .unwrap();
+    let mut term = Terminal::new(TestBackend::new(80, 24)).unwrap();
+    let cmd = h.cmd.clone();
+    run_loop(&mut term, &mut h.app, &h.rx, &mut |c| {
+        let _ = cmd.send(c);
+    })
+    .unwrap();
+    assert!(h.app.exit);
+    assert!(h.fake.shut.load(Ordering::SeqCst));
+    let screen = format!("{}", term.backend());
+    assert!(screen.contains("[1 Live]"), "{screen}");
+}
