@@ -1,2 +1,175 @@
-//! `ffpick bench`: measured speed of the control step, estimation, simulation and campaigns.
-//! (Issue 8 — not built yet.)
+//! `ffpick bench`: speed measured on the machine it runs on — medians of repeated runs, as a
+//! table for people or JSON for machines. Nothing here is asserted in tests; the numbers go into
+//! the README with the command that produced them.
+
+use serde::Serialize;
+use std::time::Instant;
+
+/// One measured figure.
+#[derive(Debug, Clone, Serialize)]
+pub struct Entry {
+    pub name: String,
+    pub value: f64,
+    pub unit: String,
+    /// The goal from the issue, as text ("< 2000 ns"), if there is one.
+    pub target: Option<String>,
+    /// Whether the goal is met (None without a goal).
+    pub met: Option<bool>,
+}
+
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct Report {
+    pub machine: String,
+    pub quick: bool,
+    pub entries: Vec<Entry>,
+}
+
+impl Report {
+    pub fn push(&mut self, name: &str, value: f64, unit: &str) {
+        self.entries.push(Entry {
+            name: name.into(),
+            value,
+            unit: unit.into(),
+            target: None,
+            met: None,
+        });
+    }
+
+    /// Record a figure against an upper (`below = true`) or lower bound.
+    pub fn push_goal(&mut self, name: &str, value: f64, unit: &str, bound: f64, below: bool) {
+        let (sym, met) = if below {
+            ("<", value < bound)
+        } else {
+            (">=", value >= bound)
+        };
+        self.entries.push(Entry {
+            name: name.into(),
+            value,
+            unit: unit.into(),
+            target: Some(format!("{sym} {bound} {unit}")),
+            met: Some(met),
+        });
+    }
+
+    pub fn table(&self) -> String {
+        let mut out = format!(
+            "ffpick bench on {}{}\n",
+            self.machine,
+            if self.quick { " (quick)" } else { "" }
+        );
+        out.push_str(&format!(
+            "{:<48} {:>14} {:<10} {}\n",
+            "measure", "value", "unit", "goal"
+        ));
+        for e in &self.entries {
+            let goal = match (&e.target, e.met) {
+                (Some(t), Some(true)) => format!("{t}  met"),
+                (Some(t), Some(false)) => format!("{t}  MISSED"),
+                _ => String::new(),
+            };
+            out.push_str(&format!(
+                "{:<48} {:>14} {:<10} {}\n",
+                e.name,
+                fmt_value(e.value),
+                e.unit,
+                goal
+            ));
+        }
+        out
+    }
+}
+
+fn fmt_value(v: f64) -> String {
+    if v.abs() >= 100.0 {
+        format!("{v:.0}")
+    } else if v.abs() >= 1.0 {
+        format!("{v:.2}")
+    } else {
+        format!("{v:.4}")
+    }
+}
+
+/// Median wall time of `f` in seconds over `reps` runs (after one warm-up run).
+pub fn median_secs(reps: usize, mut f: impl FnMut()) -> f64 {
+    f();
+    let mut times: Vec<f64> = (0..reps.max(1))
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    median(&mut times)
+}
+
+pub fn median(xs: &mut [f64]) -> f64 {
+    xs.sort_by(|a, b| a.total_cmp(b));
+    let n = xs.len();
+    if n == 0 {
+        return f64::NAN;
+    }
+    if n % 2 == 1 {
+        xs[n / 2]
+    } else {
+        0.5 * (xs[n / 2 - 1] + xs[n / 2])
+    }
+}
+
+/// Peak resident memory of this process (VmHWM), MiB; None where /proc is missing.
+pub fn peak_rss_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib / 1024.0)
+}
+
+/// "x86_64 linux, 2 cpus" — what the numbers were measured on.
+pub fn machine() -> String {
+    let cpus = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    format!(
+        "{} {}, {cpus} cpus",
+        std::env::consts::ARCH,
+        std::env::consts::OS
+    )
+}
+
+/// Nanoseconds per control step: Eqs. 1–5 with limits, convergence tracking and Eq. 6 on a
+/// stream of varied samples (varied so the optimiser cannot hoist the work out of the loop).
+pub fn control_step_ns(profile: &crate::profile::Profile, steps: usize) -> f64 {
+    use crate::sensor::{FingerReading, Sample};
+    let k = profile.control();
+    let period = profile.period_s();
+    let threshold = profile.grasp().l2_threshold;
+    let samples: Vec<Sample> = (0..256)
+        .map(|i| {
+            let x = i as f64 * 0.013;
+            let f = |p: f64| FingerReading {
+                t1: (x + p).sin() * 3.0,
+                t2: (x * 1.7 + p).cos() * 3.0,
+                d: 0.3 + (x + p).sin().abs(),
+            };
+            Sample {
+                seq: i,
+                t: i as f64 * period,
+                fingers: [f(0.0), f(1.0)],
+                saturated: 0,
+            }
+        })
+        .collect();
+    let mut pose = crate::pose::Pose::at(250.0, 0.0, 40.0);
+    let mut conv = crate::control::Convergence::default();
+    let mut grasped = 0u32;
+    let t = Instant::now();
+    for i in 0..steps {
+        let s = &samples[i % samples.len()];
+        let c = crate::control::feedback(s, k, period);
+        pose = c.apply(&pose);
+        conv.update(s, k);
+        grasped += crate::grasp::exceeds(s, threshold) as u32;
+    }
+    let elapsed = t.elapsed().as_secs_f64();
+    std::hint::black_box((pose, grasped));
+    elapsed * 1e9 / steps as f64
+}
