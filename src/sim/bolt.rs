@@ -1,0 +1,96 @@
+//! One bolt as a compound rigid body: a hexagonal-prism head (convex hull; a round head rolls
+//! away before the grasp) and a capsule shaft, with the Table I mass split by volume.
+//! Body frame: origin where the shaft meets the head, +z through the head.
+
+use super::world::{G_BOLT, v3};
+use crate::profile::ObjectSection;
+use rapier3d::prelude::*;
+
+/// Geometry of one bolt in mm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoltShape {
+    /// Across flats of the hex head.
+    pub head_af: f64,
+    pub head_h: f64,
+    pub shaft_r: f64,
+    pub shaft_len: f64,
+    pub mass_kg: f64,
+    pub friction: f64,
+}
+
+impl BoltShape {
+    pub fn new(o: &ObjectSection) -> BoltShape {
+        BoltShape {
+            head_af: o.head_diameter_mm,
+            head_h: o.head_height_mm,
+            shaft_r: o.screw_diameter_mm / 2.0,
+            shaft_len: o.length_mm,
+            mass_kg: o.mass_g * 1e-3,
+            friction: o.friction,
+        }
+    }
+
+    /// Circumradius of the hexagon.
+    pub fn head_circumradius(&self) -> f64 {
+        self.head_af / 3f64.sqrt()
+    }
+
+    /// Bounding radius about the body origin (for spacing the drop).
+    pub fn reach(&self) -> f64 {
+        self.shaft_len.max(self.head_h + self.head_circumradius())
+    }
+
+    fn volumes(&self) -> (f64, f64) {
+        let s = self.head_circumradius();
+        let head = 1.5 * 3f64.sqrt() * s * s * self.head_h;
+        let shaft = std::f64::consts::PI * self.shaft_r * self.shaft_r * self.shaft_len;
+        (head, shaft)
+    }
+
+    /// Insert a dynamic bolt at `pose`; returns its body handle.
+    pub fn insert(
+        &self,
+        w: &mut PhysicsWorld,
+        pose: rapier3d::math::Pose,
+        angular_damping: f64,
+    ) -> RigidBodyHandle {
+        let body = w.insert_body(
+            RigidBodyBuilder::dynamic()
+                .pose(pose)
+                .angular_damping(angular_damping as Real),
+        );
+        let groups = InteractionGroups::new(G_BOLT, Group::ALL, InteractionTestMode::And);
+        let (vh, vs) = self.volumes();
+        let m_head = self.mass_kg * vh / (vh + vs);
+        let m_shaft = self.mass_kg - m_head;
+        let s = self.head_circumradius();
+        let mut pts = Vec::with_capacity(12);
+        for k in 0..6 {
+            let a = std::f64::consts::FRAC_PI_3 * k as f64;
+            for z in [0.0, self.head_h] {
+                pts.push(v3(s * a.cos(), s * a.sin(), z));
+            }
+        }
+        if let Some(head) = ColliderBuilder::convex_hull(&pts) {
+            w.insert_collider(
+                head.mass(m_head as Real)
+                    .friction(self.friction as Real)
+                    .collision_groups(groups)
+                    .build(),
+                Some(body),
+            );
+        }
+        let r = self.shaft_r;
+        let shaft = ColliderBuilder::capsule_from_endpoints(
+            v3(0.0, 0.0, -r.min(self.shaft_len / 2.0)),
+            v3(0.0, 0.0, -(self.shaft_len - r).max(r)),
+            r as Real,
+        )
+        .mass(m_shaft as Real)
+        .friction(self.friction as Real)
+        .collision_groups(groups)
+        .build();
+        w.insert_collider(shaft, Some(body));
+        body
+    }
+}

@@ -1,0 +1,1 @@
+//! Timing helpers for `ffpick bench` (wall-clock lives here, never in the rig's logic).

@@ -1,0 +1,124 @@
+//! Staged grasps for dataset capture: like a technician placing bolts by hand, 0, 1 or 2 bolts
+//! are put between the open fingers in one of the paper's four poses (Fig. 8) with the hand in
+//! free space, and the gripper closes on them with the profile's force.
+
+use super::SimRig;
+use super::bolt::BoltShape;
+use super::hand::STROKE_MM;
+use super::world::to_rapier;
+use crate::rig::{GraspPose, Gripper, RigError};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use rapier3d::prelude::*;
+
+/// Clearance between the placed bolts and each open fingertip, mm.
+const CLEARANCE_MM: f64 = 1.5;
+/// Height of the grasped section above the fingertips' lower ends, mm.
+const LIFT_MM: f64 = 1.5;
+/// Longest wait for the jaws to reach the grasp force, s.
+const CLOSE_TIMEOUT_S: f64 = 3.0;
+/// Settling time after the hand-over (the technician lets go), s.
+const RELEASE_S: f64 = 0.3;
+
+/// Body pose of one bolt in the hand frame (TCP origin) and the width it occupies along y.
+pub fn placement(shape: &BoltShape, pose: GraspPose) -> (Isometry3<f64>, f64) {
+    let s = shape.head_circumradius();
+    let horizontal = UnitQuaternion::from_euler_angles(0.0, -std::f64::consts::FRAC_PI_2, 0.0);
+    match pose {
+        // Axis along hand x, head between the tips, flats facing the tips, shaft toward +x.
+        GraspPose::HeadHorizontal => (
+            Isometry3::from_parts(
+                Translation3::new(shape.head_h / 2.0, 0.0, s + LIFT_MM),
+                horizontal,
+            ),
+            shape.head_af,
+        ),
+        // Head up between the tips, shaft hanging below them.
+        GraspPose::HeadVertical => (
+            Isometry3::from_parts(
+                Translation3::new(0.0, 0.0, LIFT_MM),
+                UnitQuaternion::identity(),
+            ),
+            shape.head_af,
+        ),
+        // Axis along hand x, the shaft's middle between the tips, head outside them at −x.
+        GraspPose::ShaftHorizontal => (
+            Isometry3::from_parts(
+                Translation3::new(-shape.shaft_len / 2.0, 0.0, s + LIFT_MM),
+                horizontal,
+            ),
+            2.0 * shape.shaft_r,
+        ),
+        // Head down below the tips, the shaft pointing up between them.
+        GraspPose::ShaftVertical => (
+            Isometry3::from_parts(
+                Translation3::new(0.0, 0.0, -LIFT_MM),
+                UnitQuaternion::from_euler_angles(std::f64::consts::PI, 0.0, 0.0),
+            ),
+            2.0 * shape.shaft_r,
+        ),
+    }
+}
+
+/// Where staging happens: in free space between the bins, high enough to clear them, with room
+/// for the move-and-stop along hand x inside the workspace.
+pub fn staging_pose(rig: &SimRig) -> Isometry3<f64> {
+    let (lo, hi) = (rig.safety.workspace_min_mm, rig.safety.workspace_max_mm);
+    let x = rig.bins[0].center_mm[0]
+        .min(hi[0] - rig.move_distance_mm - 20.0)
+        .max(lo[0] + 20.0);
+    let y = (rig.bins[0].center_mm[1] + rig.bins[1].center_mm[1]) / 2.0;
+    let z = (rig.bins[0].center_mm[2] + 120.0).min(hi[2] - 20.0);
+    Isometry3::translation(x, y, z)
+}
+
+pub fn stage(rig: &mut SimRig, count: u32, pose: GraspPose) -> Result<(), RigError> {
+    if count > 2 {
+        return Err(RigError::Refused(format!(
+            "staged grasps hold 0, 1 or 2 bolts, not {count}"
+        )));
+    }
+    let shape = BoltShape::new(&rig.object);
+    let (local, span) = placement(&shape, pose);
+    let width = (count as f64 * span + 2.0 * CLEARANCE_MM).min(STROKE_MM);
+    let hand_iso = staging_pose(rig);
+    let damping = rig.sim.bolt_angular_damping;
+    {
+        let (w, hand) = rig.world_and_hand();
+        hand.teleport(w, &hand_iso, width);
+    }
+    // Side by side along the grasp direction, each centred in its share of the gap.
+    let mut staged = Vec::new();
+    for k in 0..count {
+        let y = if count == 2 {
+            (k as f64 - 0.5) * (span + 0.2)
+        } else {
+            0.0
+        };
+        let iso = hand_iso * Translation3::from(Vector3::new(0.0, y, 0.0)) * local;
+        let h = shape.insert(rig.world_mut(), to_rapier(&iso), damping);
+        // Held by the technician until the fingers have them.
+        if let Some(b) = rig.world_mut().bodies.get_mut(h) {
+            b.set_gravity_scale(0.0, true);
+        }
+        staged.push(h);
+    }
+    rig.add_bolts(&staged);
+    rig.grip(rig.grasp.close_force_n, rig.grasp.close_speed_mm_s)?;
+    let max_periods = (CLOSE_TIMEOUT_S / rig.period_s).ceil() as u32;
+    for _ in 0..max_periods {
+        rig.step_period();
+        if !rig.jaws_busy() {
+            break;
+        }
+    }
+    for &h in &staged {
+        if let Some(b) = rig.world_mut().bodies.get_mut(h) {
+            b.set_gravity_scale(1.0, true);
+        }
+    }
+    let release = (RELEASE_S / rig.period_s).round() as u32;
+    for _ in 0..release {
+        rig.step_period();
+    }
+    Ok(())
+}
