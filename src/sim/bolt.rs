@@ -6,6 +6,9 @@ use super::world::{G_BOLT, v3};
 use crate::profile::ObjectSection;
 use rapier3d::prelude::*;
 
+/// Facets of the shaft prism.
+pub const SHAFT_FACETS: usize = 12;
+
 /// Geometry of one bolt in mm.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BoltShape {
@@ -80,16 +83,25 @@ impl BoltShape {
                 Some(body),
             );
         }
+        // The threaded shaft as a 12-sided prism, not a round capsule: the facets stand in for the
+        // thread crests and give the rolling resistance rapier lacks, so two bolts squeezed side
+        // by side cannot counter-roll out of the grasp.
         let r = self.shaft_r;
-        let shaft = ColliderBuilder::capsule_from_endpoints(
-            v3(0.0, 0.0, -r.min(self.shaft_len / 2.0)),
-            v3(0.0, 0.0, -(self.shaft_len - r).max(r)),
-            r as Real,
-        )
-        .mass(m_shaft as Real)
-        .friction(self.friction as Real)
-        .collision_groups(groups)
-        .build();
+        let mut pts = Vec::with_capacity(2 * SHAFT_FACETS);
+        for k in 0..SHAFT_FACETS {
+            let a = std::f64::consts::TAU * (k as f64 + 0.5) / SHAFT_FACETS as f64;
+            for z in [0.0, -self.shaft_len] {
+                pts.push(v3(r * a.cos(), r * a.sin(), z));
+            }
+        }
+        let Some(shaft) = ColliderBuilder::convex_hull(&pts) else {
+            return body;
+        };
+        let shaft = shaft
+            .mass(m_shaft as Real)
+            .friction(self.friction as Real)
+            .collision_groups(groups)
+            .build();
         w.insert_collider(shaft, Some(body));
         body
     }

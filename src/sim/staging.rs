@@ -7,7 +7,7 @@ use super::bolt::BoltShape;
 use super::hand::STROKE_MM;
 use super::world::to_rapier;
 use crate::rig::{GraspPose, Gripper, RigError};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use rapier3d::prelude::*;
 
 /// Clearance between the placed bolts and each open fingertip, mm.
@@ -16,8 +16,10 @@ const CLEARANCE_MM: f64 = 1.5;
 const LIFT_MM: f64 = 1.5;
 /// Longest wait for the jaws to reach the grasp force, s.
 const CLOSE_TIMEOUT_S: f64 = 3.0;
-/// Settling time after the hand-over (the technician lets go), s.
-const RELEASE_S: f64 = 0.3;
+/// The technician lets go gently: gravity on the staged bolts ramps up over this time, s …
+const RELEASE_RAMP_S: f64 = 0.3;
+/// … and the grasp then rests this long before the hand-over, s.
+const RELEASE_REST_S: f64 = 0.3;
 
 /// Body pose of one bolt in the hand frame (TCP origin) and the width it occupies along y.
 pub fn placement(shape: &BoltShape, pose: GraspPose) -> (Isometry3<f64>, f64) {
@@ -71,6 +73,41 @@ pub fn staging_pose(rig: &SimRig) -> Isometry3<f64> {
     Isometry3::translation(x, y, z)
 }
 
+/// Body poses of `count` bolts in the hand frame and the gap they fill along y. Two bolts sit
+/// side by side along the grasp direction; where their heads would collide (shaft grasps) the
+/// second one is turned end for end (horizontal) or the pair is spaced by the heads (vertical).
+pub fn arrangement(shape: &BoltShape, count: u32, pose: GraspPose) -> (Vec<Isometry3<f64>>, f64) {
+    let (one, span) = placement(shape, pose);
+    let at = |y: f64, x: f64| Isometry3::translation(x, y, 0.0);
+    match count {
+        0 => (Vec::new(), 0.0),
+        1 => (vec![one], span),
+        _ => match pose {
+            GraspPose::HeadHorizontal | GraspPose::HeadVertical => {
+                let d = span / 2.0 + 0.1;
+                (vec![at(-d, 0.0) * one, at(d, 0.0) * one], 2.0 * d + span)
+            }
+            GraspPose::ShaftHorizontal => {
+                let d = span / 2.0 + 0.1;
+                let flipped = UnitQuaternion::from_euler_angles(0.0, 0.0, std::f64::consts::PI);
+                // Heads at opposite ends, each pushed 1 mm clear of the other's shaft end.
+                (
+                    vec![
+                        at(-d, -1.0) * one,
+                        Isometry3::from_parts(Translation3::new(1.0, d, 0.0), flipped) * one,
+                    ],
+                    2.0 * d + span,
+                )
+            }
+            GraspPose::ShaftVertical => {
+                // The heads below the tips touch; the shafts stand a head apart.
+                let d = shape.head_af / 2.0 + 0.1;
+                (vec![at(-d, 0.0) * one, at(d, 0.0) * one], 2.0 * d + span)
+            }
+        },
+    }
+}
+
 pub fn stage(rig: &mut SimRig, count: u32, pose: GraspPose) -> Result<(), RigError> {
     if count > 2 {
         return Err(RigError::Refused(format!(
@@ -78,23 +115,17 @@ pub fn stage(rig: &mut SimRig, count: u32, pose: GraspPose) -> Result<(), RigErr
         )));
     }
     let shape = BoltShape::new(&rig.object);
-    let (local, span) = placement(&shape, pose);
-    let width = (count as f64 * span + 2.0 * CLEARANCE_MM).min(STROKE_MM);
+    let (locals, span) = arrangement(&shape, count, pose);
+    let width = (span + 2.0 * CLEARANCE_MM).min(STROKE_MM);
     let hand_iso = staging_pose(rig);
     let damping = rig.sim.bolt_angular_damping;
     {
         let (w, hand) = rig.world_and_hand();
         hand.teleport(w, &hand_iso, width);
     }
-    // Side by side along the grasp direction, each centred in its share of the gap.
     let mut staged = Vec::new();
-    for k in 0..count {
-        let y = if count == 2 {
-            (k as f64 - 0.5) * (span + 0.2)
-        } else {
-            0.0
-        };
-        let iso = hand_iso * Translation3::from(Vector3::new(0.0, y, 0.0)) * local;
+    for local in &locals {
+        let iso = hand_iso * local;
         let h = shape.insert(rig.world_mut(), to_rapier(&iso), damping);
         // Held by the technician until the fingers have them.
         if let Some(b) = rig.world_mut().bodies.get_mut(h) {
@@ -111,13 +142,20 @@ pub fn stage(rig: &mut SimRig, count: u32, pose: GraspPose) -> Result<(), RigErr
             break;
         }
     }
-    for &h in &staged {
-        if let Some(b) = rig.world_mut().bodies.get_mut(h) {
-            b.set_gravity_scale(1.0, true);
+    // A smooth (half-cosine) ramp, slow against the finger's ringing, so letting go does not
+    // start the oscillation the move-and-stop is meant to excite.
+    let ramp = (RELEASE_RAMP_S / rig.period_s).round().max(1.0) as u32;
+    for k in 1..=ramp {
+        let g = 0.5 - 0.5 * (std::f64::consts::PI * k as f64 / ramp as f64).cos();
+        for &h in &staged {
+            if let Some(b) = rig.world_mut().bodies.get_mut(h) {
+                b.set_gravity_scale(g as Real, true);
+            }
         }
+        rig.step_period();
     }
-    let release = (RELEASE_S / rig.period_s).round() as u32;
-    for _ in 0..release {
+    let rest = (RELEASE_REST_S / rig.period_s).round() as u32;
+    for _ in 0..rest {
         rig.step_period();
     }
     Ok(())
