@@ -22,6 +22,7 @@ pub mod profile;
 pub mod records;
 pub mod rig;
 pub mod rng;
+pub mod safety;
 pub mod sensor;
 pub mod sim;
 pub mod trace;

@@ -1,5 +1,10 @@
+use anyhow::Context;
+use ffpick::hw::kinematic::KinematicRig;
+use ffpick::hw::virtual_cobotta::{Options, VirtualCobotta};
+use ffpick::rig::Rig;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Duration;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -9,8 +14,83 @@ pub struct Args {
     /// b-CAP listen address.
     #[arg(long, default_value = "127.0.0.1:5007")]
     pub listen: String,
+    /// Time scale of the world: 1 is real time (what a real client expects).
+    #[arg(long, default_value_t = 1.0)]
+    pub speed: f64,
+    /// What backs the arm: "sim" (the physics simulation) or "kinematic" (no bolts, no contacts).
+    #[arg(long, default_value = "sim")]
+    pub backing: String,
 }
 
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    super::not_built("sim-cobotta")
+/// The rig behind the virtual controller.
+fn backing_rig(profile: &ffpick::profile::Profile, which: &str) -> anyhow::Result<Box<dyn Rig>> {
+    match which {
+        "kinematic" => Ok(Box::new(KinematicRig::new(
+            profile,
+            KinematicRig::home(profile),
+        ))),
+        "sim" => {
+            // The physics rig (issue: simulation) has not landed on this branch yet.
+            tracing::warn!("the physics simulation is not built yet; serving a kinematic rig");
+            Ok(Box::new(KinematicRig::new(
+                profile,
+                KinematicRig::home(profile),
+            )))
+        }
+        other => anyhow::bail!("--backing must be \"sim\" or \"kinematic\", not {other:?}"),
+    }
+}
+
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let profile = super::load_profile(&args.profile)?;
+    anyhow::ensure!(
+        args.speed.is_finite() && args.speed > 0.0 && args.speed <= 100.0,
+        "--speed must be in (0, 100]"
+    );
+    let listener = std::net::TcpListener::bind(&args.listen)
+        .with_context(|| format!("listen on {}", args.listen))?;
+    let rig = backing_rig(&profile, &args.backing)?;
+    let server = VirtualCobotta::start(
+        listener,
+        rig,
+        profile.period_s(),
+        Options {
+            speed: args.speed,
+            ..Options::default()
+        },
+    )?;
+    ffpick::hw::signals::install();
+    println!("virtual COBOTTA: b-CAP on {}", server.addr());
+    let links: Vec<PathBuf> = profile
+        .rig()
+        .cobotta
+        .as_ref()
+        .map(|c| c.sensor_ports.iter().map(PathBuf::from).collect())
+        .unwrap_or_default();
+    for (i, pty) in server.pty_paths().iter().enumerate() {
+        match links.get(i) {
+            Some(link) => {
+                ffpick::hw::pty::Pty::link_at(pty, link)?;
+                println!(
+                    "TK-01 finger {}: {} (linked as {})",
+                    i + 1,
+                    pty.display(),
+                    link.display()
+                );
+            }
+            None => println!("TK-01 finger {}: {}", i + 1, pty.display()),
+        }
+    }
+    println!("Ctrl-C to stop.");
+    while !ffpick::hw::signals::stop_requested() {
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    drop(server);
+    for link in &links {
+        if std::fs::symlink_metadata(link).is_ok_and(|m| m.file_type().is_symlink()) {
+            let _ = std::fs::remove_file(link);
+        }
+    }
+    println!("virtual COBOTTA stopped");
+    Ok(ExitCode::SUCCESS)
 }

@@ -1,0 +1,60 @@
+//! Reading whole packets off a byte stream: the header's length tells how much to read.
+
+use super::codec::{CodecError, Packet, packet_len};
+use std::io::Read;
+
+#[derive(Debug, thiserror::Error)]
+pub enum WireError {
+    #[error("connection closed by the peer")]
+    Closed,
+    #[error("timed out waiting for data")]
+    Timeout,
+    #[error("i/o: {0}")]
+    Io(std::io::Error),
+    #[error("bad packet: {0}")]
+    Codec(#[from] CodecError),
+}
+
+fn read_exact(r: &mut impl Read, buf: &mut [u8]) -> Result<(), WireError> {
+    let mut got = 0;
+    while got < buf.len() {
+        match r.read(&mut buf[got..]) {
+            Ok(0) => return Err(WireError::Closed),
+            Ok(n) => got += n,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(e)
+                if matches!(
+                    e.kind(),
+                    std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
+                ) =>
+            {
+                return Err(WireError::Timeout);
+            }
+            Err(e)
+                if matches!(
+                    e.kind(),
+                    std::io::ErrorKind::ConnectionReset
+                        | std::io::ErrorKind::ConnectionAborted
+                        | std::io::ErrorKind::BrokenPipe
+                        | std::io::ErrorKind::UnexpectedEof
+                ) =>
+            {
+                return Err(WireError::Closed);
+            }
+            Err(e) => return Err(WireError::Io(e)),
+        }
+    }
+    Ok(())
+}
+
+/// Read and decode one packet. A bad header is reported without reading further (the stream is
+/// then out of sync and the caller should drop the connection).
+pub fn read_packet(r: &mut impl Read) -> Result<Packet, WireError> {
+    let mut head = [0u8; 5];
+    read_exact(r, &mut head)?;
+    let len = packet_len(&head)?;
+    let mut buf = vec![0u8; len];
+    buf[..5].copy_from_slice(&head);
+    read_exact(r, &mut buf[5..])?;
+    Ok(Packet::decode(&buf)?)
+}

@@ -1,0 +1,391 @@
+//! [`CobottaRig`]: the COBOTTA and its two TK-01 sensors behind the [`Rig`] traits.
+//!
+//! Threads: one reader per serial port (see [`super::tk01`]) and one robot thread that owns the
+//! b-CAP session and sends `slvMove` with the newest set-point every 8 ms (the controller's fixed
+//! slave cycle; the 200 Hz sensor loop only updates the set-point). Gripper commands are queued to
+//! the robot thread. The robot thread halts the arm on its own when a b-CAP call fails, when a
+//! stop is requested (Ctrl-C / SIGHUP), or when the set-point is moving but no sensor sample has
+//! been consumed for `safety.watchdog_ms` — the caller may be stuck, the arm must not keep going.
+
+use super::HwError;
+use super::bcap::BcapError;
+use super::cobotta::{SLAVE_CYCLE, Session};
+use super::signals;
+use super::tk01::Tk01Stream;
+use super::virtual_cobotta::{HAND_MAX_FORCE_N, HAND_MAX_SPEED_MM_S};
+use crate::pose::Pose;
+use crate::profile::Profile;
+use crate::rig::{Arm, Gripper, LinkHealth, Rig, RigError, SensorStream};
+use crate::safety::step_size;
+use crate::sensor::{Sample, Tk01};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, Sender, channel};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+/// Poll the gripper every this many slave cycles while it moves.
+const HAND_POLL_CYCLES: u64 = 3;
+
+enum Cmd {
+    OpenTo { width_mm: f64, speed_pct: f64 },
+    Grip { force_pct: f64 },
+    Halt,
+    Shutdown,
+}
+
+#[derive(Debug)]
+struct Shared {
+    setpoint: Option<Pose>,
+    measured: Pose,
+    jaw_width: f64,
+    jaws_busy: bool,
+    fault: Option<String>,
+    /// When the main thread last took a sample (robot-thread watchdog).
+    last_sample_at: Instant,
+    slave_cycles: u64,
+}
+
+pub struct CobottaRig {
+    stream: Tk01Stream,
+    shared: Arc<Mutex<Shared>>,
+    tx: Sender<Cmd>,
+    thread: Option<std::thread::JoinHandle<Session>>,
+    stop: Arc<AtomicBool>,
+    describe: String,
+    closed: bool,
+}
+
+fn lock(m: &Mutex<Shared>) -> std::sync::MutexGuard<'_, Shared> {
+    match m.lock() {
+        Ok(g) => g,
+        Err(p) => p.into_inner(),
+    }
+}
+
+impl CobottaRig {
+    /// Open the sensors, then the session (Service_Start … ExtSpeed, CurPos), enter slave mode and
+    /// start the robot thread. Installs the Ctrl-C / SIGHUP handler if none is installed.
+    pub fn connect(profile: &Profile) -> Result<CobottaRig, HwError> {
+        let cfg = profile
+            .rig()
+            .cobotta
+            .as_ref()
+            .ok_or_else(|| HwError::Profile("the profile has no [rig.cobotta] table".into()))?;
+        signals::install();
+        let tk = Tk01::new(profile.sensor());
+        let epoch = Instant::now();
+        // A dead link is reported after this long even when the arm is still (the moving case is
+        // the watchdog's, much sooner).
+        let link_timeout = Duration::from_millis(500).max(Duration::from_secs_f64(
+            profile.safety().watchdog_ms * 1e-3 * 5.0,
+        ));
+        let stream = Tk01Stream::open_ports(&cfg.sensor_ports, cfg.baud, &tk, epoch, link_timeout)
+            .map_err(|e| HwError::Sensor(e.to_string()))?;
+        let timeout = Duration::from_millis(cfg.timeout_ms);
+        let mut session = Session::open(
+            &cfg.bcap_addr,
+            &cfg.controller_host,
+            timeout,
+            cfg.ext_speed_pct,
+        )?;
+        let start = (|| {
+            let measured = session.hand_pose()?;
+            let width = session.hand_cur_pos()?;
+            session.enter_slave()?;
+            Ok::<_, BcapError>((measured, width))
+        })();
+        let (measured, width) = match start {
+            Ok(v) => v,
+            Err(e) => {
+                session.teardown();
+                return Err(e.into());
+            }
+        };
+        let shared = Arc::new(Mutex::new(Shared {
+            setpoint: None,
+            measured,
+            jaw_width: width,
+            jaws_busy: false,
+            fault: None,
+            last_sample_at: Instant::now(),
+            slave_cycles: 0,
+        }));
+        let stop = Arc::new(AtomicBool::new(false));
+        let (tx, rx) = channel();
+        let watchdog = Duration::from_secs_f64(profile.safety().watchdog_ms * 1e-3);
+        let thread = {
+            let (shared, stop) = (shared.clone(), stop.clone());
+            std::thread::Builder::new()
+                .name("cobotta".into())
+                .spawn(move || robot_loop(session, shared, rx, stop, watchdog))
+                .map_err(|e| HwError::Net(e.to_string()))?
+        };
+        Ok(CobottaRig {
+            stream,
+            shared,
+            tx,
+            thread: Some(thread),
+            stop,
+            describe: format!("COBOTTA {}", cfg.bcap_addr),
+            closed: false,
+        })
+    }
+
+    /// A flag that, when set, makes this rig stop safely like Ctrl-C does (without touching the
+    /// process-wide signal state).
+    pub fn stop_handle(&self) -> Arc<AtomicBool> {
+        self.stop.clone()
+    }
+
+    /// slvMove calls sent so far.
+    pub fn slave_cycles(&self) -> u64 {
+        lock(&self.shared).slave_cycles
+    }
+
+    fn check(&self) -> Result<(), RigError> {
+        if let Some(f) = &lock(&self.shared).fault {
+            return Err(RigError::Robot(f.clone()));
+        }
+        if self.stop.load(Ordering::Relaxed) || signals::stop_requested() {
+            return Err(RigError::Stopped);
+        }
+        if self.closed {
+            return Err(RigError::Robot("the session is closed".into()));
+        }
+        Ok(())
+    }
+
+    fn send(&self, cmd: Cmd) -> Result<(), RigError> {
+        self.tx
+            .send(cmd)
+            .map_err(|_| RigError::Robot("robot thread has ended".into()))
+    }
+
+    /// Stop the robot thread and tear the session down; returns the first teardown error.
+    fn close(&mut self) -> Result<(), RigError> {
+        if self.closed {
+            return Ok(());
+        }
+        self.closed = true;
+        let _ = self.tx.send(Cmd::Shutdown);
+        let mut result = Ok(());
+        if let Some(t) = self.thread.take() {
+            match t.join() {
+                Ok(mut session) => {
+                    if let Some(e) = session.teardown() {
+                        result = Err(RigError::Robot(format!("teardown: {e}")));
+                    }
+                }
+                Err(_) => result = Err(RigError::Robot("robot thread panicked".into())),
+            }
+        }
+        self.stream.stop();
+        result
+    }
+}
+
+fn robot_loop(
+    mut session: Session,
+    shared: Arc<Mutex<Shared>>,
+    rx: Receiver<Cmd>,
+    stop: Arc<AtomicBool>,
+    watchdog: Duration,
+) -> Session {
+    let mut next = Instant::now();
+    let mut last_sent: Option<Pose> = None;
+    let mut moved_at = Instant::now() - watchdog * 2;
+    let mut cycle = 0u64;
+    let fail = |session: &mut Session, why: String, halt: bool| {
+        tracing::error!("COBOTTA: {why}");
+        if halt && let Err(e) = session.halt() {
+            tracing::error!("COBOTTA: Robot_Halt failed: {e}");
+        }
+        let mut g = lock(&shared);
+        g.fault.get_or_insert(why);
+        g.setpoint = None;
+    };
+    loop {
+        if stop.load(Ordering::Relaxed) || signals::stop_requested() {
+            fail(&mut session, "stopped by the operator".into(), true);
+            // Keep the session for teardown; wait for Shutdown.
+            let _ = rx.recv();
+            return session;
+        }
+        // Commands first, so a halt is never delayed by a cycle.
+        while let Ok(cmd) = rx.try_recv() {
+            let r = match cmd {
+                Cmd::Shutdown => return session,
+                Cmd::Halt => {
+                    lock(&shared).setpoint = None;
+                    last_sent = None;
+                    session.halt()
+                }
+                Cmd::OpenTo {
+                    width_mm,
+                    speed_pct,
+                } => session.hand_move_a(width_mm, speed_pct),
+                Cmd::Grip { force_pct } => session.hand_move_h(force_pct, true),
+            };
+            if let Err(e) = r {
+                let dead = e.link_dead();
+                fail(&mut session, e.to_string(), !dead);
+                let _ = rx.recv();
+                return session;
+            }
+        }
+        let (setpoint, measured, busy, last_sample_at) = {
+            let g = lock(&shared);
+            (g.setpoint, g.measured, g.jaws_busy, g.last_sample_at)
+        };
+        let target = setpoint.unwrap_or(measured);
+        if let Some(prev) = last_sent
+            && step_size(&prev, &target) > 1e-6
+        {
+            moved_at = Instant::now();
+        }
+        // Moving but nobody reads the sensors: stop before the hand runs blind.
+        if setpoint.is_some()
+            && moved_at.elapsed() < watchdog * 2
+            && last_sample_at.elapsed() > watchdog * 2
+        {
+            fail(
+                &mut session,
+                format!(
+                    "sensor watchdog: no sample consumed for {:.0} ms while moving; arm halted",
+                    last_sample_at.elapsed().as_secs_f64() * 1e3
+                ),
+                true,
+            );
+            let _ = rx.recv();
+            return session;
+        }
+        // Always send: the controller's WDT expects a packet at least every 400 ms.
+        match session.slv_move(&target) {
+            Ok(m) => {
+                last_sent = Some(target);
+                let mut g = lock(&shared);
+                if let Some(m) = m {
+                    g.measured = m;
+                }
+                g.slave_cycles += 1;
+            }
+            Err(e) => {
+                let dead = e.link_dead();
+                fail(&mut session, e.to_string(), !dead);
+                let _ = rx.recv();
+                return session;
+            }
+        }
+        cycle += 1;
+        if busy && cycle.is_multiple_of(HAND_POLL_CYCLES) {
+            let polled = (|| {
+                let busy = session
+                    .controller_execute("HandBusyState", super::bcap::Variant::bstr(""))?
+                    .first()
+                    .and_then(super::bcap::Variant::as_f64)
+                    .map(|v| v != 0.0)
+                    .unwrap_or(false);
+                Ok::<_, BcapError>((busy, session.hand_cur_pos()?))
+            })();
+            match polled {
+                Ok((b, w)) => {
+                    let mut g = lock(&shared);
+                    g.jaws_busy = b;
+                    g.jaw_width = w;
+                }
+                Err(e) => {
+                    let dead = e.link_dead();
+                    fail(&mut session, e.to_string(), !dead);
+                    let _ = rx.recv();
+                    return session;
+                }
+            }
+        }
+        next += SLAVE_CYCLE;
+        let now = Instant::now();
+        if next > now {
+            std::thread::sleep(next - now);
+        } else {
+            next = now;
+        }
+    }
+}
+
+impl SensorStream for CobottaRig {
+    fn next_sample(&mut self) -> Result<Sample, RigError> {
+        self.check()?;
+        let s = self.stream.next_sample()?;
+        lock(&self.shared).last_sample_at = Instant::now();
+        self.check()?;
+        Ok(s)
+    }
+
+    fn link_health(&self) -> LinkHealth {
+        self.stream.health()
+    }
+}
+
+impl Arm for CobottaRig {
+    fn servo(&mut self, target: Pose) -> Result<(), RigError> {
+        self.check()?;
+        lock(&self.shared).setpoint = Some(target);
+        Ok(())
+    }
+
+    fn pose(&self) -> Pose {
+        lock(&self.shared).measured
+    }
+
+    fn halt(&mut self) -> Result<(), RigError> {
+        if self.closed {
+            return Ok(());
+        }
+        self.send(Cmd::Halt)
+    }
+}
+
+impl Gripper for CobottaRig {
+    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        self.check()?;
+        lock(&self.shared).jaws_busy = true;
+        self.send(Cmd::OpenTo {
+            width_mm,
+            speed_pct: (speed_mm_s / HAND_MAX_SPEED_MM_S * 100.0).clamp(1.0, 100.0),
+        })
+    }
+
+    /// HandMoveH has no speed argument; the controller closes at its own force-mode speed.
+    fn grip(&mut self, force_n: f64, _speed_mm_s: f64) -> Result<(), RigError> {
+        self.check()?;
+        lock(&self.shared).jaws_busy = true;
+        self.send(Cmd::Grip {
+            force_pct: (force_n / HAND_MAX_FORCE_N * 100.0).clamp(1.0, 100.0),
+        })
+    }
+
+    fn jaw_width(&self) -> f64 {
+        lock(&self.shared).jaw_width
+    }
+
+    fn jaws_busy(&self) -> bool {
+        lock(&self.shared).jaws_busy
+    }
+}
+
+impl Rig for CobottaRig {
+    fn describe(&self) -> String {
+        self.describe.clone()
+    }
+
+    fn shutdown(&mut self) -> Result<(), RigError> {
+        self.close()
+    }
+}
+
+impl Drop for CobottaRig {
+    fn drop(&mut self) {
+        if let Err(e) = self.close() {
+            tracing::warn!("COBOTTA shutdown on drop: {e}");
+        }
+    }
+}

@@ -1,0 +1,563 @@
+//! The virtual COBOTTA: a b-CAP server for the subset ffpick speaks, backed by any [`Rig`] (the
+//! physics simulation in use, a kinematic rig in tests). A stepper thread advances the backing rig
+//! one sensor period at a time in real time (or `speed` × faster) and writes each finger's TK-01
+//! frames to a pseudo-terminal. Like the real controller it halts the arm when its watchdog sees no
+//! packet for `wdt` while in slave mode or moving, and when the connection drops.
+//!
+//! [`FaultPlan`] makes it misbehave on purpose (stall, drop the connection, answer an error
+//! HRESULT) so the client's failure paths can be tested.
+
+use super::HwError;
+use super::bcap::codec::{Packet, Variant};
+use super::bcap::wire::{WireError, read_packet};
+use super::bcap::{E_INVALID_STATE, E_INVALIDARG, E_NOTIMPL, Func, S_EXECUTING, S_OK};
+use super::cobotta::{from_cobotta, pose7, to_cobotta};
+use super::pty::Pty;
+use super::tk01::format_frame;
+use crate::motion::Trapezoid;
+use crate::pose::Pose;
+use crate::rig::Rig;
+use std::io::Write;
+use std::net::{SocketAddr, TcpListener, TcpStream};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+/// Gripper of the virtual controller: HandMoveA speed 100 % and HandMoveH force 100 % (assumption).
+pub const HAND_MAX_SPEED_MM_S: f64 = 100.0;
+pub const HAND_MAX_FORCE_N: f64 = 20.0;
+/// Robot_Move at ExtSpeed 100 % (assumption).
+pub const MOVE_SPEED_MM_S: f64 = 150.0;
+pub const MOVE_ACCEL_MM_S2: f64 = 1000.0;
+
+/// Deliberate misbehaviour, counted in slvMove calls since the connection opened.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FaultPlan {
+    /// Stop answering (and stop feeding the watchdog) after this many slvMoves.
+    pub stall_after_slv_moves: Option<u64>,
+    /// Close the connection after this many slvMoves.
+    pub drop_after_slv_moves: Option<u64>,
+    /// Answer the n-th (1-based) call whose name contains `.0` (e.g. `"slvMove"`,
+    /// `"Robot_Move"`) with HRESULT `.2`.
+    pub fail: Option<(String, u64, i32)>,
+}
+
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Time scale: 1.0 is real time; 4.0 runs the world four times faster.
+    pub speed: f64,
+    pub wdt: Duration,
+    pub faults: FaultPlan,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            speed: 1.0,
+            wdt: Duration::from_millis(400),
+            faults: FaultPlan::default(),
+        }
+    }
+}
+
+struct Plan {
+    from: Pose,
+    to: Pose,
+    profile: Trapezoid,
+    dist: f64,
+    t: f64,
+}
+
+struct State {
+    rig: Box<dyn Rig>,
+    motor: bool,
+    armed: bool,
+    slave: bool,
+    setpoint: Option<Pose>,
+    plan: Option<Plan>,
+    ext_speed: f64,
+    last_packet: Instant,
+    /// An error stop (watchdog or lost link); cleared by ManualResetPreparation or reconnect.
+    error_stop: bool,
+    log: Vec<String>,
+    samples: u64,
+}
+
+impl State {
+    fn halt(&mut self, why: &str) {
+        let _ = self.rig.halt();
+        self.setpoint = None;
+        self.plan = None;
+        self.log.push(format!("halt: {why}"));
+        tracing::info!("virtual COBOTTA: halt ({why})");
+    }
+}
+
+/// A running virtual COBOTTA.
+pub struct VirtualCobotta {
+    state: Arc<Mutex<State>>,
+    stop: Arc<AtomicBool>,
+    addr: SocketAddr,
+    pty_paths: [PathBuf; 2],
+    threads: Vec<std::thread::JoinHandle<()>>,
+}
+
+impl VirtualCobotta {
+    /// Serve on `listener`, backed by `rig`. `period_s` is the sensor period.
+    pub fn start(
+        listener: TcpListener,
+        rig: Box<dyn Rig>,
+        period_s: f64,
+        opts: Options,
+    ) -> Result<VirtualCobotta, HwError> {
+        let addr = listener
+            .local_addr()
+            .map_err(|e| HwError::Net(e.to_string()))?;
+        let ptys = [Pty::open()?, Pty::open()?];
+        let pty_paths = [ptys[0].path.clone(), ptys[1].path.clone()];
+        let state = Arc::new(Mutex::new(State {
+            rig,
+            motor: false,
+            armed: false,
+            slave: false,
+            setpoint: None,
+            plan: None,
+            ext_speed: 100.0,
+            last_packet: Instant::now(),
+            error_stop: false,
+            log: Vec::new(),
+            samples: 0,
+        }));
+        let stop = Arc::new(AtomicBool::new(false));
+        let mut threads = Vec::new();
+        {
+            let (state, stop, opts) = (state.clone(), stop.clone(), opts.clone());
+            threads.push(
+                std::thread::Builder::new()
+                    .name("vcobotta-step".into())
+                    .spawn(move || stepper(state, ptys, period_s, opts, stop))
+                    .map_err(|e| HwError::Net(e.to_string()))?,
+            );
+        }
+        {
+            let (state, stop) = (state.clone(), stop.clone());
+            listener
+                .set_nonblocking(true)
+                .map_err(|e| HwError::Net(e.to_string()))?;
+            threads.push(
+                std::thread::Builder::new()
+                    .name("vcobotta-net".into())
+                    .spawn(move || acceptor(listener, state, opts, stop))
+                    .map_err(|e| HwError::Net(e.to_string()))?,
+            );
+        }
+        Ok(VirtualCobotta {
+            state,
+            stop,
+            addr,
+            pty_paths,
+            threads,
+        })
+    }
+
+    pub fn addr(&self) -> SocketAddr {
+        self.addr
+    }
+
+    /// The two TK-01 pseudo-terminals (finger 1, finger 2).
+    pub fn pty_paths(&self) -> &[PathBuf; 2] {
+        &self.pty_paths
+    }
+
+    /// Events so far: every call served (`Robot_Execute "slvMove"`), halts and their reasons.
+    pub fn log(&self) -> Vec<String> {
+        self.state.lock().map(|s| s.log.clone()).unwrap_or_default()
+    }
+
+    /// Sensor samples produced so far.
+    pub fn samples(&self) -> u64 {
+        self.state.lock().map(|s| s.samples).unwrap_or(0)
+    }
+
+    /// Run `f` on the backing rig (tests read its pose or ground truth).
+    pub fn with_rig<T>(&self, f: impl FnOnce(&mut dyn Rig) -> T) -> Option<T> {
+        self.state.lock().ok().map(|mut s| f(s.rig.as_mut()))
+    }
+
+    pub fn is_stopped(&self) -> bool {
+        self.stop.load(Ordering::Relaxed)
+    }
+
+    pub fn shutdown(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        for t in self.threads.drain(..) {
+            let _ = t.join();
+        }
+    }
+}
+
+impl Drop for VirtualCobotta {
+    fn drop(&mut self) {
+        self.shutdown();
+    }
+}
+
+fn stepper(
+    state: Arc<Mutex<State>>,
+    mut ptys: [Pty; 2],
+    period_s: f64,
+    opts: Options,
+    stop: Arc<AtomicBool>,
+) {
+    let tick = Duration::from_secs_f64(period_s / opts.speed.max(1e-3));
+    let wdt = opts.wdt.div_f64(opts.speed.max(1e-3));
+    let mut next = Instant::now();
+    while !stop.load(Ordering::Relaxed) {
+        {
+            let Ok(mut s) = state.lock() else { return };
+            let moving = s.plan.is_some() || s.slave;
+            if moving && !s.error_stop && s.last_packet.elapsed() > wdt {
+                s.error_stop = true;
+                s.slave = false;
+                s.halt("watchdog: no b-CAP packet within WDT");
+            }
+            let mut target = s.setpoint;
+            if let Some(plan) = &mut s.plan {
+                plan.t += period_s;
+                let f = if plan.dist > 0.0 {
+                    (plan.profile.position(plan.t) / plan.dist).min(1.0)
+                } else {
+                    1.0
+                };
+                target = Some(plan.from.lerp(&plan.to, f));
+                if f >= 1.0 {
+                    s.plan = None;
+                }
+            }
+            if let Some(t) = target
+                && let Err(e) = s.rig.servo(t)
+            {
+                s.halt(&format!("backing rig refused the set-point: {e}"));
+            }
+            match s.rig.next_sample() {
+                Ok(sample) => {
+                    s.samples += 1;
+                    drop(s);
+                    for (i, pty) in ptys.iter_mut().enumerate() {
+                        pty.send(format_frame(&sample.fingers[i]).as_bytes());
+                    }
+                }
+                Err(e) => {
+                    s.halt(&format!("backing rig failed: {e}"));
+                }
+            }
+        }
+        next += tick;
+        let now = Instant::now();
+        if next > now {
+            std::thread::sleep(next - now);
+        } else if now - next > tick * 20 {
+            // Far behind (the world is slower than real time): do not burst to catch up.
+            next = now;
+        }
+    }
+}
+
+fn acceptor(listener: TcpListener, state: Arc<Mutex<State>>, opts: Options, stop: Arc<AtomicBool>) {
+    while !stop.load(Ordering::Relaxed) {
+        match listener.accept() {
+            Ok((stream, peer)) => {
+                tracing::info!("virtual COBOTTA: client {peer}");
+                serve(stream, &state, &opts, &stop);
+                if let Ok(mut s) = state.lock() {
+                    if s.slave || s.plan.is_some() || s.motor {
+                        s.halt("connection lost");
+                    }
+                    s.slave = false;
+                    s.motor = false;
+                    s.armed = false;
+                    s.error_stop = false;
+                    s.log.push("disconnected".into());
+                }
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
+                std::thread::sleep(Duration::from_millis(10));
+            }
+            Err(e) => {
+                tracing::warn!("virtual COBOTTA: accept: {e}");
+                std::thread::sleep(Duration::from_millis(50));
+            }
+        }
+    }
+}
+
+fn reply(stream: &mut TcpStream, serial: u16, hresult: i32, args: Vec<Variant>) -> bool {
+    stream
+        .write_all(&Packet::new(serial, hresult, args).encode())
+        .is_ok()
+}
+
+/// Serve one connection until it closes, fails, or a fault plan ends it.
+fn serve(mut stream: TcpStream, state: &Mutex<State>, opts: &Options, stop: &AtomicBool) {
+    let _ = stream.set_nonblocking(false);
+    let _ = stream.set_nodelay(true);
+    let _ = stream.set_read_timeout(Some(Duration::from_millis(50)));
+    let mut slv_moves = 0u64;
+    let mut fail_seen = 0u64;
+    let mut stalled = false;
+    while !stop.load(Ordering::Relaxed) {
+        let req = match read_packet(&mut stream) {
+            Ok(p) => p,
+            Err(WireError::Timeout) => continue,
+            Err(WireError::Closed) => return,
+            Err(e) => {
+                tracing::warn!("virtual COBOTTA: {e}; dropping the connection");
+                return;
+            }
+        };
+        if stalled {
+            // A frozen controller: packets vanish, the watchdog is not fed.
+            continue;
+        }
+        let Ok(mut s) = state.lock() else { return };
+        s.last_packet = Instant::now();
+        let name = call_name(&req);
+        s.log.push(name.clone());
+        if let Some((pat, nth, h)) = &opts.faults.fail
+            && name.contains(pat.as_str())
+        {
+            fail_seen += 1;
+            if fail_seen == *nth {
+                s.log.push(format!("fault: answering {name} with an error"));
+                drop(s);
+                if !reply(&mut stream, req.serial, *h, vec![]) {
+                    return;
+                }
+                continue;
+            }
+        }
+        if name.contains("slvMove") {
+            slv_moves += 1;
+            if opts.faults.drop_after_slv_moves == Some(slv_moves) {
+                s.log.push("fault: dropping the connection".into());
+                let _ = stream.shutdown(std::net::Shutdown::Both);
+                return;
+            }
+            if opts.faults.stall_after_slv_moves == Some(slv_moves) {
+                s.log.push("fault: stalling".into());
+                stalled = true;
+                continue;
+            }
+        }
+        let is_move = Func::from_id(req.id) == Some(Func::RobotMove);
+        let (h, out) = dispatch(&mut s, &req);
+        drop(s);
+        if is_move && h == S_OK {
+            // Keep-alives while the arm travels, then the final answer.
+            let mut last = Instant::now();
+            loop {
+                std::thread::sleep(Duration::from_millis(5));
+                let Ok(mut s) = state.lock() else { return };
+                if s.plan.is_none() || stop.load(Ordering::Relaxed) {
+                    break;
+                }
+                s.last_packet = Instant::now();
+                drop(s);
+                if last.elapsed() >= Duration::from_millis(50) {
+                    last = Instant::now();
+                    if !reply(&mut stream, req.serial, S_EXECUTING, vec![]) {
+                        return;
+                    }
+                }
+            }
+        }
+        if !reply(&mut stream, req.serial, h, out) {
+            return;
+        }
+    }
+}
+
+fn call_name(req: &Packet) -> String {
+    let f = Func::from_id(req.id).map(|f| f.name()).unwrap_or("unknown");
+    match Func::from_id(req.id) {
+        Some(Func::RobotExecute | Func::ControllerExecute) => {
+            let cmd = req.args.get(1).and_then(Variant::as_str).unwrap_or("?");
+            format!("{f} {cmd:?}")
+        }
+        _ => f.to_string(),
+    }
+}
+
+fn cur_pos(s: &State) -> Variant {
+    Variant::R8Array(pose7(&to_cobotta(&s.rig.pose()), 5))
+}
+
+fn dispatch(s: &mut State, req: &Packet) -> (i32, Vec<Variant>) {
+    let Some(f) = Func::from_id(req.id) else {
+        return (E_NOTIMPL, vec![]);
+    };
+    let arg = |i: usize| req.args.get(i);
+    match f {
+        Func::ServiceStart
+        | Func::ServiceStop
+        | Func::ControllerDisconnect
+        | Func::RobotRelease => (S_OK, vec![]),
+        Func::ControllerConnect => (S_OK, vec![Variant::I4(1)]),
+        Func::ControllerGetRobot => (S_OK, vec![Variant::I4(2)]),
+        Func::RobotHalt => {
+            s.halt("Robot_Halt");
+            s.slave = false;
+            (S_OK, vec![])
+        }
+        Func::RobotMove => {
+            let target = arg(2).and_then(Variant::as_str).and_then(parse_move);
+            match target {
+                None => (E_INVALIDARG, vec![]),
+                Some(_) if !(s.motor && s.armed) || s.error_stop => (E_INVALID_STATE, vec![]),
+                Some(p) => {
+                    let from = s.rig.pose();
+                    let to = from_cobotta(&p);
+                    let dist = from.distance_mm(&to).max(from.angle_diff_deg(&to) * 0.5);
+                    let v = MOVE_SPEED_MM_S * s.ext_speed / 100.0;
+                    s.plan = Some(Plan {
+                        from,
+                        to,
+                        profile: Trapezoid::new(dist, v, MOVE_ACCEL_MM_S2),
+                        dist,
+                        t: 0.0,
+                    });
+                    (S_OK, vec![])
+                }
+            }
+        }
+        Func::ControllerExecute => {
+            let cmd = arg(1).and_then(Variant::as_str).unwrap_or("");
+            let param = arg(2).cloned().unwrap_or(Variant::Empty);
+            let nums = param.as_f64_vec().unwrap_or_default();
+            match cmd {
+                "ManualResetPreparation" => {
+                    s.error_stop = false;
+                    (S_OK, vec![])
+                }
+                "HandMoveA" if nums.len() == 2 => {
+                    let speed = HAND_MAX_SPEED_MM_S * nums[1] / 100.0;
+                    match s.rig.open_to(nums[0], speed) {
+                        Ok(()) => (S_OK, vec![]),
+                        Err(_) => (E_INVALIDARG, vec![]),
+                    }
+                }
+                "HandMoveH" if nums.len() == 2 => {
+                    let force = HAND_MAX_FORCE_N * nums[0] / 100.0;
+                    let r = if nums[1] != 0.0 {
+                        s.rig.grip(force, HAND_MAX_SPEED_MM_S * 0.2)
+                    } else {
+                        s.rig
+                            .open_to(super::kinematic::JAW_STROKE_MM, HAND_MAX_SPEED_MM_S * 0.2)
+                    };
+                    match r {
+                        Ok(()) => (S_OK, vec![]),
+                        Err(_) => (E_INVALIDARG, vec![]),
+                    }
+                }
+                "HandCurPos" => (S_OK, vec![Variant::R8(s.rig.jaw_width())]),
+                "HandBusyState" => (S_OK, vec![Variant::Bool(s.rig.jaws_busy())]),
+                _ => (E_INVALIDARG, vec![]),
+            }
+        }
+        Func::RobotExecute => {
+            let cmd = arg(1).and_then(Variant::as_str).unwrap_or("");
+            let param = arg(2).cloned().unwrap_or(Variant::Empty);
+            let nums = param.as_f64_vec();
+            match cmd {
+                "TakeArm" => {
+                    s.armed = true;
+                    (S_OK, vec![])
+                }
+                "GiveArm" => {
+                    s.armed = false;
+                    (S_OK, vec![])
+                }
+                "Motor" => {
+                    let on = nums.and_then(|v| v.first().copied()).unwrap_or(0.0) != 0.0;
+                    if !on && (s.slave || s.plan.is_some()) {
+                        s.halt("motor off");
+                        s.slave = false;
+                    }
+                    s.motor = on && s.armed;
+                    if on && !s.armed {
+                        (E_INVALID_STATE, vec![])
+                    } else {
+                        (S_OK, vec![])
+                    }
+                }
+                "ExtSpeed" => match nums.and_then(|v| v.first().copied()) {
+                    Some(v) if (0.0..=100.0).contains(&v) && v > 0.0 => {
+                        s.ext_speed = v;
+                        (S_OK, vec![])
+                    }
+                    _ => (E_INVALIDARG, vec![]),
+                },
+                "CurPos" => (S_OK, vec![cur_pos(s)]),
+                "slvChangeMode" => match param.as_i32() {
+                    Some(0) => {
+                        s.slave = false;
+                        s.setpoint = None;
+                        (S_OK, vec![])
+                    }
+                    Some(0x201) if s.motor && s.armed && !s.error_stop => {
+                        s.slave = true;
+                        s.setpoint = None;
+                        (S_OK, vec![])
+                    }
+                    Some(0x201) => (E_INVALID_STATE, vec![]),
+                    _ => (E_INVALIDARG, vec![]),
+                },
+                "slvMove" => {
+                    if !s.slave || s.error_stop {
+                        return (E_INVALID_STATE, vec![]);
+                    }
+                    match nums {
+                        Some(v) if v.len() == 7 && v.iter().all(|x| x.is_finite()) => {
+                            let p = Pose {
+                                x: v[0],
+                                y: v[1],
+                                z: v[2],
+                                rx: v[3],
+                                ry: v[4],
+                                rz: v[5],
+                            };
+                            s.setpoint = Some(from_cobotta(&p));
+                            (S_OK, vec![cur_pos(s)])
+                        }
+                        _ => (E_INVALIDARG, vec![]),
+                    }
+                }
+                _ => (E_INVALIDARG, vec![]),
+            }
+        }
+    }
+}
+
+/// Parse `@P P(x,y,z,rx,ry,rz,fig)` (also `P(...)`).
+pub fn parse_move(s: &str) -> Option<Pose> {
+    let s = s.trim();
+    let s = s.strip_prefix("@P").unwrap_or(s).trim();
+    let inner = s.strip_prefix("P(")?.strip_suffix(')')?;
+    let v: Vec<f64> = inner
+        .split(',')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .ok()?;
+    if v.len() < 6 || v.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    Some(Pose {
+        x: v[0],
+        y: v[1],
+        z: v[2],
+        rx: v[3],
+        ry: v[4],
+        rz: v[5],
+    })
+}

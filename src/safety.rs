@@ -1,0 +1,377 @@
+//! Safety limits enforced on every rig (sim, COBOTTA, replay): [`Guarded`] wraps any [`Rig`] and
+//!
+//! - refuses a set-point outside the profile's workspace box (`safety.workspace_*_mm`);
+//! - limits how far the forwarded set-point moves per sensor cycle: at most
+//!   `safety.max_speed_mm_s` and speeding up by at most `safety.max_accel_mm_s2` (slowing down is
+//!   always allowed — stopping is the safe direction). A far set-point is approached at the limit,
+//!   never jumped to. Rotations are measured as in [`crate::motion::move_linear`]: 1° counts as
+//!   0.5 mm, so a step's size is `max(|Δposition| mm, 0.5·max|Δangle| °)`;
+//! - runs a sensor watchdog on sample time: while the arm moves, a gap of more than
+//!   `safety.watchdog_ms` between fresh samples (or a repeated sample) halts the arm, and the
+//!   error stays latched until the next [`Rig::begin_task`].
+//!
+//! Pure logic: time comes only from the samples, so it is deterministic on the simulated rig.
+
+use crate::pose::Pose;
+use crate::profile::Profile;
+use crate::rig::{Arm, GraspPose, GroundTruth, Gripper, LinkHealth, Rig, RigError, SensorStream};
+use crate::sensor::Sample;
+
+/// The limits, copied out of a profile.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Limits {
+    pub workspace_min_mm: [f64; 3],
+    pub workspace_max_mm: [f64; 3],
+    pub max_speed_mm_s: f64,
+    pub max_accel_mm_s2: f64,
+    pub watchdog_ms: f64,
+    pub period_s: f64,
+}
+
+impl Limits {
+    pub fn from_profile(p: &Profile) -> Limits {
+        let s = p.safety();
+        Limits {
+            workspace_min_mm: s.workspace_min_mm,
+            workspace_max_mm: s.workspace_max_mm,
+            max_speed_mm_s: s.max_speed_mm_s,
+            max_accel_mm_s2: s.max_accel_mm_s2,
+            watchdog_ms: s.watchdog_ms,
+            period_s: p.period_s(),
+        }
+    }
+
+    /// Is a position inside the workspace box?
+    pub fn inside(&self, p: &Pose) -> bool {
+        let v = [p.x, p.y, p.z];
+        (0..3).all(|i| {
+            v[i].is_finite() && v[i] >= self.workspace_min_mm[i] && v[i] <= self.workspace_max_mm[i]
+        })
+    }
+
+    pub fn check_target(&self, p: &Pose) -> Result<(), RigError> {
+        let finite = [p.rx, p.ry, p.rz].iter().all(|a| a.is_finite());
+        if finite && self.inside(p) {
+            Ok(())
+        } else {
+            Err(RigError::Refused(format!(
+                "set-point {p} is outside the workspace box {:?}..{:?} mm",
+                self.workspace_min_mm, self.workspace_max_mm
+            )))
+        }
+    }
+}
+
+/// Size of a move in the step metric (mm, with 1° = 0.5 mm).
+pub fn step_size(a: &Pose, b: &Pose) -> f64 {
+    a.distance_mm(b).max(a.angle_diff_deg(b) * 0.5)
+}
+
+/// The per-cycle tracker: where the forwarded set-point goes next. Pure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tracker {
+    /// Forwarded set-point at the last sample.
+    pub base: Pose,
+    /// Speed of the forwarded set-point over the last cycle, mm/s (step metric).
+    pub speed: f64,
+}
+
+impl Tracker {
+    pub fn new(at: Pose) -> Tracker {
+        Tracker {
+            base: at,
+            speed: 0.0,
+        }
+    }
+
+    /// The set-point to forward for the coming cycle toward `target`, and whether it was limited.
+    pub fn step(&self, target: &Pose, lim: &Limits) -> (Pose, bool) {
+        let d = step_size(&self.base, target);
+        let v = lim
+            .max_speed_mm_s
+            .min(self.speed + lim.max_accel_mm_s2 * lim.period_s);
+        let max_step = v * lim.period_s;
+        if d <= max_step + 1e-12 {
+            (*target, false)
+        } else {
+            (self.base.lerp(target, max_step / d), true)
+        }
+    }
+
+    /// A cycle passed with `forwarded` commanded.
+    pub fn commit(&mut self, forwarded: Pose, period_s: f64) {
+        self.speed = step_size(&self.base, &forwarded) / period_s;
+        self.base = forwarded;
+    }
+}
+
+/// Counters of what the guard did, for records and the TUI.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct GuardStats {
+    pub refused: u64,
+    pub limited_cycles: u64,
+    pub watchdog_halts: u64,
+    pub error_halts: u64,
+}
+
+/// A rig with the profile's safety limits enforced. See the module docs.
+pub struct Guarded<R: Rig> {
+    inner: R,
+    lim: Limits,
+    tracker: Option<Tracker>,
+    target: Option<Pose>,
+    forwarded: Option<Pose>,
+    servoed_this_cycle: bool,
+    last: Option<(u64, f64)>,
+    fault: Option<RigError>,
+    pub stats: GuardStats,
+}
+
+impl<R: Rig> Guarded<R> {
+    pub fn new(inner: R, profile: &Profile) -> Guarded<R> {
+        Guarded::with_limits(inner, Limits::from_profile(profile))
+    }
+
+    pub fn with_limits(inner: R, lim: Limits) -> Guarded<R> {
+        Guarded {
+            inner,
+            lim,
+            tracker: None,
+            target: None,
+            forwarded: None,
+            servoed_this_cycle: false,
+            last: None,
+            fault: None,
+            stats: GuardStats::default(),
+        }
+    }
+
+    pub fn inner(&self) -> &R {
+        &self.inner
+    }
+    pub fn inner_mut(&mut self) -> &mut R {
+        &mut self.inner
+    }
+    pub fn into_inner(self) -> R {
+        self.inner
+    }
+    pub fn limits(&self) -> &Limits {
+        &self.lim
+    }
+
+    /// The latched fault, if the guard halted the arm.
+    pub fn fault(&self) -> Option<&RigError> {
+        self.fault.as_ref()
+    }
+
+    fn resync(&mut self) {
+        self.tracker = None;
+        self.target = None;
+        self.forwarded = None;
+        self.servoed_this_cycle = false;
+    }
+
+    /// Is the arm (its forwarded set-point) moving?
+    pub fn moving(&self) -> bool {
+        match (&self.tracker, &self.target, &self.forwarded) {
+            (Some(t), Some(target), Some(fwd)) => {
+                t.speed > 1e-9 || step_size(fwd, target) > 1e-9 || step_size(&t.base, fwd) > 1e-9
+            }
+            _ => false,
+        }
+    }
+
+    fn forward(&mut self) -> Result<(), RigError> {
+        let (Some(tracker), Some(target)) = (&self.tracker, &self.target) else {
+            return Ok(());
+        };
+        let (next, limited) = tracker.step(target, &self.lim);
+        if limited {
+            self.stats.limited_cycles += 1;
+        }
+        self.forwarded = Some(next);
+        match self.inner.servo(next) {
+            Ok(()) => Ok(()),
+            Err(e) => Err(self.trip(e, false)),
+        }
+    }
+
+    /// Halt the inner rig after an error; latch and return the error.
+    fn trip(&mut self, e: RigError, watchdog: bool) -> RigError {
+        if watchdog {
+            self.stats.watchdog_halts += 1;
+        } else {
+            self.stats.error_halts += 1;
+        }
+        if let Err(h) = self.inner.halt() {
+            tracing::error!("halt after \"{e}\" failed too: {h}");
+        }
+        tracing::warn!("safety: {e}; arm halted");
+        self.resync();
+        self.fault = Some(e.clone());
+        e
+    }
+}
+
+impl<R: Rig> SensorStream for Guarded<R> {
+    fn next_sample(&mut self) -> Result<Sample, RigError> {
+        if let Some(e) = &self.fault {
+            return Err(e.clone());
+        }
+        // No new set-point this cycle: keep tracking the last one.
+        if !self.servoed_this_cycle && self.tracker.is_some() {
+            self.forward()?;
+        }
+        let moving = self.moving();
+        let s = match self.inner.next_sample() {
+            Ok(s) => s,
+            Err(e) if moving => return Err(self.trip(e, false)),
+            Err(e) => return Err(e),
+        };
+        if let Some((seq, t)) = self.last {
+            let gap_ms = (s.t - t) * 1e3;
+            let stale = s.seq <= seq || !(s.t > t);
+            if moving && (stale || gap_ms > self.lim.watchdog_ms) {
+                return Err(self.trip(RigError::Watchdog(gap_ms.max(0.0)), true));
+            }
+        }
+        self.last = Some((s.seq, s.t));
+        if let (Some(tr), Some(fwd)) = (&mut self.tracker, self.forwarded) {
+            tr.commit(fwd, self.lim.period_s);
+        }
+        self.servoed_this_cycle = false;
+        Ok(s)
+    }
+
+    fn link_health(&self) -> LinkHealth {
+        self.inner.link_health()
+    }
+}
+
+impl<R: Rig> Arm for Guarded<R> {
+    fn servo(&mut self, target: Pose) -> Result<(), RigError> {
+        if let Some(e) = &self.fault {
+            return Err(e.clone());
+        }
+        if let Err(e) = self.lim.check_target(&target) {
+            self.stats.refused += 1;
+            return Err(e);
+        }
+        if self.tracker.is_none() {
+            let at = self.inner.pose();
+            self.tracker = Some(Tracker::new(at));
+            self.forwarded = Some(at);
+        }
+        self.target = Some(target);
+        self.servoed_this_cycle = true;
+        self.forward()
+    }
+
+    fn pose(&self) -> Pose {
+        self.inner.pose()
+    }
+
+    fn halt(&mut self) -> Result<(), RigError> {
+        self.resync();
+        self.inner.halt()
+    }
+}
+
+impl<R: Rig> Gripper for Guarded<R> {
+    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        if let Some(e) = &self.fault {
+            return Err(e.clone());
+        }
+        self.inner.open_to(width_mm, speed_mm_s)
+    }
+    fn grip(&mut self, force_n: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        if let Some(e) = &self.fault {
+            return Err(e.clone());
+        }
+        self.inner.grip(force_n, speed_mm_s)
+    }
+    fn jaw_width(&self) -> f64 {
+        self.inner.jaw_width()
+    }
+    fn jaws_busy(&self) -> bool {
+        self.inner.jaws_busy()
+    }
+}
+
+impl<R: Rig> Rig for Guarded<R> {
+    fn describe(&self) -> String {
+        self.inner.describe()
+    }
+    fn begin_task(&mut self, task_seed: u64) -> Result<(), RigError> {
+        self.fault = None;
+        self.resync();
+        self.last = None;
+        self.inner.begin_task(task_seed)
+    }
+    fn stage_grasp(&mut self, count: u32, pose: GraspPose) -> Result<(), RigError> {
+        self.resync();
+        self.inner.stage_grasp(count, pose)
+    }
+    fn ground_truth(&self) -> Option<GroundTruth> {
+        self.inner.ground_truth()
+    }
+    fn shutdown(&mut self) -> Result<(), RigError> {
+        self.resync();
+        self.inner.shutdown()
+    }
+}
+
+/// `Box<dyn Rig>` is a rig too, so `Guarded<Box<dyn Rig>>` works for any rig chosen at run time.
+impl<T: Rig + ?Sized> SensorStream for Box<T> {
+    fn next_sample(&mut self) -> Result<Sample, RigError> {
+        (**self).next_sample()
+    }
+    fn link_health(&self) -> LinkHealth {
+        (**self).link_health()
+    }
+}
+
+impl<T: Rig + ?Sized> Arm for Box<T> {
+    fn servo(&mut self, target: Pose) -> Result<(), RigError> {
+        (**self).servo(target)
+    }
+    fn pose(&self) -> Pose {
+        (**self).pose()
+    }
+    fn halt(&mut self) -> Result<(), RigError> {
+        (**self).halt()
+    }
+}
+
+impl<T: Rig + ?Sized> Gripper for Box<T> {
+    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        (**self).open_to(width_mm, speed_mm_s)
+    }
+    fn grip(&mut self, force_n: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        (**self).grip(force_n, speed_mm_s)
+    }
+    fn jaw_width(&self) -> f64 {
+        (**self).jaw_width()
+    }
+    fn jaws_busy(&self) -> bool {
+        (**self).jaws_busy()
+    }
+}
+
+impl<T: Rig + ?Sized> Rig for Box<T> {
+    fn describe(&self) -> String {
+        (**self).describe()
+    }
+    fn begin_task(&mut self, task_seed: u64) -> Result<(), RigError> {
+        (**self).begin_task(task_seed)
+    }
+    fn stage_grasp(&mut self, count: u32, pose: GraspPose) -> Result<(), RigError> {
+        (**self).stage_grasp(count, pose)
+    }
+    fn ground_truth(&self) -> Option<GroundTruth> {
+        (**self).ground_truth()
+    }
+    fn shutdown(&mut self) -> Result<(), RigError> {
+        (**self).shutdown()
+    }
+}
