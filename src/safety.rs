@@ -14,7 +14,7 @@
 
 use crate::pose::Pose;
 use crate::profile::Profile;
-use crate::rig::{Arm, GraspPose, GroundTruth, Gripper, LinkHealth, Rig, RigError, SensorStream};
+use crate::rig::{Arm, GraspPose, Gripper, GroundTruth, LinkHealth, Rig, RigError, SensorStream};
 use crate::sensor::Sample;
 
 /// The limits, copied out of a profile.
@@ -230,7 +230,7 @@ impl<R: Rig> SensorStream for Guarded<R> {
         };
         if let Some((seq, t)) = self.last {
             let gap_ms = (s.t - t) * 1e3;
-            let stale = s.seq <= seq || !(s.t > t);
+            let stale = s.seq <= seq || s.t.partial_cmp(&t) != Some(std::cmp::Ordering::Greater);
             if moving && (stale || gap_ms > self.lim.watchdog_ms) {
                 return Err(self.trip(RigError::Watchdog(gap_ms.max(0.0)), true));
             }

@@ -27,7 +27,10 @@ fn flip() -> UnitQuaternion<f64> {
 /// ffpick hand pose → COBOTTA tool pose (x, y, z mm; rx, ry, rz degrees).
 pub fn to_cobotta(p: &Pose) -> Pose {
     let iso = p.to_isometry();
-    Pose::from_isometry(&Isometry3::from_parts(iso.translation, iso.rotation * flip()))
+    Pose::from_isometry(&Isometry3::from_parts(
+        iso.translation,
+        iso.rotation * flip(),
+    ))
 }
 
 /// COBOTTA tool pose → ffpick hand pose.
@@ -94,11 +97,7 @@ impl Session {
         ext_speed_pct: [f64; 3],
     ) -> Result<Session, BcapError> {
         let mut client = BcapClient::connect(addr, timeout)?;
-        client.call(
-            Func::ServiceStart,
-            "",
-            vec![Variant::bstr(SERVICE_OPTIONS)],
-        )?;
+        client.call(Func::ServiceStart, "", vec![Variant::bstr(SERVICE_OPTIONS)])?;
         let r = client.call(
             Func::ControllerConnect,
             "",

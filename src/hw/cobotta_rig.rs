@@ -143,11 +143,11 @@ impl CobottaRig {
     }
 
     fn check(&self) -> Result<(), RigError> {
-        if let Some(f) = &lock(&self.shared).fault {
-            return Err(RigError::Robot(f.clone()));
-        }
         if self.stop.load(Ordering::Relaxed) || signals::stop_requested() {
             return Err(RigError::Stopped);
+        }
+        if let Some(f) = &lock(&self.shared).fault {
+            return Err(RigError::Robot(f.clone()));
         }
         if self.closed {
             return Err(RigError::Robot("the session is closed".into()));
@@ -192,8 +192,7 @@ fn robot_loop(
     watchdog: Duration,
 ) -> Session {
     let mut next = Instant::now();
-    let mut last_sent: Option<Pose> = None;
-    let mut moved_at = Instant::now() - watchdog * 2;
+    let backstop = (watchdog * 5).max(Duration::from_millis(100));
     let mut cycle = 0u64;
     let fail = |session: &mut Session, why: String, halt: bool| {
         tracing::error!("COBOTTA: {why}");
@@ -217,7 +216,6 @@ fn robot_loop(
                 Cmd::Shutdown => return session,
                 Cmd::Halt => {
                     lock(&shared).setpoint = None;
-                    last_sent = None;
                     session.halt()
                 }
                 Cmd::OpenTo {
@@ -238,15 +236,12 @@ fn robot_loop(
             (g.setpoint, g.measured, g.jaws_busy, g.last_sample_at)
         };
         let target = setpoint.unwrap_or(measured);
-        if let Some(prev) = last_sent
-            && step_size(&prev, &target) > 1e-6
-        {
-            moved_at = Instant::now();
-        }
-        // Moving but nobody reads the sensors: stop before the hand runs blind.
+        // Still travelling but nobody reads the sensors (the caller hangs): stop before the hand
+        // runs blind. A guarded caller never sends a far set-point, so this is the backstop for
+        // unguarded use; the primary watchdog is the sample-time one in `safety`.
         if setpoint.is_some()
-            && moved_at.elapsed() < watchdog * 2
-            && last_sample_at.elapsed() > watchdog * 2
+            && step_size(&measured, &target) > 1.0
+            && last_sample_at.elapsed() > backstop
         {
             fail(
                 &mut session,
@@ -262,7 +257,6 @@ fn robot_loop(
         // Always send: the controller's WDT expects a packet at least every 400 ms.
         match session.slv_move(&target) {
             Ok(m) => {
-                last_sent = Some(target);
                 let mut g = lock(&shared);
                 if let Some(m) = m {
                     g.measured = m;

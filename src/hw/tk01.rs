@@ -32,7 +32,11 @@ pub fn parse_frame(line: &[u8], tk: &Tk01) -> Result<FingerReading, FrameError> 
     let mut next = || -> Result<f64, FrameError> {
         let f = it.next().ok_or_else(bad)?.trim();
         // Rust's parser accepts "inf"/"nan"; a sensor never sends those.
-        if f.is_empty() || !f.bytes().all(|b| b.is_ascii_digit() || b"+-.eE".contains(&b)) {
+        if f.is_empty()
+            || !f
+                .bytes()
+                .all(|b| b.is_ascii_digit() || b"+-.eE".contains(&b))
+        {
             return Err(bad());
         }
         f.parse::<f64>().map_err(|_| bad())
@@ -207,7 +211,9 @@ impl Tk01Stream {
     pub fn next_sample(&mut self) -> Result<Sample, RigError> {
         let (lock, cv) = &*self.shared;
         let deadline = Instant::now() + self.link_timeout;
-        let mut g = lock.lock().map_err(|_| RigError::Sensor("poisoned".into()))?;
+        let mut g = lock
+            .lock()
+            .map_err(|_| RigError::Sensor("poisoned".into()))?;
         loop {
             for (i, f) in g.fingers.iter().enumerate() {
                 if let Some(e) = &f.error {

@@ -257,8 +257,9 @@ fn stepper(
         let now = Instant::now();
         if next > now {
             std::thread::sleep(next - now);
-        } else if now - next > tick * 20 {
-            // Far behind (the world is slower than real time): do not burst to catch up.
+        } else if now - next > tick {
+            // Behind (descheduled, or the world is slower than real time): do not burst to catch
+            // up — the reader would only see the newest frame of a burst. The world slows instead.
             next = now;
         }
     }

@@ -83,6 +83,11 @@ impl BcapClient {
         self.serial
     }
 
+    /// Set the next serial number (0 is not a valid serial and becomes 1).
+    pub fn set_next_serial(&mut self, serial: u16) {
+        self.serial = serial.max(1);
+    }
+
     fn bump_serial(&mut self) -> u16 {
         let s = self.serial;
         self.serial = if s == u16::MAX { 1 } else { s + 1 };

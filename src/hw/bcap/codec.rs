@@ -164,7 +164,13 @@ impl Variant {
                 out.extend_from_slice(&u.to_le_bytes());
             }
         }
-        let b = |v: bool| if v { (-1i16).to_le_bytes() } else { 0i16.to_le_bytes() };
+        let b = |v: bool| {
+            if v {
+                (-1i16).to_le_bytes()
+            } else {
+                0i16.to_le_bytes()
+            }
+        };
         match self {
             Variant::Empty => {}
             Variant::I2(v) => out.extend_from_slice(&v.to_le_bytes()),
@@ -173,10 +179,18 @@ impl Variant {
             Variant::R8(v) => out.extend_from_slice(&v.to_le_bytes()),
             Variant::Bstr(s) => bstr(out, s),
             Variant::Bool(v) => out.extend_from_slice(&b(*v)),
-            Variant::I2Array(v) => v.iter().for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
-            Variant::I4Array(v) => v.iter().for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
-            Variant::R4Array(v) => v.iter().for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
-            Variant::R8Array(v) => v.iter().for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
+            Variant::I2Array(v) => v
+                .iter()
+                .for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
+            Variant::I4Array(v) => v
+                .iter()
+                .for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
+            Variant::R4Array(v) => v
+                .iter()
+                .for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
+            Variant::R8Array(v) => v
+                .iter()
+                .for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
             Variant::BstrArray(v) => v.iter().for_each(|s| bstr(out, s)),
             Variant::BoolArray(v) => v.iter().for_each(|x| out.extend_from_slice(&b(*x))),
             Variant::VariantArray(v) => v.iter().for_each(|x| x.encode_body(out)),
@@ -214,10 +228,14 @@ impl<'a> Reader<'a> {
         Ok(s)
     }
     fn u16(&mut self) -> Result<u16, CodecError> {
-        Ok(u16::from_le_bytes(self.take(2)?.try_into().unwrap_or([0; 2])))
+        Ok(u16::from_le_bytes(
+            self.take(2)?.try_into().unwrap_or([0; 2]),
+        ))
     }
     fn u32(&mut self) -> Result<u32, CodecError> {
-        Ok(u32::from_le_bytes(self.take(4)?.try_into().unwrap_or([0; 4])))
+        Ok(u32::from_le_bytes(
+            self.take(4)?.try_into().unwrap_or([0; 4]),
+        ))
     }
     fn i32(&mut self) -> Result<i32, CodecError> {
         Ok(self.u32()? as i32)
@@ -226,7 +244,9 @@ impl<'a> Reader<'a> {
         Ok(f32::from_bits(self.u32()?))
     }
     fn f64(&mut self) -> Result<f64, CodecError> {
-        Ok(f64::from_le_bytes(self.take(8)?.try_into().unwrap_or([0; 8])))
+        Ok(f64::from_le_bytes(
+            self.take(8)?.try_into().unwrap_or([0; 8]),
+        ))
     }
     fn i16(&mut self) -> Result<i16, CodecError> {
         Ok(self.u16()? as i16)
