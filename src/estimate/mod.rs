@@ -1,2 +1,409 @@
-//! Count estimation: FFT band features, one-vs-one RBF SVM over 0/1/2 bolts, model files.
-//! (Issue 4 — not built yet.)
+//! Count estimation (paper §III-E): FFT band features of the move-and-stop trace, standardised,
+//! classified by a one-vs-one RBF SVM into 0, 1 or 2 (= two or more) held bolts; model files
+//! that refuse to run on a profile that would feed them different features.
+//!
+//! - [`features`]: spectrum and band features (rustfft).
+//! - [`scaler`]: standardisation fitted on the training set.
+//! - [`ovo`]: one-vs-one voting on linfa-svm binary machines.
+//! - [`train()`]: seeded stratified split, k-fold CV, grid search, Fisher-score band suggestion.
+//! - [`plot`]: class-mean spectra as SVG (paper Figs. 12–13).
+//! - [`synthetic`]: seeded damped-sinusoid traces for tests and benchmarks.
+
+pub mod features;
+pub mod fisher;
+pub mod ovo;
+pub mod plot;
+pub mod scaler;
+pub mod synthetic;
+mod train;
+
+pub use features::{FeatureExtractor, FeatureSpec};
+pub use ovo::{CLASSES, Ovo, PairSvm, Vote};
+pub use scaler::Scaler;
+pub use train::{TrainReport, train};
+
+use crate::counting::{CountEstimate, CountEstimator};
+use crate::profile::{Axis, Profile};
+use crate::rig::GraspPose;
+use crate::trace::Trace;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+/// Identifies a model file; bumped when the meaning of a field changes.
+pub const MODEL_FORMAT: &str = "ffpick-count-model";
+pub const MODEL_VERSION: u32 = 1;
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EstimateError {
+    #[error("{path}: {reason}")]
+    Io { path: String, reason: String },
+    #[error("{path}: not a usable model file: {reason}")]
+    Format { path: String, reason: String },
+    /// The model was made for other features than the profile produces.
+    #[error("{0}")]
+    Incompatible(String),
+    #[error("features: {0}")]
+    Spec(String),
+    #[error("trace: {0}")]
+    Trace(String),
+    #[error("training: {0}")]
+    Train(String),
+}
+
+/// One labelled move-and-stop recording.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LabelledTrace {
+    pub trace: Trace,
+    /// Bolts held: 0, 1 or 2 (2 = two or more).
+    pub count: u32,
+    /// Grasp pose of a one-bolt sample (paper Fig. 8), if known.
+    pub pose: Option<GraspPose>,
+}
+
+/// The move-and-stop excitation the model was trained with (the quiet lead-in is not part of
+/// the trace, so it is not compared).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Excitation {
+    pub speed_mm_s: f64,
+    pub distance_mm: f64,
+    pub accel_mm_s2: f64,
+    pub axis: Axis,
+}
+
+impl Excitation {
+    pub fn from_profile(profile: &Profile) -> Excitation {
+        let m = profile.move_stop();
+        Excitation {
+            speed_mm_s: m.speed_mm_s,
+            distance_mm: m.distance_mm,
+            accel_mm_s2: m.accel_mm_s2,
+            axis: m.axis,
+        }
+    }
+}
+
+/// A trained count estimator: everything needed to turn a trace into a count, in one file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Model {
+    pub format: String,
+    pub version: u32,
+    /// Object name from the profile ("M6").
+    pub object: String,
+    pub features: FeatureSpec,
+    pub excitation: Excitation,
+    /// `Profile::section_hash("estimator")` of the training profile.
+    pub estimator_hash: String,
+    pub scaler: Scaler,
+    pub svm: Ovo,
+    /// Training samples per class.
+    pub trained_per_class: [u32; CLASSES],
+    #[serde(skip)]
+    extractor: OnceLock<FeatureExtractor>,
+    /// Where it was loaded from, for messages.
+    #[serde(skip)]
+    source: Option<PathBuf>,
+}
+
+impl PartialEq for Model {
+    fn eq(&self, o: &Model) -> bool {
+        self.format == o.format
+            && self.version == o.version
+            && self.object == o.object
+            && self.features == o.features
+            && self.excitation == o.excitation
+            && self.estimator_hash == o.estimator_hash
+            && self.scaler == o.scaler
+            && self.svm == o.svm
+            && self.trained_per_class == o.trained_per_class
+    }
+}
+
+/// A prediction with the pairwise decision values behind it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Explained {
+    pub vote: Vote,
+    /// (classes, decision value) per pairwise machine; ≥ 0 means the first class won.
+    pub decisions: Vec<([u32; 2], f64)>,
+}
+
+impl Model {
+    pub(crate) fn new(
+        profile: &Profile,
+        features: FeatureSpec,
+        scaler: Scaler,
+        svm: Ovo,
+        trained_per_class: [u32; CLASSES],
+    ) -> Model {
+        Model {
+            format: MODEL_FORMAT.into(),
+            version: MODEL_VERSION,
+            object: profile.object().name.clone(),
+            features,
+            excitation: Excitation::from_profile(profile),
+            estimator_hash: profile.section_hash("estimator"),
+            scaler,
+            svm,
+            trained_per_class,
+            extractor: OnceLock::new(),
+            source: None,
+        }
+    }
+
+    fn name(&self) -> String {
+        match &self.source {
+            Some(p) => format!("model {}", p.display()),
+            None => "the model".into(),
+        }
+    }
+
+    /// Write the model as JSON, one top-level key per line (numbers kept compact), atomically.
+    pub fn save(&self, path: impl AsRef<Path>) -> Result<(), EstimateError> {
+        let path = path.as_ref();
+        let io = |e: std::io::Error| EstimateError::Io {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        };
+        let value = serde_json::to_value(self).map_err(|e| EstimateError::Format {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })?;
+        let mut text = String::from("{\n");
+        if let serde_json::Value::Object(map) = &value {
+            let n = map.len();
+            for (i, (k, v)) in map.iter().enumerate() {
+                let sep = if i + 1 < n { "," } else { "" };
+                text.push_str(&format!(
+                    "  {}: {v}{sep}\n",
+                    serde_json::Value::from(k.as_str())
+                ));
+            }
+        }
+        text.push_str("}\n");
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(io)?;
+        }
+        let tmp = path.with_extension("json.tmp");
+        std::fs::write(&tmp, text).map_err(io)?;
+        std::fs::rename(&tmp, path).map_err(io)
+    }
+
+    pub fn load(path: impl AsRef<Path>) -> Result<Model, EstimateError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| EstimateError::Io {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })?;
+        let mut model = Model::from_json(&text).map_err(|reason| EstimateError::Format {
+            path: path.display().to_string(),
+            reason,
+        })?;
+        model.source = Some(path.to_path_buf());
+        Ok(model)
+    }
+
+    fn from_json(text: &str) -> Result<Model, String> {
+        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| e.to_string())?;
+        let format = value.get("format").and_then(|v| v.as_str());
+        if format != Some(MODEL_FORMAT) {
+            return Err(format!("format is {format:?}, expected {MODEL_FORMAT:?}"));
+        }
+        let version = value.get("version").and_then(|v| v.as_u64());
+        if version != Some(MODEL_VERSION as u64) {
+            return Err(format!(
+                "version {version:?}; this ffpick reads version {MODEL_VERSION} (retrain with \
+                 `ffpick train`)"
+            ));
+        }
+        let model: Model = serde_json::from_value(value).map_err(|e| e.to_string())?;
+        model.check_shape()?;
+        Ok(model)
+    }
+
+    /// Internal consistency, so a hand-edited file cannot panic or mispredict later.
+    fn check_shape(&self) -> Result<(), String> {
+        let ex = FeatureExtractor::new(&self.features).map_err(|e| e.to_string())?;
+        let d = ex.spec().n_features();
+        if self.scaler.mean.len() != d || self.scaler.std.len() != d {
+            return Err(format!(
+                "scaler has {} features, spec {d}",
+                self.scaler.dim()
+            ));
+        }
+        if self.scaler.std.iter().any(|s| !(*s > 0.0 && s.is_finite())) {
+            return Err("scaler has a non-positive standard deviation".into());
+        }
+        if self.svm.pairs.len() != CLASSES * (CLASSES - 1) / 2 {
+            return Err(format!(
+                "{} pairwise machines, expected 3",
+                self.svm.pairs.len()
+            ));
+        }
+        if !(self.svm.gamma > 0.0 && self.svm.gamma.is_finite()) {
+            return Err(format!("gamma {} is not positive", self.svm.gamma));
+        }
+        for p in &self.svm.pairs {
+            if p.classes.iter().any(|c| *c as usize >= CLASSES) || p.classes[0] == p.classes[1] {
+                return Err(format!("bad class pair {:?}", p.classes));
+            }
+            if p.support.len() != p.coef.len() || p.support.iter().any(|s| s.len() != d) {
+                return Err(format!(
+                    "machine {:?} has malformed support vectors",
+                    p.classes
+                ));
+            }
+        }
+        let _ = self.extractor.set(ex);
+        Ok(())
+    }
+
+    fn extractor(&self) -> Result<&FeatureExtractor, EstimateError> {
+        if let Some(ex) = self.extractor.get() {
+            return Ok(ex);
+        }
+        let ex = FeatureExtractor::new(&self.features)?;
+        Ok(self.extractor.get_or_init(|| ex))
+    }
+
+    /// Refuse a profile whose features, rate or excitation differ from the training ones: such a
+    /// model would run and silently mispredict.
+    pub fn check_compatible(&self, profile: &Profile) -> Result<(), EstimateError> {
+        let want = FeatureSpec::from_profile(profile)?;
+        let have = &self.features;
+        let retrain = format!(
+            "retrain with `ffpick train --profile {}`",
+            profile.source.display()
+        );
+        let mismatch = |what: &str, model: String, prof: String| {
+            EstimateError::Incompatible(format!(
+                "{} was trained for {what} {model}, but profile {} uses {prof}; {retrain}",
+                self.name(),
+                profile.source.display()
+            ))
+        };
+        if have
+            .band_hz
+            .iter()
+            .zip(&want.band_hz)
+            .any(|(a, b)| (a - b).abs() > 1e-9)
+        {
+            return Err(mismatch(
+                "the band",
+                fmt_band(have.band_hz),
+                fmt_band(want.band_hz),
+            ));
+        }
+        if have.channels != want.channels {
+            return Err(mismatch(
+                "the channels",
+                have.channels.join(","),
+                want.channels.join(","),
+            ));
+        }
+        if (have.sample_rate_hz - want.sample_rate_hz).abs() > 1e-9 {
+            return Err(mismatch(
+                "a sample rate of",
+                format!("{} Hz", have.sample_rate_hz),
+                format!("{} Hz", want.sample_rate_hz),
+            ));
+        }
+        if have.window_len != want.window_len {
+            return Err(mismatch(
+                "a window of",
+                format!("{} samples", have.window_len),
+                format!("{} samples", want.window_len),
+            ));
+        }
+        if have.window != want.window {
+            return Err(mismatch(
+                "the window",
+                format!("{:?}", have.window).to_lowercase(),
+                format!("{:?}", want.window).to_lowercase(),
+            ));
+        }
+        let exc = Excitation::from_profile(profile);
+        if self.excitation != exc {
+            return Err(mismatch(
+                "the move-and-stop",
+                fmt_excitation(&self.excitation),
+                fmt_excitation(&exc),
+            ));
+        }
+        if self.object != profile.object().name {
+            return Err(mismatch(
+                "object",
+                self.object.clone(),
+                profile.object().name.clone(),
+            ));
+        }
+        if self.estimator_hash != profile.section_hash("estimator") {
+            // C, gamma, split or file names may differ after a search; features do not.
+            tracing::debug!(
+                "{}: estimator section hash differs from the profile's (features match)",
+                self.name()
+            );
+        }
+        Ok(())
+    }
+
+    /// Standardised feature vector of a trace.
+    pub fn features_of(&self, trace: &Trace) -> Result<Vec<f64>, EstimateError> {
+        let raw = self.extractor()?.extract(trace)?;
+        Ok(self.scaler.transform(&raw))
+    }
+
+    /// Feature extraction plus one-vs-one voting — the whole per-trace cost (benchmarked).
+    pub fn predict(&self, trace: &Trace) -> Result<CountEstimate, EstimateError> {
+        let x = self.features_of(trace)?;
+        let v = self.svm.vote(&x);
+        Ok(CountEstimate {
+            count: v.class,
+            votes: v.votes,
+        })
+    }
+
+    /// The prediction with each pairwise decision value (for `ffpick estimate`).
+    pub fn explain(&self, trace: &Trace) -> Result<Explained, EstimateError> {
+        let x = self.features_of(trace)?;
+        Ok(Explained {
+            vote: self.svm.vote(&x),
+            decisions: self
+                .svm
+                .pairs
+                .iter()
+                .map(|p| (p.classes, p.decision(&x, self.svm.gamma)))
+                .collect(),
+        })
+    }
+
+    /// FNV-1a of the model's JSON content.
+    pub fn content_hash(&self) -> String {
+        let text = serde_json::to_string(self).unwrap_or_default();
+        crate::hashing::fnv1a_hex(text.as_bytes())
+    }
+}
+
+impl CountEstimator for Model {
+    fn estimate(&self, trace: &Trace) -> Result<CountEstimate, String> {
+        self.predict(trace).map_err(|e| e.to_string())
+    }
+
+    fn model_hash(&self) -> String {
+        self.content_hash()
+    }
+}
+
+fn fmt_band(b: [f64; 2]) -> String {
+    format!("{}–{} Hz", b[0], b[1])
+}
+
+fn fmt_excitation(e: &Excitation) -> String {
+    let axis = match e.axis {
+        Axis::X => "x",
+        Axis::Y => "y",
+    };
+    format!(
+        "{} mm along {axis} at {} mm/s ({} mm/s²)",
+        e.distance_mm, e.speed_mm_s, e.accel_mm_s2
+    )
+}
