@@ -5,7 +5,7 @@ use super::event::{CapturedView, DatasetView, TrainView};
 use super::services::{CampaignCtx, Services};
 use super::worker::SharedRig;
 use crate::counting::CountEstimator;
-use crate::profile::Profile;
+use crate::profile::{Profile, RigKind};
 use crate::rig::{GraspPose, Rig};
 use std::sync::Arc;
 
@@ -16,9 +16,21 @@ fn missing(what: &str) -> String {
     format!("{what} is not built into this ffpick yet")
 }
 
+/// The rig the profile names: the rapier simulation or the COBOTTA over b-CAP.
+pub fn open_rig(profile: &Profile) -> Result<Box<dyn Rig>, String> {
+    match profile.rig().kind {
+        RigKind::Sim => crate::sim::SimRig::new(profile)
+            .map(|r| Box::new(r) as Box<dyn Rig>)
+            .map_err(|e| e.to_string()),
+        RigKind::Cobotta => crate::hw::cobotta_rig::CobottaRig::connect(profile)
+            .map(|r| Box::new(r) as Box<dyn Rig>)
+            .map_err(|e| e.to_string()),
+    }
+}
+
 impl Services for RealServices {
-    fn open_rig(&self, _profile: &Profile) -> Result<Box<dyn Rig>, String> {
-        Err(missing("the rig"))
+    fn open_rig(&self, profile: &Profile) -> Result<Box<dyn Rig>, String> {
+        open_rig(profile)
     }
 
     fn dataset(&self, _profile: &Profile) -> Result<DatasetView, String> {

@@ -90,7 +90,7 @@ fn draw_gauges(f: &mut Frame, area: Rect, app: &App) {
     if let Some((l2, over)) = live_l2(app) {
         let thr = app.profile.grasp().l2_threshold;
         let hi = (thr * 2.0).max(l2);
-        let flag = if over { " OVER" } else { " below" };
+        let flag = if over { " OVER" } else { " ok  " };
         lines.push(Line::from(vec![
             Span::styled(
                 format!("l2  {l2:6.2}   "),
