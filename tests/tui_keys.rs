@@ -198,6 +198,7 @@ fn start_pause_and_stop_a_campaign() {
         AppEvent::CampaignTask {
             line: task(0, true, 1),
             wall_s: 2.0,
+            stats: None,
         },
     );
     assert_eq!(a.campaign.eta_s(), Some(4.0));
@@ -218,6 +219,7 @@ fn start_pause_and_stop_a_campaign() {
         AppEvent::CampaignTask {
             line: task(1, false, 2),
             wall_s: 4.0,
+            stats: None,
         },
     );
     handle_event(

@@ -222,6 +222,7 @@ fn campaign_pane() {
                     estimates,
                 },
                 wall_s: 0.9 * (i + 1) as f64,
+                stats: None,
             },
         );
     }

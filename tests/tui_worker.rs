@@ -206,6 +206,7 @@ impl Services for Fake {
                     estimates: vec![(est, Some(1))],
                 },
                 wall_s: i as f64,
+                stats: None,
             });
         }
         let _ = ctx.events.send(AppEvent::CampaignFinished { dir, stopped });

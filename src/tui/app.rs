@@ -503,6 +503,7 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
     match ev {
         AppEvent::Key(_) | AppEvent::Resize => {}
         AppEvent::RigReady { describe } => {
+            tracing::info!("ui: rig ready: {describe}");
             app.notice(format!("rig ready: {describe}"));
             app.rig = Some(describe);
         }
@@ -524,8 +525,12 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
             app.live.health = health;
         }
         AppEvent::Phase(p) => app.live.phase = p,
-        AppEvent::Dataset(d) => app.capture.dataset = Some(d),
+        AppEvent::Dataset(d) => {
+            tracing::info!("ui: dataset {} ({} samples)", d.name, d.total);
+            app.capture.dataset = Some(d);
+        }
         AppEvent::Captured(c) => {
+            tracing::info!("ui: captured {} ({})", c.label, c.id);
             app.notice(format!("captured {} ({})", c.label, c.id));
             app.capture.spectra = (0..6)
                 .map(|i| amplitude_spectrum(&c.trace.channel(i), c.trace.period_s))
@@ -554,13 +559,24 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
             c.push_log(format!("record: {}", dir.display()));
             c.dir = Some(dir);
         }
-        AppEvent::CampaignTask { line, wall_s } => {
+        AppEvent::CampaignTask {
+            line,
+            wall_s,
+            stats,
+        } => {
             let c = &mut app.campaign;
-            c.stats.add(&line);
+            match stats {
+                Some(s) => c.stats = s,
+                None => c.stats.add(&line),
+            }
             c.wall_s = wall_s;
             c.push_log(task_log_line(&line));
         }
         AppEvent::CampaignFinished { dir, stopped } => {
+            tracing::info!(
+                "ui: campaign finished (stopped: {stopped}): {}",
+                dir.display()
+            );
             let c = &mut app.campaign;
             c.phase = CampaignPhase::Finished { stopped };
             c.push_log(format!(
@@ -586,6 +602,7 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
                 Job::Rig => app.rig = Some("no rig".to_string()),
             }
             if let Some(e) = error {
+                tracing::warn!("ui: {} failed: {e}", job.name());
                 app.error(format!("{}: {e}", job.name()));
             }
         }

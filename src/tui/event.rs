@@ -1,6 +1,7 @@
 //! Everything that reaches the UI thread arrives as one [`AppEvent`] on one channel: keys from the
 //! input thread, samples and job results from the workers.
 
+use super::state::CampaignStats;
 use crate::pose::Pose;
 use crate::rig::{GraspPose, LinkHealth};
 use crate::sensor::Sample;
@@ -32,10 +33,10 @@ impl PlanRow {
         match (self.count, self.pose) {
             (1, Some(p)) => {
                 let (part, lie) = match p {
-                    GraspPose::HeadHorizontal => ("head", "horiz."),
-                    GraspPose::HeadVertical => ("head", "vert."),
-                    GraspPose::ShaftHorizontal => ("shaft", "horiz."),
-                    GraspPose::ShaftVertical => ("shaft", "vert."),
+                    GraspPose::HeadHorizontal => ("head", "horiz"),
+                    GraspPose::HeadVertical => ("head", "vert"),
+                    GraspPose::ShaftHorizontal => ("shaft", "horiz"),
+                    GraspPose::ShaftVertical => ("shaft", "vert"),
                 };
                 format!("1 bolt, pose {} {part} {lie}", p.number())
             }
@@ -170,9 +171,12 @@ pub enum AppEvent {
         estimation: bool,
     },
     /// `wall_s`: wall-clock seconds since the campaign started (for the ETA).
+    /// `stats`: the record's own statistics so far, when the runner computes them (else the
+    /// UI adds the task lines up itself).
     CampaignTask {
         line: TaskLine,
         wall_s: f64,
+        stats: Option<CampaignStats>,
     },
     CampaignFinished {
         dir: PathBuf,

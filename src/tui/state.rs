@@ -207,16 +207,16 @@ pub fn task_log_line(t: &TaskLine) -> String {
         })
         .collect();
     format!(
-        "#{:<3} {:4} {:5.1} s {} att  est/true {}  {}",
+        "#{:<3} {:4} {:5.1} s {} att  {}  est/true {}",
         t.index + 1,
         if t.success { "OK" } else { "FAIL" },
         t.time_s,
         t.attempts,
+        t.outcome,
         if est.is_empty() {
             "-".to_string()
         } else {
             est.join(" ")
         },
-        t.outcome,
     )
 }
