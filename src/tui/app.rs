@@ -69,6 +69,8 @@ pub enum Action {
     CaptureNext,
     CaptureDiscard,
     Retrain,
+    /// One unrecorded pick with the gains as they are now (teach: tune, try, watch).
+    TryPick,
     CampaignSetTrials,
     CampaignToggleEstimation,
     CampaignStart,
@@ -85,6 +87,7 @@ pub enum Command {
     },
     DiscardLast,
     Train,
+    TryPick,
     StartCampaign {
         trials: u32,
         estimation: bool,
@@ -220,7 +223,7 @@ impl App {
 
     /// A capture or campaign holds the rig.
     pub fn rig_busy(&self) -> bool {
-        self.capture.busy || self.campaign.active()
+        self.capture.busy || self.live.trying || self.campaign.active()
     }
 
     pub fn selected_gain(&self) -> Gain {
@@ -425,6 +428,15 @@ pub fn update(app: &mut App, action: Action) {
                 app.outbox.push(Command::DiscardLast);
             }
         }
+        Action::TryPick => {
+            if app.rig_busy() {
+                app.error("the rig is busy (capture, pick or campaign running)");
+            } else {
+                app.live.trying = true;
+                app.outbox.push(Command::TryPick);
+                app.notice("one pick with the current gains…");
+            }
+        }
         Action::Retrain => {
             if app.train.busy {
                 app.notice("training is already running");
@@ -590,6 +602,7 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
         AppEvent::JobEnded { job, error } => {
             match job {
                 Job::Capture | Job::Discard => app.capture.busy = false,
+                Job::Try => app.live.trying = false,
                 Job::Train => {
                     app.train.busy = false;
                     app.train.error = error.clone();
@@ -606,9 +619,19 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
                 app.error(format!("{}: {e}", job.name()));
             }
         }
+        AppEvent::Tried(line) => {
+            let text = format!(
+                "{}, {:.1} s, {} att",
+                line.outcome, line.time_s, line.attempts
+            );
+            tracing::info!("ui: tried a pick: {text}");
+            app.notice(format!("pick: {text}"));
+            app.live.last_try = Some(text);
+        }
         AppEvent::Notice(n) => app.notice(n),
         AppEvent::WorkerStopped => {
             app.capture.busy = false;
+            app.live.trying = false;
             if app.quitting {
                 app.exit = true;
             }

@@ -130,6 +130,7 @@ pub enum Job {
     Rig,
     Capture,
     Discard,
+    Try,
     Train,
     Campaign,
 }
@@ -140,6 +141,7 @@ impl Job {
             Job::Rig => "rig",
             Job::Capture => "capture",
             Job::Discard => "discard",
+            Job::Try => "pick",
             Job::Train => "training",
             Job::Campaign => "campaign",
         }
@@ -165,6 +167,8 @@ pub enum AppEvent {
     Dataset(DatasetView),
     Captured(CapturedView),
     Trained(TrainView),
+    /// The single pick of `TryPick` ended.
+    Tried(TaskLine),
     CampaignStarted {
         dir: PathBuf,
         trials: u32,

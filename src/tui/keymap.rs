@@ -11,6 +11,7 @@ pub const HELP: &[(&str, &str, &str)] = &[
     ("any", "?", "this help (Esc closes)"),
     ("any", "q / Ctrl-C", "quit: halt the rig, flush records"),
     ("Live", "c", "chart channel (t11…d2, l2)"),
+    ("Live", "t", "try one pick with the current gains"),
     ("Gains", "Up Down / k j", "select a value"),
     (
         "Gains",
@@ -81,6 +82,7 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
     match app.pane {
         Pane::Live => match key.code {
             KeyCode::Char('c') => Some(Action::CycleChannel),
+            KeyCode::Char('t') => Some(Action::TryPick),
             _ => None,
         },
         Pane::Gains => match key.code {

@@ -2,7 +2,7 @@
 //! training, campaigns. [`real::RealServices`](super::real::RealServices) wires the library;
 //! tests plug in doubles, so the UI is tested without physics.
 
-use super::event::{AppEvent, CapturedView, DatasetView, TrainView};
+use super::event::{AppEvent, CapturedView, DatasetView, TaskLine, TrainView};
 use super::shared::{LiveProfile, ModelSlot, RunControl};
 use super::worker::SharedRig;
 use crate::counting::CountEstimator;
@@ -46,6 +46,19 @@ pub trait Services: Send + Sync + 'static {
 
     /// Retrain on the profile's dataset, write the model file, return it.
     fn train(&self, profile: &Profile) -> Result<(TrainView, Arc<dyn CountEstimator>), String>;
+
+    /// One unrecorded pick (the pipeline's task) with `profile` as it is now; `seed` varies the
+    /// start point. Uses the model if there is one.
+    fn try_pick(
+        &self,
+        _rig: &mut dyn Rig,
+        _profile: &Profile,
+        _model: Option<Arc<dyn CountEstimator>>,
+        _seed: u64,
+        _events: &Sender<AppEvent>,
+    ) -> Result<TaskLine, String> {
+        Err("single picks are not available here".into())
+    }
 
     /// Run a campaign to its end, a stop, or an abort, writing its record.
     /// `rig` is a cloneable handle on the one rig, for the campaign runner's rig factory.

@@ -23,6 +23,10 @@ pub struct LiveState {
     pub channel: usize,
     /// Samples received since start.
     pub received: u64,
+    /// A single unrecorded pick is running.
+    pub trying: bool,
+    /// Outcome of the last one.
+    pub last_try: Option<String>,
 }
 
 #[derive(Debug, Clone, Default)]

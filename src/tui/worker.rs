@@ -16,6 +16,8 @@ use std::time::{Duration, Instant};
 
 /// Sample batches go to the UI at most this often (the UI draws at most 20 frames a second).
 const FLUSH: Duration = Duration::from_millis(50);
+/// Keeps single-pick seeds apart from campaign task seeds.
+const TRY_SALT: u64 = 0x7472_7970_6963_6b00;
 /// Idle polling period on a simulated rig: enough for the Live pane, cheap on a Pi.
 const IDLE_POLL: Duration = Duration::from_millis(100);
 
@@ -266,6 +268,7 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
     // is polled slowly while idle so that idling costs next to nothing.
     let stream_idle = profile.rig().kind == crate::profile::RigKind::Cobotta;
     send(AppEvent::Phase("idle".into()));
+    let mut tries = 0u64;
     loop {
         let timeout = if stream_idle {
             Duration::ZERO
@@ -325,6 +328,34 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
                 };
                 send(AppEvent::JobEnded {
                     job: Job::Capture,
+                    error,
+                });
+            }
+            Command::TryPick => {
+                tries += 1;
+                let error = match rig.as_ref() {
+                    None => Some("no rig (it failed to open; see the status above)".into()),
+                    Some(r) => {
+                        let p = sh.profile.get();
+                        let seed = crate::rng::Rng::derive(p.campaign().seed ^ TRY_SALT, tries);
+                        let mut handle = r.clone();
+                        let res = guarded("pick", || {
+                            sh.services
+                                .try_pick(&mut handle, &p, sh.model.get(), seed, &sh.events)
+                        });
+                        r.lock().flush();
+                        send(AppEvent::Phase("idle".into()));
+                        match res {
+                            Ok(line) => {
+                                send(AppEvent::Tried(line));
+                                None
+                            }
+                            Err(e) => Some(e),
+                        }
+                    }
+                };
+                send(AppEvent::JobEnded {
+                    job: Job::Try,
                     error,
                 });
             }

@@ -21,7 +21,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
     let [gauges, side] =
         Layout::horizontal([Constraint::Percentage(55), Constraint::Percentage(45)]).areas(top);
     let [pipe, health] =
-        Layout::vertical([Constraint::Length(5), Constraint::Length(5)]).areas(side);
+        Layout::vertical([Constraint::Length(6), Constraint::Length(4)]).areas(side);
     draw_gauges(f, gauges, app);
     draw_pipeline(f, pipe, app);
     draw_health(f, health, app);
@@ -138,6 +138,11 @@ fn draw_pipeline(f: &mut Frame, area: Rect, app: &App) {
         ),
     ])];
     lines.extend(pose);
+    lines.push(Line::from(match (&app.live.last_try, app.live.trying) {
+        (_, true) => " pick  RUNNING…".to_string(),
+        (Some(t), false) => format!(" pick  {t}"),
+        (None, false) => " pick  - (t tries one)".to_string(),
+    }));
     f.render_widget(
         Paragraph::new(lines).block(Block::bordered().title(" Pipeline ")),
         area,
@@ -155,17 +160,16 @@ fn draw_health(f: &mut Frame, area: Rect, app: &App) {
     } else {
         vec![
             Line::from(format!(
-                " {:6.1} Hz  jitter p99 {:5.2} ms",
-                h.rate_hz, h.jitter_p99_ms
+                " {:5.1} Hz  p99 {:4.2} ms  missed {}",
+                h.rate_hz, h.jitter_p99_ms, h.missed_cycles
             )),
             Line::from(format!(
-                " ok {} bad {} range {} drop {}",
-                h.frames_ok, h.frames_malformed, h.frames_out_of_range, h.frames_dropped
-            )),
-            Line::from(format!(
-                " missed cycles {}{}",
-                h.missed_cycles,
-                if bad > 0 { "  FRAME ERRORS" } else { "" }
+                " ok {} bad {} range {} drop {}{}",
+                h.frames_ok,
+                h.frames_malformed,
+                h.frames_out_of_range,
+                h.frames_dropped,
+                if bad > 0 { " !" } else { "" }
             )),
         ]
     };

@@ -98,7 +98,7 @@ fn draw_prompt(f: &mut Frame, area: Rect, app: &App) {
 /// The keys of the open pane, in one line.
 fn hint(app: &App) -> &'static str {
     match app.pane {
-        Pane::Live => " c chart channel · Tab next pane · q quit",
+        Pane::Live => " t try one pick · c chart channel · Tab next pane · q quit",
         Pane::Gains => " ↑↓ select · Enter type · +/- nudge · s save · q quit",
         Pane::Capture => " Space next sample · x discard last · c channel · q quit",
         Pane::Train => " t retrain (background) · q quit",
