@@ -2,9 +2,14 @@
 //! away before the grasp) and a capsule shaft, with the Table I mass split by volume.
 //! Body frame: origin where the shaft meets the head, +z through the head.
 
-use super::world::{G_BOLT, v3};
+use super::world::{G_BOLT, LENGTH_UNIT, v3};
 use crate::profile::ObjectSection;
 use rapier3d::prelude::*;
+
+/// A bolt drifting slower than this (mm/s) …
+pub const SLEEP_SPEED_MM_S: f64 = 2.0;
+/// … for this long (s) falls asleep until something touches it.
+pub const SLEEP_AFTER_S: f64 = 0.2;
 
 /// Facets of the shaft prism.
 pub const SHAFT_FACETS: usize = 12;
@@ -62,6 +67,13 @@ impl BoltShape {
                 .pose(pose)
                 .angular_damping(angular_damping as Real),
         );
+        // Sleep thresholds for mm-scale rest: the stiff contacts leave a µm jitter that keeps the
+        // default (0.5 mm/s drift) awake forever, and every awake bolt costs solver time.
+        if let Some(b) = w.bodies.get_mut(body) {
+            let a = b.activation_mut();
+            a.normalized_linear_threshold = (SLEEP_SPEED_MM_S / LENGTH_UNIT) as Real;
+            a.time_until_sleep = SLEEP_AFTER_S as Real;
+        }
         let groups = InteractionGroups::new(G_BOLT, Group::ALL, InteractionTestMode::And);
         let (vh, vs) = self.volumes();
         let m_head = self.mass_kg * vh / (vh + vs);

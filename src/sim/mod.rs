@@ -137,7 +137,8 @@ impl SimRig {
     }
 
     /// The hand's start pose of a task: above the source bin at the approach height, with a
-    /// seeded offset and yaw so tasks on one pile dig in different places.
+    /// seeded horizontal offset so tasks on one pile dig in different places (the yaw stays the
+    /// bin's, so the move-and-stop runs along the bin's x).
     pub fn start_pose(&self, task_seed: u64) -> Pose {
         let mut r = Rng::new(Rng::derive(task_seed, 0x57a27));
         let bin = &self.bins[0];
@@ -153,7 +154,7 @@ impl SimRig {
             z: bin.center_mm[2] + self.approach_height_mm,
             rx: 0.0,
             ry: 0.0,
-            rz: bin.yaw_deg + r.range(-45.0, 45.0),
+            rz: bin.yaw_deg,
         }
     }
 

@@ -158,14 +158,13 @@ pub fn settle(object: &ObjectSection, bins: [&BinSection; 2], sim: &SimRigSectio
             break;
         }
     }
-    // Everything at rest sleeps until the fingers touch it.
-    for &h in &bolts {
-        if let Some(b) = w.bodies.get_mut(h) {
-            b.set_linvel(Vector::ZERO, false);
-            b.set_angvel(Vector::ZERO, false);
-            b.sleep();
-        }
+    // Let the resting pile fall asleep (rapier's own sleep, so islands stay consistent).
+    let mut extra = 0.0;
+    while extra < 1.0 && bolts.iter().any(|&h| !w.bodies[h].is_sleeping()) {
+        w.step();
+        extra += dt;
     }
+    t += extra;
     let outside_bin = bolts
         .iter()
         .filter(|&&h| !in_bin(bin, vec_from(w.bodies[h].translation()), 30.0))

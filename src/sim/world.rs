@@ -14,6 +14,8 @@ use rapier3d::prelude::*;
 pub const ANGULAR_SCALE: f64 = 1e6;
 /// Gravity, mm/s².
 pub const GRAVITY_MM_S2: f64 = 9810.0;
+/// rapier's length unit: 1 cm, so its tolerances suit the object, not a metre.
+pub const LENGTH_UNIT: f64 = 10.0;
 /// Thickness of bin walls, mm (assumption: thin sheet-metal bins).
 pub const WALL_MM: f64 = 3.0;
 
@@ -34,8 +36,7 @@ pub fn integration_parameters(dt_s: f64, substeps: u32) -> IntegrationParameters
         static_contact_softness: SpringCoefficients::new(1000.0, 1.0),
         contact_recycling: false,
         friction_model: FrictionModel::Simplified,
-        // 1 cm: tolerances scaled to the object, not to a metre.
-        length_unit: 10.0,
+        length_unit: LENGTH_UNIT as Real,
         ..IntegrationParameters::default()
     }
 }

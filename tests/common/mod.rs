@@ -1,0 +1,105 @@
+//! Shared helpers of the simulation tests: staged move-and-stop runs and spectra.
+#![allow(dead_code)]
+
+use ffpick::movestop::move_and_stop;
+use ffpick::profile::Profile;
+use ffpick::rig::{Arm, GraspPose, GroundTruth, Rig};
+use ffpick::sim::SimRig;
+use ffpick::trace::Trace;
+
+pub fn profile(name: &str) -> Profile {
+    Profile::load(format!(
+        "{}/profiles/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .expect("profile")
+}
+
+/// A profile with a small pile (the pile is not the point of the test) and no sensor noise
+/// unless asked for.
+pub fn small(name: &str, bolts: u32) -> Profile {
+    profile(name)
+        .edited(|r| {
+            if let Some(s) = r.rig.sim.as_mut() {
+                s.bolts = bolts;
+            }
+        })
+        .expect("edited profile")
+}
+
+/// Stage `count` bolts in `pose`, run the profile's move-and-stop; the trace and the truth after.
+pub fn staged_movestop(
+    p: &Profile,
+    count: u32,
+    pose: GraspPose,
+    task: u64,
+) -> (Trace, GroundTruth) {
+    let mut rig = SimRig::new(p).expect("rig");
+    rig.begin_task(task).expect("task");
+    rig.stage_grasp(count, pose).expect("stage");
+    let start = rig.pose();
+    let (trace, _) =
+        move_and_stop(&mut rig, p.move_stop(), start, p.period_s(), &mut |_| {}).expect("move");
+    (trace, rig.ground_truth().expect("truth"))
+}
+
+/// Time from the trace start at which the hand has stopped (trapezoid end plus tracking lag).
+pub fn stop_time(p: &Profile) -> f64 {
+    let m = p.move_stop();
+    ffpick::motion::Trapezoid::new(m.distance_mm, m.speed_mm_s, m.accel_mm_s2).duration() + 0.03
+}
+
+/// Mean of t21 and t22 (both fingers ring together on the move).
+pub fn t2(trace: &Trace) -> Vec<f64> {
+    trace.rows.iter().map(|r| 0.5 * (r[2] + r[3])).collect()
+}
+
+/// Power of `x` (mean removed, Hann window) at frequency `f`, by a direct DFT.
+pub fn power_at(x: &[f64], dt: f64, f: f64) -> f64 {
+    let n = x.len();
+    let mean = x.iter().sum::<f64>() / n as f64;
+    let (mut re, mut im) = (0.0, 0.0);
+    for (k, v) in x.iter().enumerate() {
+        let w = 0.5 - 0.5 * (std::f64::consts::TAU * k as f64 / (n - 1) as f64).cos();
+        let a = std::f64::consts::TAU * f * k as f64 * dt;
+        re += w * (v - mean) * a.cos();
+        im -= w * (v - mean) * a.sin();
+    }
+    re * re + im * im
+}
+
+/// Frequency of the largest spectral peak in [lo, hi] Hz, scanned at 0.05 Hz.
+pub fn dominant_hz(x: &[f64], dt: f64, lo: f64, hi: f64) -> f64 {
+    let mut best = (lo, -1.0);
+    let mut f = lo;
+    while f <= hi {
+        let p = power_at(x, dt, f);
+        if p > best.1 {
+            best = (f, p);
+        }
+        f += 0.05;
+    }
+    best.0
+}
+
+/// Spectral energy in [lo, hi] Hz at 0.25 Hz steps.
+pub fn band_energy(x: &[f64], dt: f64, lo: f64, hi: f64) -> f64 {
+    let mut e = 0.0;
+    let mut f = lo;
+    while f <= hi {
+        e += power_at(x, dt, f);
+        f += 0.25;
+    }
+    e
+}
+
+/// The ringing after the stop.
+pub fn after_stop(p: &Profile, trace: &Trace) -> Vec<f64> {
+    let t0 = trace.t[0] + stop_time(p);
+    t2(trace)
+        .into_iter()
+        .zip(&trace.t)
+        .filter(|(_, t)| **t >= t0)
+        .map(|(v, _)| v)
+        .collect()
+}
