@@ -83,8 +83,6 @@ pub struct Hand {
     pub jaws: [RigidBodyHandle; 2],
     pub tips: [RigidBodyHandle; 2],
     pub joints: [ImpulseJointHandle; 2],
-    /// Sheet t1 stiffness in N·m/rad (the gripper's force estimate uses it).
-    pub t1_stiffness: f64,
     max_speed: f64,
     max_accel: f64,
 }
@@ -146,7 +144,6 @@ impl Hand {
             jaws: [jaws[0], jaws[1]],
             tips: [tips[0], tips[1]],
             joints: [joints[0], joints[1]],
-            t1_stiffness: sheet.t1_stiffness_nm_per_rad,
             max_speed: safety.max_speed_mm_s,
             max_accel: safety.max_accel_mm_s2,
         }

@@ -188,7 +188,7 @@ impl SimRig {
     /// One physics step with the hand and jaws advanced first.
     fn step_physics(&mut self) {
         let dt = self.world.integration_parameters.dt as f64;
-        let squeeze = readout::squeeze_n(self.last, &self.hand);
+        let squeeze = readout::squeeze_n(&self.world, &self.hand);
         self.hand.advance(&mut self.world, dt, squeeze);
         self.world.step();
         self.t += dt;
@@ -220,6 +220,16 @@ impl SimRig {
 
     pub(crate) fn add_bolts(&mut self, handles: &[RigidBodyHandle]) {
         self.bolts.extend_from_slice(handles);
+    }
+
+    /// Raw impulses of both sheet joints (debugging the gripper force model).
+    pub fn joint_impulses(&self) -> [[f32; 6]; 2] {
+        self.hand.joints.map(|j| {
+            self.world
+                .impulse_joints
+                .get(j)
+                .map_or([0.0; 6], |j| j.impulses)
+        })
     }
 
     /// Handles of every bolt in the world (pile, then staged).

@@ -30,11 +30,26 @@ pub fn deflection(w: &PhysicsWorld, hand: &Hand, i: usize, d_stiffness_n_per_m: 
     }
 }
 
-/// The squeeze each jaw exerts, N, as the gripper's force loop sees it: the sheet's restoring
-/// torque k·t1 over the lever to the tip centre, counted only when the tip is pushed outward.
-pub fn squeeze_n(defl: [Deflection; 2], hand: &Hand) -> f64 {
-    let lever_m = hand.geom.hang * 1e-3;
-    let out1 = defl[0].t1_deg.max(0.0).to_radians();
-    let out2 = (-defl[1].t1_deg).max(0.0).to_radians();
-    hand.t1_stiffness * 0.5 * (out1 + out2) / lever_m
+/// The squeeze the gripper's force loop feels, N (mean of both jaws): the force each jaw puts
+/// through its sheet along the grasp direction, read from the locked LinY row of the joint (an
+/// impulse per solver substep). Positive when the jaws push inward — on a bolt, or against tips
+/// whose ends are held by friction.
+pub fn squeeze_n(w: &PhysicsWorld, hand: &Hand) -> f64 {
+    let p = &w.integration_parameters;
+    let dt_sub = p.dt as f64 / p.num_solver_iterations.max(1) as f64;
+    if dt_sub <= 0.0 {
+        return 0.0;
+    }
+    let f: f64 = (0..2)
+        .map(|i| {
+            let s = if i == 0 { 1.0 } else { -1.0 };
+            let imp = w
+                .impulse_joints
+                .get(hand.joints[i])
+                .map_or(0.0, |j| j.impulses[1] as f64);
+            // kg·mm/s per substep → mN → N.
+            s * imp / dt_sub * 1e-3
+        })
+        .sum();
+    0.5 * f
 }
