@@ -15,7 +15,7 @@ pub mod ovo;
 pub mod plot;
 pub mod scaler;
 pub mod synthetic;
-mod train;
+pub mod train;
 
 pub use features::{FeatureExtractor, FeatureSpec};
 pub use ovo::{CLASSES, Ovo, PairSvm, Vote};

@@ -1,0 +1,56 @@
+//! One labelled sample on any rig: stage the grasp (simulated rigs), then the profile's
+//! move-and-stop. On the real rig the technician places the bolts; the CLI asks for that and
+//! then calls [`record_move_stop`].
+
+use crate::movestop::move_and_stop;
+use crate::profile::Profile;
+use crate::rig::{GraspPose, Rig, RigError};
+use crate::trace::Trace;
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CaptureError {
+    #[error("count {0} is not a class (0, 1 or 2)")]
+    BadCount(u32),
+    /// The rig cannot stage grasps: a person has to place the bolts.
+    #[error("this rig cannot stage grasps; place the bolts by hand and record the move-and-stop")]
+    NeedsTechnician,
+    #[error(transparent)]
+    Rig(RigError),
+}
+
+impl From<RigError> for CaptureError {
+    fn from(e: RigError) -> CaptureError {
+        match e {
+            RigError::Unsupported(_) => CaptureError::NeedsTechnician,
+            e => CaptureError::Rig(e),
+        }
+    }
+}
+
+/// Stage `count` bolts in `pose` (default pose 1; classes 0 and 2 ignore or vary it as the rig
+/// sees fit) and record the move-and-stop.
+pub fn capture_one(
+    rig: &mut dyn Rig,
+    profile: &Profile,
+    count: u32,
+    pose: Option<GraspPose>,
+) -> Result<Trace, CaptureError> {
+    if count > 2 {
+        return Err(CaptureError::BadCount(count));
+    }
+    rig.stage_grasp(count, pose.unwrap_or(GraspPose::HeadHorizontal))?;
+    record_move_stop(rig, profile)
+}
+
+/// The profile's move-and-stop from where the hand is now, via [`move_and_stop`].
+pub fn record_move_stop(rig: &mut dyn Rig, profile: &Profile) -> Result<Trace, CaptureError> {
+    let start = rig.pose();
+    let (trace, _end) = move_and_stop(
+        rig,
+        profile.move_stop(),
+        start,
+        profile.period_s(),
+        &mut |_| {},
+    )?;
+    Ok(trace)
+}

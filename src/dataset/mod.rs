@@ -1,0 +1,395 @@
+//! Datasets of labelled move-and-stop traces under `recordings/datasets/NAME/`.
+//!
+//! Each sample is one human-readable CSV (`0007-c1-p3.csv`: `#` label lines, then the trace's
+//! `t_s,t11,t12,t21,t22,d1,d2` rows) and one JSON line in `manifest.jsonl`. Append-only and
+//! crash-tolerant: the sample file is written to a temporary name, synced and renamed, then its
+//! manifest line is appended and synced. A sample belongs to the dataset once its manifest line
+//! is complete; a capture killed at any point leaves a dataset that loads (a torn last manifest
+//! line is skipped and trimmed before the next append; an orphan sample file is ignored).
+
+mod capture;
+mod plan;
+
+pub use crate::estimate::LabelledTrace;
+pub use capture::{CaptureError, capture_one, record_move_stop};
+pub use plan::{Plan, PlanCell};
+
+use crate::profile::Profile;
+use crate::rig::GraspPose;
+use crate::trace::Trace;
+use serde::{Deserialize, Serialize};
+use std::fs::{File, OpenOptions};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Where datasets live, relative to the project root.
+pub const DATASETS_DIR: &str = "recordings/datasets";
+pub const MANIFEST: &str = "manifest.jsonl";
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DatasetError {
+    #[error("{path}: {reason}")]
+    Io { path: String, reason: String },
+    #[error(
+        "dataset {name:?} not found in {root} (capture one with `ffpick capture --dataset {name}`)"
+    )]
+    NotFound { name: String, root: String },
+    #[error("dataset name {0:?} must be a plain folder name")]
+    BadName(String),
+    #[error("count {0} is not a class (0, 1 or 2)")]
+    BadCount(u32),
+}
+
+/// Labels of one sample (paper §III-E.3 plus provenance).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Labels {
+    /// Bolts held: 0, 1 or 2.
+    pub count: u32,
+    /// Grasp pose number 1–4 (paper Fig. 8), if the sample was taken in a known pose.
+    pub pose: Option<u8>,
+    pub object: String,
+    /// `Rig::describe()` of the rig that recorded it.
+    pub rig: String,
+    /// Wall-clock capture time, UTC (metadata only; nothing computes with it).
+    pub timestamp: String,
+    /// `Profile::hash()` of the profile used for the capture.
+    pub profile_hash: String,
+    /// Task seed given to the rig before the sample (simulated rigs), for regeneration.
+    pub seed: Option<u64>,
+}
+
+impl Labels {
+    pub fn new(profile: &Profile, count: u32, pose: Option<GraspPose>, rig: &str) -> Labels {
+        Labels {
+            count,
+            pose: pose.map(GraspPose::number),
+            object: profile.object().name.clone(),
+            rig: rig.to_string(),
+            timestamp: String::new(),
+            profile_hash: profile.hash(),
+            seed: None,
+        }
+    }
+}
+
+/// One manifest line.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SampleMeta {
+    /// Sample file name inside the dataset folder.
+    pub file: String,
+    #[serde(flatten)]
+    pub labels: Labels,
+}
+
+impl SampleMeta {
+    pub fn count(&self) -> u32 {
+        self.labels.count
+    }
+    pub fn grasp_pose(&self) -> Option<GraspPose> {
+        self.labels.pose.and_then(GraspPose::from_number)
+    }
+}
+
+/// What `load` had to leave out, each with its reason (shown to the technician).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct LoadReport {
+    pub skipped: Vec<String>,
+}
+
+#[derive(Debug, Clone)]
+pub struct Dataset {
+    name: String,
+    dir: PathBuf,
+    entries: Vec<SampleMeta>,
+    /// Bytes of `manifest.jsonl` up to the end of its last complete line.
+    valid_len: u64,
+    /// Bytes after it (a line torn by an interrupted append).
+    torn: u64,
+    /// Manifest lines that did not parse, for `load`'s report.
+    bad_lines: Vec<String>,
+    next_index: u32,
+}
+
+fn io_err(path: &Path) -> impl Fn(std::io::Error) -> DatasetError + '_ {
+    move |e| DatasetError::Io {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    }
+}
+
+impl Dataset {
+    /// Open `root/name`, creating an empty dataset if it does not exist.
+    pub fn create_or_open(root: impl AsRef<Path>, name: &str) -> Result<Dataset, DatasetError> {
+        let dir = Self::dir_for(root.as_ref(), name)?;
+        std::fs::create_dir_all(&dir).map_err(io_err(&dir))?;
+        let manifest = dir.join(MANIFEST);
+        if !manifest.exists() {
+            File::create(&manifest).map_err(io_err(&manifest))?;
+        }
+        Self::read(name, dir)
+    }
+
+    /// Open an existing dataset.
+    pub fn open(root: impl AsRef<Path>, name: &str) -> Result<Dataset, DatasetError> {
+        let root = root.as_ref();
+        let dir = Self::dir_for(root, name)?;
+        if !dir.join(MANIFEST).is_file() {
+            return Err(DatasetError::NotFound {
+                name: name.to_string(),
+                root: root.display().to_string(),
+            });
+        }
+        Self::read(name, dir)
+    }
+
+    fn dir_for(root: &Path, name: &str) -> Result<PathBuf, DatasetError> {
+        let plain = !name.is_empty()
+            && name != "."
+            && name != ".."
+            && !name.contains(['/', '\\'])
+            && !name.starts_with('.');
+        if !plain {
+            return Err(DatasetError::BadName(name.to_string()));
+        }
+        Ok(root.join(name))
+    }
+
+    fn read(name: &str, dir: PathBuf) -> Result<Dataset, DatasetError> {
+        let manifest = dir.join(MANIFEST);
+        let bytes = std::fs::read(&manifest).map_err(io_err(&manifest))?;
+        let valid_len = bytes.iter().rposition(|b| *b == b'\n').map_or(0, |p| p + 1);
+        let torn = (bytes.len() - valid_len) as u64;
+        if torn > 0 {
+            tracing::warn!(
+                "{}: last manifest line is incomplete (interrupted capture); ignoring it",
+                manifest.display()
+            );
+        }
+        let mut entries = Vec::new();
+        let mut bad_lines = Vec::new();
+        let text = String::from_utf8_lossy(&bytes[..valid_len]);
+        for (i, line) in text.lines().enumerate() {
+            if line.trim().is_empty() {
+                continue;
+            }
+            match serde_json::from_str::<SampleMeta>(line) {
+                Ok(m) => entries.push(m),
+                Err(e) => bad_lines.push(format!("{MANIFEST} line {}: {e}", i + 1)),
+            }
+        }
+        // Number past everything on disk, so an orphan file is never overwritten.
+        let mut next_index = entries
+            .iter()
+            .filter_map(|m| file_index(&m.file))
+            .max()
+            .map_or(1, |i| i + 1);
+        if let Ok(rd) = std::fs::read_dir(&dir) {
+            for e in rd.flatten() {
+                if let Some(i) = file_index(&e.file_name().to_string_lossy()) {
+                    next_index = next_index.max(i + 1);
+                }
+            }
+        }
+        Ok(Dataset {
+            name: name.to_string(),
+            dir,
+            entries,
+            valid_len: valid_len as u64,
+            torn,
+            bad_lines,
+            next_index,
+        })
+    }
+
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Samples listed in the manifest, in capture order.
+    pub fn entries(&self) -> &[SampleMeta] {
+        &self.entries
+    }
+
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+
+    /// The paper's plan with this dataset's progress.
+    pub fn plan(&self) -> Plan {
+        Plan::paper().with_progress(&self.entries)
+    }
+
+    /// Write one sample (file, then manifest line), each flushed to disk before returning.
+    pub fn append(&mut self, trace: &Trace, labels: &Labels) -> Result<SampleMeta, DatasetError> {
+        if labels.count > 2 {
+            return Err(DatasetError::BadCount(labels.count));
+        }
+        let pose = labels.pose.map(|p| format!("-p{p}")).unwrap_or_default();
+        let file = format!("{:04}-c{}{pose}.csv", self.next_index, labels.count);
+        let path = self.dir.join(&file);
+        let tmp = self.dir.join(format!(".{file}.tmp"));
+        let text = sample_text(trace, labels);
+        {
+            let mut f = File::create(&tmp).map_err(io_err(&tmp))?;
+            f.write_all(text.as_bytes()).map_err(io_err(&tmp))?;
+            f.sync_all().map_err(io_err(&tmp))?;
+        }
+        std::fs::rename(&tmp, &path).map_err(io_err(&path))?;
+        sync_dir(&self.dir);
+
+        let meta = SampleMeta {
+            file,
+            labels: labels.clone(),
+        };
+        let manifest = self.dir.join(MANIFEST);
+        let mut f = OpenOptions::new()
+            .write(true)
+            .open(&manifest)
+            .map_err(io_err(&manifest))?;
+        if self.torn > 0 {
+            f.set_len(self.valid_len).map_err(io_err(&manifest))?;
+            self.torn = 0;
+        }
+        let mut line = serde_json::to_string(&meta).map_err(|e| DatasetError::Io {
+            path: manifest.display().to_string(),
+            reason: e.to_string(),
+        })?;
+        line.push('\n');
+        use std::io::{Seek, SeekFrom};
+        f.seek(SeekFrom::Start(self.valid_len))
+            .map_err(io_err(&manifest))?;
+        f.write_all(line.as_bytes()).map_err(io_err(&manifest))?;
+        f.sync_data().map_err(io_err(&manifest))?;
+        self.valid_len += line.len() as u64;
+        self.next_index += 1;
+        self.entries.push(meta.clone());
+        Ok(meta)
+    }
+
+    /// Read every listed sample. Entries whose file is missing or unreadable are skipped and
+    /// reported, so a damaged sample costs one sample, not the dataset.
+    pub fn load(&self) -> Result<(Vec<LabelledTrace>, LoadReport), DatasetError> {
+        let mut report = LoadReport {
+            skipped: self.bad_lines.clone(),
+        };
+        if self.torn > 0 {
+            report.skipped.push(format!(
+                "{MANIFEST}: incomplete last line (interrupted capture)"
+            ));
+        }
+        let mut out = Vec::with_capacity(self.entries.len());
+        for m in &self.entries {
+            let path = self.dir.join(&m.file);
+            let text = match std::fs::read_to_string(&path) {
+                Ok(t) => t,
+                Err(e) => {
+                    report.skipped.push(format!("{}: {e}", m.file));
+                    continue;
+                }
+            };
+            match Trace::from_csv(&text) {
+                Ok(trace) => out.push(LabelledTrace {
+                    trace,
+                    count: m.labels.count,
+                    pose: m.grasp_pose(),
+                }),
+                Err(e) => report.skipped.push(format!("{}: {e}", m.file)),
+            }
+        }
+        for s in &report.skipped {
+            tracing::warn!("dataset {}: skipped {s}", self.name);
+        }
+        Ok((out, report))
+    }
+}
+
+/// The sample file: label comments, then the trace CSV.
+fn sample_text(trace: &Trace, l: &Labels) -> String {
+    let pose = match l.pose.and_then(GraspPose::from_number) {
+        Some(p) => format!("{} ({})", p.number(), p.describe()),
+        None => "-".into(),
+    };
+    let seed = l.seed.map_or("-".to_string(), |s| s.to_string());
+    format!(
+        "# ffpick dataset sample\n# count: {}\n# pose: {pose}\n# object: {}\n# rig: {}\n\
+         # timestamp: {}\n# profile_hash: {}\n# seed: {seed}\n{}",
+        l.count,
+        l.object,
+        l.rig.replace('\n', " "),
+        l.timestamp,
+        l.profile_hash,
+        trace.to_csv()
+    )
+}
+
+/// Index of a sample file name `0007-c1-p3.csv` (also its temporary `.0007-….tmp`).
+fn file_index(name: &str) -> Option<u32> {
+    let name = name.strip_prefix('.').unwrap_or(name);
+    let (num, rest) = name.split_once('-')?;
+    if !rest.starts_with('c') || num.len() < 4 {
+        return None;
+    }
+    num.parse().ok()
+}
+
+fn sync_dir(dir: &Path) {
+    // Makes the rename durable; not every platform allows it, and nothing depends on it failing.
+    if let Ok(d) = File::open(dir) {
+        let _ = d.sync_all();
+    }
+}
+
+/// `YYYY-MM-DDTHH:MM:SSZ` for seconds since the Unix epoch (civil-from-days, no time crate).
+pub fn utc_timestamp(unix_s: u64) -> String {
+    let days = (unix_s / 86_400) as i64;
+    let secs = unix_s % 86_400;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+        secs / 3600,
+        secs / 60 % 60,
+        secs % 60
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn timestamps_are_civil_utc() {
+        assert_eq!(utc_timestamp(0), "1970-01-01T00:00:00Z");
+        assert_eq!(utc_timestamp(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(utc_timestamp(1_797_097_907), "2026-12-12T17:51:47Z");
+    }
+
+    #[test]
+    fn file_names_number_samples() {
+        assert_eq!(file_index("0007-c1-p3.csv"), Some(7));
+        assert_eq!(file_index(".0012-c0.csv.tmp"), Some(12));
+        assert_eq!(file_index("manifest.jsonl"), None);
+    }
+
+    #[test]
+    fn bad_names_are_refused() {
+        for n in ["", "..", "a/b", ".hidden"] {
+            assert!(Dataset::dir_for(Path::new("/tmp"), n).is_err(), "{n}");
+        }
+    }
+}
