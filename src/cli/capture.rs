@@ -1,3 +1,10 @@
+use anyhow::Context;
+use ffpick::dataset::{self, CaptureError, DATASETS_DIR, Dataset, Labels, Plan};
+use ffpick::motion::move_linear;
+use ffpick::profile::{Profile, RigKind};
+use ffpick::rig::{GraspPose, Rig};
+use ffpick::rng::Rng;
+use std::io::BufRead;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -20,6 +27,182 @@ pub struct Args {
     pub dataset: Option<String>,
 }
 
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    super::not_built("capture")
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let profile = super::load_profile(&args.profile)?;
+    if let Some(c) = args.count {
+        anyhow::ensure!(c <= 2, "--count {c}: the classes are 0, 1 and 2 bolts");
+    }
+    let pose = match args.pose {
+        Some(n) => Some(
+            GraspPose::from_number(n)
+                .with_context(|| format!("--pose {n}: the grasp poses are 1 to 4"))?,
+        ),
+        None => None,
+    };
+    let name = args
+        .dataset
+        .clone()
+        .unwrap_or_else(|| profile.estimator().dataset.clone());
+    let mut ds = Dataset::create_or_open(DATASETS_DIR, &name)?;
+    eprintln!(
+        "dataset {} ({} samples; paper plan {}/{})",
+        ds.dir().display(),
+        ds.len(),
+        ds.plan().done(),
+        ds.plan().target()
+    );
+
+    let staged = profile.rig().kind == RigKind::Sim;
+    let mut rig: Box<dyn Rig> = match profile.rig().kind {
+        RigKind::Sim => Box::new(ffpick::sim::SimRig::new(&profile)?),
+        RigKind::Cobotta => Box::new(ffpick::hw::CobottaRig::connect(&profile)?),
+    };
+    let result = capture_loop(&args, &profile, pose, &mut ds, rig.as_mut(), staged);
+    if let Err(e) = rig.shutdown() {
+        eprintln!("warning: rig shutdown: {e}");
+    }
+    result
+}
+
+fn capture_loop(
+    args: &Args,
+    profile: &Profile,
+    pose: Option<GraspPose>,
+    ds: &mut Dataset,
+    rig: &mut dyn Rig,
+    staged: bool,
+) -> anyhow::Result<ExitCode> {
+    let base_seed = profile.rig().sim.as_ref().map_or(1, |s| s.seed);
+    let stdin = std::io::stdin();
+    let mut lines = stdin.lock().lines();
+    for i in 0..args.samples {
+        let plan = ds.plan();
+        let Some((count, pose)) = next_sample(&plan, args.count, pose) else {
+            eprintln!("the paper's plan is complete ({} samples)", plan.done());
+            break;
+        };
+        // Seeded by the sample's place in the dataset, so a fresh capture is reproducible.
+        let seed = Rng::derive(base_seed, ds.len() as u64);
+        rig.begin_task(seed)?;
+        let what = describe(count, pose);
+        let trace = if staged {
+            // Two-bolt grasps vary their arrangement over the four poses.
+            let stage_pose = pose.or_else(|| {
+                (count == 2).then(|| GraspPose::ALL[(plan.cells[5].done % 4) as usize])
+            });
+            match dataset::capture_one(rig, profile, count, stage_pose) {
+                Ok(t) => (t, stage_pose.filter(|_| count > 0)),
+                Err(CaptureError::NeedsTechnician) => {
+                    anyhow::bail!("this rig cannot stage grasps; use a cobotta profile")
+                }
+                Err(e) => return Err(e.into()),
+            }
+        } else {
+            eprintln!(
+                "sample {}/{}: place {what} between the open fingers, then press Enter \
+                 (q + Enter stops)",
+                i + 1,
+                args.samples
+            );
+            let open = profile.grasp().open_width_mm;
+            rig.open_to(open, profile.grasp().close_speed_mm_s)?;
+            wait_jaws(rig, profile)?;
+            match lines.next() {
+                Some(Ok(l)) if l.trim().eq_ignore_ascii_case("q") => break,
+                Some(Ok(_)) => {}
+                _ => break,
+            }
+            (technician_sample(rig, profile)?, pose)
+        };
+        let (trace, pose) = trace;
+        let mut labels = Labels::new(profile, count, pose, &rig.describe());
+        labels.seed = staged.then_some(seed);
+        labels.timestamp = dataset::utc_timestamp(
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_secs()),
+        );
+        let meta = ds.append(&trace, &labels)?;
+        let plan = ds.plan();
+        eprintln!(
+            "[{}/{}] {what} -> {}   plan {}/{}",
+            i + 1,
+            args.samples,
+            meta.file,
+            plan.done(),
+            plan.target()
+        );
+    }
+    print_plan(&ds.plan());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The (count, pose) of the next sample: as asked, or the plan's next cell.
+fn next_sample(
+    plan: &Plan,
+    count: Option<u32>,
+    pose: Option<GraspPose>,
+) -> Option<(u32, Option<GraspPose>)> {
+    match count {
+        Some(c) => Some((
+            c,
+            if c == 1 {
+                pose.or(plan.next_pose_for(1))
+            } else {
+                pose
+            },
+        )),
+        None => plan.next(),
+    }
+}
+
+fn describe(count: u32, pose: Option<GraspPose>) -> String {
+    match (count, pose) {
+        (0, _) => "no bolt".into(),
+        (1, Some(p)) => format!("1 bolt in pose {} ({})", p.number(), p.describe()),
+        (1, None) => "1 bolt".into(),
+        (n, _) => format!("{n} bolts"),
+    }
+}
+
+/// Real rig: close on what the technician placed, record, return to the start and open.
+fn technician_sample(rig: &mut dyn Rig, profile: &Profile) -> anyhow::Result<ffpick::trace::Trace> {
+    let g = profile.grasp();
+    rig.grip(g.close_force_n, g.close_speed_mm_s)?;
+    wait_jaws(rig, profile)?;
+    let start = rig.pose();
+    let trace = dataset::record_move_stop(rig, profile)?;
+    let m = profile.move_stop();
+    let here = rig.pose();
+    move_linear(
+        rig,
+        here,
+        start,
+        m.speed_mm_s.min(100.0),
+        m.accel_mm_s2,
+        profile.period_s(),
+        &mut |_| {},
+    )?;
+    rig.open_to(g.open_width_mm, g.close_speed_mm_s)?;
+    wait_jaws(rig, profile)?;
+    Ok(trace)
+}
+
+/// Advance samples until the jaws stop (at most 5 s).
+fn wait_jaws(rig: &mut dyn Rig, profile: &Profile) -> anyhow::Result<()> {
+    let n = (5.0 / profile.period_s()) as u32;
+    for _ in 0..n {
+        if !rig.jaws_busy() {
+            return Ok(());
+        }
+        rig.next_sample()?;
+    }
+    anyhow::bail!("the gripper did not settle within 5 s")
+}
+
+fn print_plan(plan: &Plan) {
+    eprintln!("plan progress:");
+    for c in &plan.cells {
+        eprintln!("  {:<18} {:>2}/{}", c.label(), c.done, c.target);
+    }
 }

@@ -1,3 +1,6 @@
+use anyhow::Context;
+use ffpick::estimate::Model;
+use ffpick::trace::Trace;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -11,6 +14,36 @@ pub struct Args {
     pub trace: PathBuf,
 }
 
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    super::not_built("estimate")
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let model = Model::load(&args.model)?;
+    let text = std::fs::read_to_string(&args.trace)
+        .with_context(|| format!("reading {}", args.trace.display()))?;
+    let trace = Trace::from_csv(&text).with_context(|| format!("{}", args.trace.display()))?;
+    let ex = model
+        .explain(&trace)
+        .with_context(|| format!("{}", args.trace.display()))?;
+    let v = ex.vote;
+    println!(
+        "estimate: {} bolt{}{}",
+        v.class,
+        if v.class == 1 { "" } else { "s" },
+        if v.class == 2 { " (two or more)" } else { "" }
+    );
+    println!(
+        "votes: 0 bolts {}, 1 bolt {}, 2 bolts {}",
+        v.votes[0], v.votes[1], v.votes[2]
+    );
+    for (pair, f) in &ex.decisions {
+        let winner = if *f >= 0.0 { pair[0] } else { pair[1] };
+        println!("  {} vs {}: {f:+.3} -> {winner}", pair[0], pair[1]);
+    }
+    println!(
+        "model: {} {}, {}–{} Hz on {}",
+        model.object,
+        args.model.display(),
+        model.features.band_hz[0],
+        model.features.band_hz[1],
+        model.features.channels.join(",")
+    );
+    Ok(ExitCode::SUCCESS)
 }

@@ -1,3 +1,6 @@
+use anyhow::Context;
+use ffpick::dataset::{DATASETS_DIR, Dataset};
+use ffpick::estimate::{self, TrainReport};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -23,6 +26,90 @@ pub struct Args {
     pub out: Option<PathBuf>,
 }
 
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    super::not_built("train")
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let profile = super::load_profile(&args.profile)?;
+    let name = args
+        .dataset
+        .clone()
+        .unwrap_or_else(|| profile.estimator().dataset.clone());
+    let ds = Dataset::open(DATASETS_DIR, &name)?;
+    let (samples, load) = ds.load()?;
+    for s in &load.skipped {
+        eprintln!("warning: dataset {name}: skipped {s}");
+    }
+    let (model, report) = estimate::train(&samples, &profile, args.search)
+        .with_context(|| format!("training on dataset {name}"))?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(&profile.estimator().model));
+    model.save(&out)?;
+    if let Some(plot) = &args.plot {
+        let svg = estimate::plot::spectra_svg(&samples, &profile, Some(report.suggested_band_hz))?;
+        std::fs::write(plot, svg).with_context(|| format!("writing {}", plot.display()))?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string(&report)?);
+    } else {
+        print_report(&name, &profile, &report);
+        println!("model -> {} (hash {})", out.display(), model.content_hash());
+        if let Some(plot) = &args.plot {
+            println!("spectra -> {}", plot.display());
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn pct(x: f64) -> String {
+    format!("{:.1} %", 100.0 * x)
+}
+
+fn print_report(name: &str, profile: &ffpick::profile::Profile, r: &TrainReport) {
+    let e = profile.estimator();
+    println!(
+        "dataset {name}: {} samples (0 bolts {}, 1 bolt {}, 2 bolts {}); {} train / {} test, \
+         split seed {}",
+        r.per_class.iter().sum::<u32>(),
+        r.per_class[0],
+        r.per_class[1],
+        r.per_class[2],
+        r.n_train,
+        r.n_test,
+        e.split_seed
+    );
+    println!(
+        "features: {} in {}–{} Hz, {:?} window",
+        e.channels.join(", "),
+        r.band_hz[0],
+        r.band_hz[1],
+        e.window
+    );
+    println!(
+        "C = {}, gamma = {} ({}); {} support vectors",
+        r.c,
+        r.gamma,
+        if r.searched {
+            "grid search"
+        } else {
+            "from the profile"
+        },
+        r.n_support
+    );
+    println!("test accuracy        {}", pct(r.test_accuracy));
+    println!("{}-fold CV accuracy    {}", r.cv_folds, pct(r.cv_accuracy));
+    println!(
+        "recall               0 bolts {}, 1 bolt {}, 2 bolts {}",
+        pct(r.recall[0]),
+        pct(r.recall[1]),
+        pct(r.recall[2])
+    );
+    println!("confusion (rows: true count, columns: predicted)");
+    println!("         0    1    2");
+    for (k, row) in r.confusion.iter().enumerate() {
+        println!("    {k}  {:>3}  {:>3}  {:>3}", row[0], row[1], row[2]);
+    }
+    println!(
+        "suggested band (Fisher score): {:.1}–{:.1} Hz",
+        r.suggested_band_hz[0], r.suggested_band_hz[1]
+    );
 }

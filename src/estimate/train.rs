@@ -230,8 +230,10 @@ pub(crate) fn cross_validate(
     Ok(correct as f64 / idx.len().max(1) as f64)
 }
 
-/// Best (C, gamma) by k-fold accuracy on the training split; the first best in grid order wins,
-/// and the grid runs from the most regularised corner.
+/// Best (C, gamma) by k-fold accuracy on the training split. Small datasets tie often; ties go
+/// to the machine with the fewest support vectors on the training split (a sparser machine
+/// generalises better — the leave-one-out error is bounded by the support-vector fraction), then
+/// to grid order.
 fn grid_search(
     x: &[Vec<f64>],
     y: &[u32],
@@ -239,18 +241,28 @@ fn grid_search(
     folds: u32,
     seed: u64,
 ) -> Result<(f64, f64), EstimateError> {
-    let mut best = (f64::NEG_INFINITY, C_GRID[0], GAMMA_GRID[0]);
+    let mut scored = Vec::new();
     for c in C_GRID {
         for gamma in GAMMA_GRID {
             let acc = cross_validate(x, y, train_idx, folds, seed, c, gamma)?;
             tracing::debug!(c, gamma, acc, "grid point");
-            if acc > best.0 {
-                best = (acc, c, gamma);
-            }
+            scored.push((acc, c, gamma));
         }
     }
-    tracing::info!(c = best.1, gamma = best.2, cv = best.0, "grid search");
-    Ok((best.1, best.2))
+    let top = scored.iter().map(|s| s.0).fold(f64::NEG_INFINITY, f64::max);
+    let mut best: Option<(usize, f64, f64)> = None;
+    for &(acc, c, gamma) in &scored {
+        if acc < top - 1e-12 {
+            continue;
+        }
+        let n_sv = fit(x, y, train_idx, c, gamma)?.1.n_support();
+        if best.is_none_or(|b| n_sv < b.0) {
+            best = Some((n_sv, c, gamma));
+        }
+    }
+    let (n_sv, c, gamma) = best.unwrap_or((0, C_GRID[0], GAMMA_GRID[0]));
+    tracing::info!(c, gamma, cv = top, n_sv, "grid search");
+    Ok((c, gamma))
 }
 
 #[cfg(test)]
