@@ -235,3 +235,70 @@ fn traces_of_the_wrong_shape_are_errors_not_panics() {
     assert!(model.predict(&nan).is_err());
     assert!(model.estimate(&Trace::default()).is_err());
 }
+
+#[test]
+fn shipped_models_fit_their_profiles_and_datasets() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    for name in ["m6-sim", "m3-sim"] {
+        let p = Profile::load(format!("{root}/profiles/{name}.toml")).unwrap();
+        let model = Model::load(format!("{root}/{}", p.estimator().model)).unwrap();
+        model.check_compatible(&p).unwrap();
+        let ds = ffpick::dataset::Dataset::open(
+            format!("{root}/{}", ffpick::dataset::DATASETS_DIR),
+            &p.estimator().dataset,
+        )
+        .unwrap();
+        let (samples, report) = ds.load().unwrap();
+        assert!(report.skipped.is_empty(), "{name}: {report:?}");
+        assert_eq!(samples.len(), 60, "{name}");
+        assert!(ds.plan().is_complete(), "{name}");
+        let ok = samples
+            .iter()
+            .filter(|s| model.predict(&s.trace).unwrap().count == s.count)
+            .count();
+        assert!(ok >= 54, "{name}: {ok}/60");
+    }
+}
+
+#[test]
+fn train_cli_prints_the_json_shape_and_estimate_prints_votes() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli-m6.model.json");
+    let run = |args: &[&str]| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_ffpick"))
+            .args(args)
+            .current_dir(root)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8(o.stdout).unwrap()
+    };
+    let json = run(&[
+        "train",
+        "--profile",
+        "profiles/m6-sim.toml",
+        "--dataset",
+        "m6-sim",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let v: serde_json::Value = serde_json::from_str(json.trim()).unwrap();
+    assert!(v["test_accuracy"].as_f64().unwrap() >= 0.9, "{v}");
+    assert_eq!(v["confusion"].as_array().unwrap().len(), 3);
+    assert_eq!(v["c"].as_f64(), Some(10.0));
+    // The shipped model is what this command writes.
+    let shipped = Model::load(format!("{root}/recordings/models/m6-sim.model.json")).unwrap();
+    assert_eq!(Model::load(&out).unwrap(), shipped);
+    let text = run(&[
+        "estimate",
+        "--model",
+        out.to_str().unwrap(),
+        "--trace",
+        "recordings/datasets/m6-sim/0021-c1-p1.csv",
+    ]);
+    assert!(
+        text.contains("estimate: 1 bolt") && text.contains("votes:"),
+        "{text}"
+    );
+}

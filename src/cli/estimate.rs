@@ -12,12 +12,33 @@ pub struct Args {
     /// Trace CSV (t_s,t11,t12,t21,t22,d1,d2).
     #[arg(long)]
     pub trace: PathBuf,
+    /// Also check the model against this profile (band, channels, rate, excitation, object).
+    #[arg(long)]
+    pub profile: Option<PathBuf>,
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let model = Model::load(&args.model)?;
+    if let Some(p) = &args.profile {
+        model.check_compatible(&super::load_profile(p)?)?;
+    }
     let text = std::fs::read_to_string(&args.trace)
         .with_context(|| format!("reading {}", args.trace.display()))?;
+    // Dataset sample files name their object; a mismatch is a wrong model, not a prediction.
+    if let Some(obj) = text
+        .lines()
+        .take_while(|l| l.starts_with('#'))
+        .find_map(|l| l.strip_prefix("# object: "))
+    {
+        anyhow::ensure!(
+            obj.trim() == model.object,
+            "{} holds a {} sample but {} was trained for {}",
+            args.trace.display(),
+            obj.trim(),
+            args.model.display(),
+            model.object
+        );
+    }
     let trace = Trace::from_csv(&text).with_context(|| format!("{}", args.trace.display()))?;
     let ex = model
         .explain(&trace)
