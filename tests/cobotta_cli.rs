@@ -1,0 +1,84 @@
+//! `ffpick sim-cobotta` end to end: start it as a process, point a copy of the cobotta profile at
+//! the address and symlinks it prints, drive the real client through it, stop it with SIGTERM.
+
+use ffpick::hw::CobottaRig;
+use ffpick::profile::Profile;
+use ffpick::rig::{Arm, Rig, SensorStream};
+use ffpick::safety::Guarded;
+use nix::sys::signal::{Signal, kill};
+use nix::unistd::Pid;
+use std::io::{BufRead, BufReader};
+use std::process::{Command, Stdio};
+
+#[test]
+fn sim_cobotta_serves_the_cobotta_profile_through_its_symlinks() {
+    let dir = std::env::temp_dir().join(format!("ffpick-simcobotta-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let links = [dir.join("tk01-1"), dir.join("tk01-2")];
+    let text = std::fs::read_to_string("profiles/m6-cobotta.toml")
+        .unwrap()
+        .replace("/tmp/ffpick-tk01-1", &links[0].display().to_string())
+        .replace("/tmp/ffpick-tk01-2", &links[1].display().to_string())
+        // CI machines are shared; see tests/cobotta_virtual.rs.
+        .replace("watchdog_ms = 20.0", "watchdog_ms = 250.0");
+    let profile_path = dir.join("cobotta.toml");
+    std::fs::write(&profile_path, &text).unwrap();
+
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ffpick"))
+        .args([
+            "sim-cobotta",
+            "--backing",
+            "kinematic",
+            "--listen",
+            "127.0.0.1:0",
+        ])
+        .arg("--profile")
+        .arg(&profile_path)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut out = BufReader::new(child.stdout.take().unwrap());
+    let mut lines = Vec::new();
+    let mut addr = String::new();
+    for _ in 0..4 {
+        let mut l = String::new();
+        out.read_line(&mut l).unwrap();
+        if let Some(a) = l.trim().strip_prefix("virtual COBOTTA: b-CAP on ") {
+            addr = a.to_string();
+        }
+        lines.push(l);
+    }
+    assert!(!addr.is_empty(), "{lines:?}");
+    assert!(
+        lines[1].contains("(linked as ") && lines[1].contains("tk01-1"),
+        "{lines:?}"
+    );
+    assert!(std::fs::symlink_metadata(&links[0]).unwrap().is_symlink());
+
+    let profile = Profile::from_toml(
+        &text.replace(
+            "bcap_addr = \"127.0.0.1:5007\"",
+            &format!("bcap_addr = \"{addr}\""),
+        ),
+        &profile_path,
+    )
+    .unwrap();
+    let mut rig = Guarded::new(CobottaRig::connect(&profile).unwrap(), &profile);
+    let to = rig.pose().translated_local(0.0, 0.0, 5.0);
+    rig.servo(to).unwrap();
+    for _ in 0..100 {
+        rig.next_sample().unwrap();
+    }
+    assert!(rig.pose().distance_mm(&to) < 0.01, "{}", rig.pose());
+    rig.shutdown().unwrap();
+
+    kill(Pid::from_raw(child.id() as i32), Signal::SIGTERM).unwrap();
+    let status = child.wait().unwrap();
+    let mut rest = String::new();
+    let _ = std::io::Read::read_to_string(&mut out, &mut rest);
+    assert!(status.success(), "{status} {rest}");
+    assert!(rest.contains("virtual COBOTTA stopped"), "{rest}");
+    assert!(std::fs::symlink_metadata(&links[0]).is_err());
+    let _ = std::fs::remove_dir_all(&dir);
+}
