@@ -29,14 +29,7 @@ fn backing_rig(profile: &ffpick::profile::Profile, which: &str) -> anyhow::Resul
             profile,
             KinematicRig::home(profile),
         ))),
-        "sim" => {
-            // The physics rig (issue: simulation) has not landed on this branch yet.
-            tracing::warn!("the physics simulation is not built yet; serving a kinematic rig");
-            Ok(Box::new(KinematicRig::new(
-                profile,
-                KinematicRig::home(profile),
-            )))
-        }
+        "sim" => Ok(Box::new(ffpick::sim::SimRig::new(profile)?)),
         other => anyhow::bail!("--backing must be \"sim\" or \"kinematic\", not {other:?}"),
     }
 }
