@@ -44,6 +44,16 @@ fn frames_parse_and_bad_ones_are_classified() {
             "{far:?}"
         );
     }
+    // Saturation bits follow the CHANNELS order (t11, t12, t21, t22, d1, d2).
+    use ffpick::hw::tk01::saturation_mask;
+    assert_eq!(
+        saturation_mask(&tk, &[r(4.0, 0.0, 2.0), r(0.0, -4.0, 0.15)]),
+        0b111001
+    );
+    assert_eq!(
+        saturation_mask(&tk, &[r(3.9, 0.0, 0.3), r(0.0, 0.0, 1.0)]),
+        0
+    );
     // What the virtual COBOTTA writes is what the driver reads.
     let x = r(-3.9, 0.1, 1.23);
     let line = format_frame(&x);

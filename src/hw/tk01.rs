@@ -60,6 +60,25 @@ pub fn format_frame(r: &FingerReading) -> String {
     format!("{:.2},{:.2},{:.3}\n", r.t1, r.t2, r.d)
 }
 
+/// Saturation bits in [`crate::sensor::CHANNELS`] order: a reading at either end of its range
+/// (the sensor clamps there, so the true value may lie beyond).
+pub fn saturation_mask(tk: &Tk01, r: &[FingerReading; 2]) -> u8 {
+    let c = &tk.cfg;
+    let tilt = |v: f64| v.abs() >= c.tilt_range_deg - 1e-9;
+    let dep = |v: f64| v <= c.depression_min_mm + 1e-9 || v >= c.depression_max_mm - 1e-9;
+    let bits = [
+        tilt(r[0].t1),
+        tilt(r[1].t1),
+        tilt(r[0].t2),
+        tilt(r[1].t2),
+        dep(r[0].d),
+        dep(r[1].d),
+    ];
+    bits.iter()
+        .enumerate()
+        .fold(0, |m, (i, b)| m | ((*b as u8) << i))
+}
+
 /// Splits a byte stream into lines. The bytes before the first newline after (re)opening are a
 /// partial frame and are skipped, not counted.
 #[derive(Debug, Default)]
@@ -117,7 +136,6 @@ struct FingerSlot {
     out_of_range: u64,
     /// Good frames overwritten before the stream consumed them.
     dropped: u64,
-    error: Option<String>,
 }
 
 #[derive(Debug, Default)]
@@ -144,6 +162,7 @@ pub struct Tk01Stream {
     threads: Vec<std::thread::JoinHandle<()>>,
     epoch: Instant,
     seq: u64,
+    tk: Tk01,
     period_ms: f64,
     /// How long `next_sample` waits for a frame pair before reporting a dead link.
     pub link_timeout: Duration,
@@ -177,6 +196,7 @@ impl Tk01Stream {
             threads,
             epoch,
             seq: 0,
+            tk: tk.clone(),
             period_ms: tk.cfg.period_ms,
             link_timeout,
             timing: Timing::default(),
@@ -215,11 +235,6 @@ impl Tk01Stream {
             .lock()
             .map_err(|_| RigError::Sensor("poisoned".into()))?;
         loop {
-            for (i, f) in g.fingers.iter().enumerate() {
-                if let Some(e) = &f.error {
-                    return Err(RigError::Sensor(format!("TK-01 finger {}: {e}", i + 1)));
-                }
-            }
             if g.fingers.iter().all(|f| f.fresh > 0) {
                 break;
             }
@@ -257,7 +272,7 @@ impl Tk01Stream {
             seq: self.seq,
             t,
             fingers: readings,
-            saturated: 0,
+            saturated: saturation_mask(&self.tk, &readings),
         };
         self.seq += 1;
         self.note_timing(t);
