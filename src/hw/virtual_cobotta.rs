@@ -2,7 +2,10 @@
 //! physics simulation in use, a kinematic rig in tests). A stepper thread advances the backing rig
 //! one sensor period at a time in real time (or `speed` × faster) and writes each finger's TK-01
 //! frames to a pseudo-terminal. Like the real controller it halts the arm when its watchdog sees no
-//! packet for `wdt` while in slave mode or moving, and when the connection drops.
+//! packet for `wdt` while in slave mode or moving, and when the connection drops. In slave mode it
+//! moves from where it is to each new slvMove target over one 8 ms slave cycle of world time
+//! (interpolating, as the controller does), so an 8 ms set-point stream sampled by the 5 ms
+//! sensor loop does not become a jerky staircase.
 //!
 //! [`FaultPlan`] makes it misbehave on purpose (stall, drop the connection, answer an error
 //! HRESULT) so the client's failure paths can be tested.
@@ -11,7 +14,7 @@ use super::HwError;
 use super::bcap::codec::{Packet, Variant};
 use super::bcap::wire::{WireError, read_packet};
 use super::bcap::{E_INVALID_STATE, E_INVALIDARG, E_NOTIMPL, Func, S_EXECUTING, S_OK};
-use super::cobotta::{from_cobotta, pose7, to_cobotta};
+use super::cobotta::{SLAVE_CYCLE, from_cobotta, pose7, to_cobotta};
 use super::pty::Pty;
 use super::tk01::format_frame;
 use crate::motion::Trapezoid;
@@ -69,12 +72,28 @@ struct Plan {
     t: f64,
 }
 
+#[derive(Debug, Clone, Copy)]
+struct SlaveTarget {
+    from: Pose,
+    to: Pose,
+    at: f64,
+}
+
+impl SlaveTarget {
+    fn at_time(&self, t: f64) -> Pose {
+        let f = ((t - self.at) / SLAVE_CYCLE.as_secs_f64()).clamp(0.0, 1.0);
+        self.from.lerp(&self.to, f)
+    }
+}
+
 struct State {
     rig: Box<dyn Rig>,
     motor: bool,
     armed: bool,
     slave: bool,
-    setpoint: Option<Pose>,
+    /// Slave mode: the controller moves from `from` to the newest slvMove target over one
+    /// 8 ms slave cycle starting at sim time `at` (it interpolates; it does not jump).
+    setpoint: Option<SlaveTarget>,
     plan: Option<Plan>,
     ext_speed: f64,
     last_packet: Instant,
@@ -82,6 +101,7 @@ struct State {
     error_stop: bool,
     log: Vec<String>,
     samples: u64,
+    period_s: f64,
 }
 
 impl State {
@@ -128,6 +148,7 @@ impl VirtualCobotta {
             error_stop: false,
             log: Vec::new(),
             samples: 0,
+            period_s,
         }));
         let stop = Arc::new(AtomicBool::new(false));
         let mut threads = Vec::new();
@@ -222,7 +243,8 @@ fn stepper(
                 s.slave = false;
                 s.halt("watchdog: no b-CAP packet within WDT");
             }
-            let mut target = s.setpoint;
+            let now = s.samples as f64 * period_s;
+            let mut target = s.setpoint.map(|sp| sp.at_time(now));
             if let Some(plan) = &mut s.plan {
                 plan.t += period_s;
                 let f = if plan.dist > 0.0 {
@@ -528,7 +550,16 @@ fn dispatch(s: &mut State, req: &Packet) -> (i32, Vec<Variant>) {
                                 ry: v[4],
                                 rz: v[5],
                             };
-                            s.setpoint = Some(from_cobotta(&p));
+                            let now = s.samples as f64 * s.period_s;
+                            let from = s
+                                .setpoint
+                                .map(|sp| sp.at_time(now))
+                                .unwrap_or_else(|| s.rig.pose());
+                            s.setpoint = Some(SlaveTarget {
+                                from,
+                                to: from_cobotta(&p),
+                                at: now,
+                            });
                             (S_OK, vec![cur_pos(s)])
                         }
                         _ => (E_INVALIDARG, vec![]),

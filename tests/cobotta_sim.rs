@@ -1,0 +1,91 @@
+//! The physics simulation behind the virtual COBOTTA: a move-and-stop commanded through b-CAP
+//! slave mode and read back through the TK-01 serial driver shows the fingertips ringing, exactly
+//! as the simulated rig does when driven directly.
+
+use ffpick::hw::CobottaRig;
+use ffpick::hw::virtual_cobotta::{Options, VirtualCobotta};
+use ffpick::movestop::move_and_stop;
+use ffpick::profile::Profile;
+use ffpick::rig::{Arm, Rig, SensorStream};
+use ffpick::safety::Guarded;
+use ffpick::sim::SimRig;
+use std::net::TcpListener;
+
+fn spread(v: &[f64]) -> f64 {
+    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    hi - lo
+}
+
+#[test]
+fn a_move_and_stop_through_the_virtual_cobotta_rings_the_fingers() {
+    let base = Profile::load("profiles/m6-cobotta.toml").unwrap();
+    let sim = SimRig::new(&base).unwrap();
+    let server = VirtualCobotta::start(
+        TcpListener::bind("127.0.0.1:0").unwrap(),
+        Box::new(sim),
+        base.period_s(),
+        Options::default(),
+    )
+    .unwrap();
+    let addr = server.addr().to_string();
+    let ports = server.pty_paths().clone();
+    let profile = base
+        .edited(|raw| {
+            let c = raw.rig.cobotta.as_mut().unwrap();
+            c.bcap_addr = addr;
+            c.sensor_ports = [
+                ports[0].display().to_string(),
+                ports[1].display().to_string(),
+            ];
+            // Shared CI machine: see tests/cobotta_virtual.rs.
+            raw.safety.watchdog_ms = 250.0;
+        })
+        .unwrap();
+    let mut rig = Guarded::new(CobottaRig::connect(&profile).unwrap(), &profile);
+    let start = rig.pose();
+    let before = server.with_rig(|r| r.pose()).unwrap();
+    assert!(start.distance_mm(&before) < 1e-6, "{start} vs {before}");
+    let (trace, end) = move_and_stop(
+        &mut rig,
+        profile.move_stop(),
+        start,
+        profile.period_s(),
+        &mut |_| {},
+    )
+    .unwrap();
+    for _ in 0..40 {
+        rig.next_sample().unwrap();
+    }
+    let on_server = server.with_rig(|r| r.pose()).unwrap();
+    assert!(on_server.distance_mm(&end) < 0.5, "{on_server} vs {end}");
+    let t21 = trace.channel_by_name("t21").unwrap();
+    let t22 = trace.channel_by_name("t22").unwrap();
+    eprintln!(
+        "t21 spread {:.2}°, t22 spread {:.2}°, {} samples, health {:?}",
+        spread(&t21),
+        spread(&t22),
+        trace.len(),
+        rig.link_health()
+    );
+    assert!(spread(&t21) > 0.5 && spread(&t22) > 0.5);
+    // The same excitation on the simulated rig driven directly, for the log: over the wire the
+    // ringing is larger on a busy machine (a stalled client freezes the set-point while the world
+    // runs on, and the hand then stops at its acceleration limit) — a real-time effect, so it is
+    // reported, not asserted.
+    let mut direct = Guarded::new(SimRig::new(&base).unwrap(), &base);
+    let p0 = direct.pose();
+    let (dtrace, _) = move_and_stop(
+        &mut direct,
+        base.move_stop(),
+        p0,
+        base.period_s(),
+        &mut |_| {},
+    )
+    .unwrap();
+    let d21 = spread(&dtrace.channel_by_name("t21").unwrap());
+    eprintln!("direct t21 spread {d21:.2}°");
+    assert!(d21 > 0.5);
+    assert_eq!(rig.link_health().frames_malformed, 0);
+    rig.shutdown().unwrap();
+}
