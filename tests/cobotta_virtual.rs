@@ -337,3 +337,29 @@ fn the_robot_thread_halts_when_nobody_reads_the_sensors_while_moving() {
     assert!(e.to_string().contains("sensor watchdog"), "{e}");
     rig.shutdown().unwrap();
 }
+
+#[test]
+fn robot_move_pose_strings_round_trip() {
+    use ffpick::hw::cobotta::move_string;
+    use ffpick::hw::virtual_cobotta::parse_move;
+    let p = Pose {
+        x: 250.0,
+        y: -60.5,
+        z: 85.25,
+        rx: 180.0,
+        ry: 0.0,
+        rz: -12.5,
+    };
+    let s = move_string(&p, 5);
+    assert_eq!(s, "@P P(250.000,-60.500,85.250,180.000,0.000,-12.500,5)");
+    assert_eq!(parse_move(&s), Some(p));
+    for bad in [
+        "",
+        "@P P(1,2)",
+        "P(1,2,3,4,5,nan,5)",
+        "@P J(1,2,3,4,5,6)",
+        "@P P(1,2,3,4,5,6",
+    ] {
+        assert_eq!(parse_move(bad), None, "{bad}");
+    }
+}
