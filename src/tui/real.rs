@@ -1,20 +1,24 @@
-//! [`Services`] on the real library: the rig the profile names, the profile's dataset and model,
-//! the campaign runner and its records.
+//! [`Services`] on the real library: the rig the profile names, the profile's dataset and model
+//! (`dataset`, `estimate`), and campaigns written by `records` exactly as `ffpick campaign`
+//! writes them.
 
-use super::event::{CapturedView, DatasetView, TrainView};
+use super::event::{AppEvent, CapturedView, DatasetView, PlanRow, TaskLine, TrainView};
 use super::services::{CampaignCtx, Services};
 use super::worker::SharedRig;
 use crate::counting::CountEstimator;
+use crate::dataset::{self, CaptureError, DATASETS_DIR, Dataset, Labels, MANIFEST};
+use crate::estimate::{Model, train};
+use crate::motion::move_linear;
 use crate::profile::{Profile, RigKind};
 use crate::rig::{GraspPose, Rig};
+use crate::rng::Rng;
+use crate::trace::Trace;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use std::sync::mpsc::Sender;
 
 #[derive(Debug, Default)]
 pub struct RealServices;
-
-fn missing(what: &str) -> String {
-    format!("{what} is not built into this ffpick yet")
-}
 
 /// The rig the profile names: the rapier simulation or the COBOTTA over b-CAP.
 pub fn open_rig(profile: &Profile) -> Result<Box<dyn Rig>, String> {
@@ -28,38 +32,229 @@ pub fn open_rig(profile: &Profile) -> Result<Box<dyn Rig>, String> {
     }
 }
 
+fn open_dataset(profile: &Profile) -> Result<Dataset, String> {
+    Dataset::create_or_open(DATASETS_DIR, &profile.estimator().dataset).map_err(|e| e.to_string())
+}
+
+fn view(ds: &Dataset) -> DatasetView {
+    let plan = ds.plan();
+    DatasetView {
+        name: ds.name().to_string(),
+        rows: plan
+            .cells
+            .iter()
+            .map(|c| PlanRow {
+                count: c.count,
+                pose: c.pose,
+                have: c.done,
+                want: c.target,
+            })
+            .collect(),
+        total: ds.len() as u32,
+    }
+}
+
+fn label(count: u32, pose: Option<GraspPose>) -> String {
+    PlanRow {
+        count,
+        pose: if count == 1 { pose } else { None },
+        have: 0,
+        want: 0,
+    }
+    .label()
+}
+
+fn unix_now() -> u64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs())
+}
+
+/// Advance samples until the jaws stop (at most 5 s of rig time).
+fn wait_jaws(rig: &mut dyn Rig, profile: &Profile) -> Result<(), String> {
+    for _ in 0..(5.0 / profile.period_s()) as u32 {
+        if !rig.jaws_busy() {
+            return Ok(());
+        }
+        rig.next_sample().map_err(|e| e.to_string())?;
+    }
+    Err("the gripper did not settle within 5 s".into())
+}
+
+/// Real rig: the technician has placed the bolts between the open fingers; close, record the
+/// move-and-stop, come back and open again (as `ffpick capture` does).
+fn technician_sample(rig: &mut dyn Rig, profile: &Profile) -> Result<Trace, String> {
+    let g = profile.grasp();
+    let err = |e: crate::rig::RigError| e.to_string();
+    rig.grip(g.close_force_n, g.close_speed_mm_s).map_err(err)?;
+    wait_jaws(rig, profile)?;
+    let start = rig.pose();
+    let trace = dataset::record_move_stop(rig, profile).map_err(|e| e.to_string())?;
+    let m = profile.move_stop();
+    let here = rig.pose();
+    move_linear(
+        rig,
+        here,
+        start,
+        m.speed_mm_s.min(100.0),
+        m.accel_mm_s2,
+        profile.period_s(),
+        &mut |_| {},
+    )
+    .map_err(err)?;
+    rig.open_to(g.open_width_mm, g.close_speed_mm_s)
+        .map_err(err)?;
+    wait_jaws(rig, profile)?;
+    Ok(trace)
+}
+
+/// Take the newest sample out of the manifest (rewritten atomically); its file moves to
+/// `discarded/` so nothing is lost by a slip of the finger.
+fn discard_last(ds: &Dataset) -> Result<String, String> {
+    let last = ds.entries().last().ok_or("the dataset is empty")?.clone();
+    let dir = ds.dir();
+    let manifest = dir.join(MANIFEST);
+    let text = std::fs::read_to_string(&manifest).map_err(|e| format!("{MANIFEST}: {e}"))?;
+    let mut lines: Vec<&str> = text.lines().collect();
+    // Drop everything from the last line that names the file (a torn tail goes with it).
+    let at = lines
+        .iter()
+        .rposition(|l| {
+            serde_json::from_str::<dataset::SampleMeta>(l).is_ok_and(|m| m.file == last.file)
+        })
+        .ok_or("the last sample is not in the manifest")?;
+    lines.truncate(at);
+    let mut out = lines.join("\n");
+    if !out.is_empty() {
+        out.push('\n');
+    }
+    let tmp = dir.join(format!(".{MANIFEST}.tmp"));
+    std::fs::write(&tmp, out).map_err(|e| e.to_string())?;
+    std::fs::rename(&tmp, &manifest).map_err(|e| e.to_string())?;
+    let bin = dir.join("discarded");
+    std::fs::create_dir_all(&bin).map_err(|e| e.to_string())?;
+    let mut to = bin.join(&last.file);
+    let mut k = 1;
+    while to.exists() {
+        to = bin.join(format!("{}.{k}", last.file));
+        k += 1;
+    }
+    std::fs::rename(dir.join(&last.file), &to).map_err(|e| e.to_string())?;
+    Ok(last.file)
+}
+
 impl Services for RealServices {
     fn open_rig(&self, profile: &Profile) -> Result<Box<dyn Rig>, String> {
         open_rig(profile)
     }
 
-    fn dataset(&self, _profile: &Profile) -> Result<DatasetView, String> {
-        Err(missing("dataset capture"))
+    fn dataset(&self, profile: &Profile) -> Result<DatasetView, String> {
+        open_dataset(profile).map(|d| view(&d))
     }
 
     fn capture(
         &self,
+        rig: &mut dyn Rig,
+        profile: &Profile,
+        count: u32,
+        pose: Option<GraspPose>,
+    ) -> Result<(CapturedView, DatasetView), String> {
+        let mut ds = open_dataset(profile)?;
+        let plan = ds.plan();
+        let staged = profile.rig().kind == RigKind::Sim;
+        let base_seed = profile.rig().sim.as_ref().map_or(1, |s| s.seed);
+        let seed = Rng::derive(base_seed, ds.len() as u64);
+        rig.begin_task(seed).map_err(|e| e.to_string())?;
+        // Two-bolt samples cycle the poses, as `ffpick capture` does.
+        let stage_pose = pose.or_else(|| {
+            (count == 2).then(|| {
+                let done = plan
+                    .cells
+                    .iter()
+                    .find(|c| c.count == 2)
+                    .map_or(0, |c| c.done);
+                GraspPose::ALL[(done % 4) as usize]
+            })
+        });
+        let (trace, pose) = if staged {
+            match dataset::capture_one(rig, profile, count, stage_pose) {
+                Ok(t) => (t, stage_pose.filter(|_| count > 0)),
+                Err(CaptureError::NeedsTechnician) => (technician_sample(rig, profile)?, pose),
+                Err(e) => return Err(e.to_string()),
+            }
+        } else {
+            (technician_sample(rig, profile)?, pose)
+        };
+        let mut labels = Labels::new(profile, count, pose, &rig.describe());
+        labels.seed = staged.then_some(seed);
+        labels.timestamp = dataset::utc_timestamp(unix_now());
+        let meta = ds.append(&trace, &labels).map_err(|e| e.to_string())?;
+        Ok((
+            CapturedView {
+                label: label(count, pose),
+                id: meta.file,
+                trace,
+            },
+            view(&ds),
+        ))
+    }
+
+    fn discard_last(&self, profile: &Profile) -> Result<(String, DatasetView), String> {
+        let ds = open_dataset(profile)?;
+        let file = discard_last(&ds)?;
+        Ok((file, view(&open_dataset(profile)?)))
+    }
+
+    fn load_model(&self, profile: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, String> {
+        let path = Path::new(&profile.estimator().model);
+        if !path.exists() {
+            return Ok(None);
+        }
+        let m = Model::load(path).map_err(|e| e.to_string())?;
+        m.check_compatible(profile).map_err(|e| e.to_string())?;
+        Ok(Some(Arc::new(m)))
+    }
+
+    fn train(&self, profile: &Profile) -> Result<(TrainView, Arc<dyn CountEstimator>), String> {
+        let ds = open_dataset(profile)?;
+        let (samples, report) = ds.load().map_err(|e| e.to_string())?;
+        for s in &report.skipped {
+            tracing::warn!("training: skipped {s}");
+        }
+        let (model, r) = train(&samples, profile, false).map_err(|e| e.to_string())?;
+        let path = PathBuf::from(&profile.estimator().model);
+        if let Some(dir) = path.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+        }
+        model.save(&path).map_err(|e| e.to_string())?;
+        let hash = model.model_hash();
+        Ok((
+            TrainView {
+                samples: samples.len(),
+                test_accuracy: r.test_accuracy,
+                cv_accuracy: r.cv_accuracy,
+                confusion: r.confusion,
+                c: r.c,
+                gamma: r.gamma,
+                model_path: path.display().to_string(),
+                model_hash: hash,
+            },
+            Arc::new(model),
+        ))
+    }
+
+    fn try_pick(
+        &self,
         _rig: &mut dyn Rig,
         _profile: &Profile,
-        _count: u32,
-        _pose: Option<GraspPose>,
-    ) -> Result<(CapturedView, DatasetView), String> {
-        Err(missing("dataset capture"))
-    }
-
-    fn discard_last(&self, _profile: &Profile) -> Result<(String, DatasetView), String> {
-        Err(missing("dataset capture"))
-    }
-
-    fn load_model(&self, _profile: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, String> {
-        Ok(None)
-    }
-
-    fn train(&self, _profile: &Profile) -> Result<(TrainView, Arc<dyn CountEstimator>), String> {
-        Err(missing("training"))
+        _model: Option<Arc<dyn CountEstimator>>,
+        _seed: u64,
+        _events: &Sender<AppEvent>,
+    ) -> Result<TaskLine, String> {
+        Err("the pick pipeline is not built into this ffpick yet".into())
     }
 
     fn campaign(&self, _rig: SharedRig, _ctx: &CampaignCtx) -> Result<(), String> {
-        Err(missing("the campaign runner"))
+        Err("the campaign runner is not built into this ffpick yet".into())
     }
 }
