@@ -514,6 +514,14 @@ pub fn update(app: &mut App, action: Action) {
 pub fn apply_event(app: &mut App, ev: AppEvent) {
     match ev {
         AppEvent::Key(_) | AppEvent::Resize => {}
+        AppEvent::Terminate => {
+            tracing::warn!("ui: terminated by a signal; stopping the rig");
+            app.confirm = None;
+            app.input = None;
+            if !app.quitting {
+                app.quit();
+            }
+        }
         AppEvent::RigReady { describe } => {
             tracing::info!("ui: rig ready: {describe}");
             app.notice(format!("rig ready: {describe}"));
@@ -628,7 +636,10 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
             app.notice(format!("pick: {text}"));
             app.live.last_try = Some(text);
         }
-        AppEvent::Notice(n) => app.notice(n),
+        AppEvent::Notice(n) => {
+            tracing::info!("ui: {n}");
+            app.notice(n);
+        }
         AppEvent::WorkerStopped => {
             app.capture.busy = false;
             app.live.trying = false;

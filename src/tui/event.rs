@@ -152,6 +152,8 @@ impl Job {
 pub enum AppEvent {
     Key(KeyEvent),
     Resize,
+    /// SIGTERM or SIGHUP (the SSH session dropped): quit safely without asking.
+    Terminate,
     /// The worker opened the rig.
     RigReady {
         describe: String,

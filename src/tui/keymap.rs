@@ -42,7 +42,11 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
     }
     let ctrl = key.modifiers.contains(KeyModifiers::CONTROL);
     if ctrl && key.code == KeyCode::Char('c') {
-        return Some(Action::Quit);
+        // A second Ctrl-C answers the "quit while busy?" question with yes.
+        return Some(match app.confirm {
+            Some(super::app::Confirm::QuitWhileBusy) => Action::Confirm(true),
+            _ => Action::Quit,
+        });
     }
     if app.confirm.is_some() {
         return match key.code {

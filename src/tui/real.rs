@@ -249,6 +249,7 @@ impl Services for RealServices {
         _profile: &Profile,
         _model: Option<Arc<dyn CountEstimator>>,
         _seed: u64,
+        _control: &super::shared::RunControl,
         _events: &Sender<AppEvent>,
     ) -> Result<TaskLine, String> {
         Err("the pick pipeline is not built into this ffpick yet".into())

@@ -153,6 +153,14 @@ pub fn run(profile: Profile, services: Arc<dyn Services>) -> std::io::Result<()>
     let worker = spawn_rig_worker(shared.clone(), cmd_rx)?;
     spawn_trainer(shared, train_rx)?;
 
+    {
+        let tx = tx.clone();
+        if let Err(e) = ctrlc::set_handler(move || {
+            let _ = tx.send(AppEvent::Terminate);
+        }) {
+            tracing::warn!("no signal handler: {e}");
+        }
+    }
     let mut terminal = ratatui::try_init()?;
     quiet_worker_panics();
     let stop_input = Arc::new(AtomicBool::new(false));

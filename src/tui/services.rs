@@ -55,6 +55,7 @@ pub trait Services: Send + Sync + 'static {
         _profile: &Profile,
         _model: Option<Arc<dyn CountEstimator>>,
         _seed: u64,
+        _control: &RunControl,
         _events: &Sender<AppEvent>,
     ) -> Result<TaskLine, String> {
         Err("single picks are not available here".into())

@@ -67,6 +67,10 @@ impl ModelSlot {
     }
 }
 
+/// Called on abort before the flags change, so a job's own stop flag (the campaign runner's)
+/// is set first and the job ends the way it expects to.
+pub type AbortHook = Box<dyn Fn() + Send + Sync>;
+
 /// Pause and stop flags of a running job (campaign or capture), set by the UI.
 #[derive(Clone, Default)]
 pub struct RunControl {
@@ -74,6 +78,7 @@ pub struct RunControl {
     stop: Arc<AtomicBool>,
     /// Quit: abandon even the task in flight (the rig is halted right away).
     abort: Arc<AtomicBool>,
+    on_abort: Arc<Mutex<Option<AbortHook>>>,
 }
 
 impl RunControl {
@@ -93,8 +98,21 @@ impl RunControl {
     }
     /// Stop now, mid-task.
     pub fn abort(&self) {
+        if let Some(hook) = self
+            .on_abort
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .as_ref()
+        {
+            hook();
+        }
         self.abort.store(true, Ordering::SeqCst);
         self.stop();
+    }
+
+    /// Install (or with `None` remove) the hook `abort` calls first.
+    pub fn set_abort_hook(&self, hook: Option<AbortHook>) {
+        *self.on_abort.lock().unwrap_or_else(|p| p.into_inner()) = hook;
     }
     pub fn is_aborted(&self) -> bool {
         self.abort.load(Ordering::SeqCst)

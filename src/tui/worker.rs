@@ -340,8 +340,14 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
                         let seed = crate::rng::Rng::derive(p.campaign().seed ^ TRY_SALT, tries);
                         let mut handle = r.clone();
                         let res = guarded("pick", || {
-                            sh.services
-                                .try_pick(&mut handle, &p, sh.model.get(), seed, &sh.events)
+                            sh.services.try_pick(
+                                &mut handle,
+                                &p,
+                                sh.model.get(),
+                                seed,
+                                &sh.control,
+                                &sh.events,
+                            )
                         });
                         r.lock().flush();
                         send(AppEvent::Phase("idle".into()));
