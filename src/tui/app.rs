@@ -577,7 +577,8 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
             c.total = trials;
             c.estimation = estimation;
             c.push_log(format!("record: {}", dir.display()));
-            c.dir = Some(dir);
+            c.dir = Some(dir.clone());
+            app.notice(format!("campaign running; record {}", dir.display()));
         }
         AppEvent::CampaignTask {
             line,
@@ -617,7 +618,12 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
                 }
                 Job::Campaign => {
                     if app.campaign.active() {
-                        app.campaign.phase = CampaignPhase::Finished { stopped: true };
+                        // Refused before it began (no model, …): back to idle, not "stopped".
+                        app.campaign.phase = if app.campaign.dir.is_none() {
+                            CampaignPhase::Idle
+                        } else {
+                            CampaignPhase::Finished { stopped: true }
+                        };
                     }
                 }
                 Job::Rig => app.rig = Some("no rig".to_string()),
