@@ -302,3 +302,23 @@ fn train_cli_prints_the_json_shape_and_estimate_prints_votes() {
         "{text}"
     );
 }
+
+#[test]
+fn spectra_plot_is_an_svg_with_every_class_pose_and_the_band() {
+    let p = profile();
+    let set = synthetic_set(&p, 7);
+    let svg = estimate::plot::spectra_svg(&set, &p, Some([5.0, 17.5])).unwrap();
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    // Three class means and four pose means.
+    assert_eq!(svg.matches("<polyline").count(), 7);
+    for label in [
+        "0 bolts (n=20)",
+        "1 bolt (n=20)",
+        "2 bolts (n=20)",
+        "pose 4 (n=5)",
+    ] {
+        assert!(svg.contains(label), "{label}");
+    }
+    assert!(svg.contains("band 2–20 Hz") && svg.contains("suggested 5.0–17.5 Hz"));
+    assert!(!svg.contains("NaN") && !svg.contains("inf"));
+}

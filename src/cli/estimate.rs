@@ -44,27 +44,34 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         .explain(&trace)
         .with_context(|| format!("{}", args.trace.display()))?;
     let v = ex.vote;
-    println!(
+    let mut out = String::new();
+    use std::fmt::Write as _;
+    writeln!(
+        out,
         "estimate: {} bolt{}{}",
         v.class,
         if v.class == 1 { "" } else { "s" },
         if v.class == 2 { " (two or more)" } else { "" }
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "votes: 0 bolts {}, 1 bolt {}, 2 bolts {}",
         v.votes[0], v.votes[1], v.votes[2]
-    );
+    )?;
     for (pair, f) in &ex.decisions {
         let winner = if *f >= 0.0 { pair[0] } else { pair[1] };
-        println!("  {} vs {}: {f:+.3} -> {winner}", pair[0], pair[1]);
+        writeln!(out, "  {} vs {}: {f:+.3} -> {winner}", pair[0], pair[1])?;
     }
-    println!(
+    writeln!(
+        out,
         "model: {} {}, {}–{} Hz on {}",
         model.object,
         args.model.display(),
         model.features.band_hz[0],
         model.features.band_hz[1],
         model.features.channels.join(",")
-    );
+    )?;
+    // A closed pipe (`| head -1`) is the reader's choice, not an error worth a panic.
+    let _ = std::io::Write::write_all(&mut std::io::stdout(), out.as_bytes());
     Ok(ExitCode::SUCCESS)
 }
