@@ -137,7 +137,8 @@ impl SimRig {
     }
 
     /// The hand's start pose of a task: above the source bin at the approach height, with a
-    /// seeded offset and yaw so tasks on one pile dig in different places.
+    /// seeded horizontal offset so tasks on one pile dig in different places (the yaw stays the
+    /// bin's, so the move-and-stop runs along the bin's x).
     pub fn start_pose(&self, task_seed: u64) -> Pose {
         let mut r = Rng::new(Rng::derive(task_seed, 0x57a27));
         let bin = &self.bins[0];
@@ -153,7 +154,7 @@ impl SimRig {
             z: bin.center_mm[2] + self.approach_height_mm,
             rx: 0.0,
             ry: 0.0,
-            rz: bin.yaw_deg + r.range(-45.0, 45.0),
+            rz: bin.yaw_deg,
         }
     }
 
@@ -187,7 +188,7 @@ impl SimRig {
     /// One physics step with the hand and jaws advanced first.
     fn step_physics(&mut self) {
         let dt = self.world.integration_parameters.dt as f64;
-        let squeeze = readout::squeeze_n(self.last, &self.hand);
+        let squeeze = readout::squeeze_n(&self.world, &self.hand);
         self.hand.advance(&mut self.world, dt, squeeze);
         self.world.step();
         self.t += dt;
@@ -219,6 +220,16 @@ impl SimRig {
 
     pub(crate) fn add_bolts(&mut self, handles: &[RigidBodyHandle]) {
         self.bolts.extend_from_slice(handles);
+    }
+
+    /// Raw impulses of both sheet joints (debugging the gripper force model).
+    pub fn joint_impulses(&self) -> [[f32; 6]; 2] {
+        self.hand.joints.map(|j| {
+            self.world
+                .impulse_joints
+                .get(j)
+                .map_or([0.0; 6], |j| j.impulses)
+        })
     }
 
     /// Handles of every bolt in the world (pile, then staged).
