@@ -104,7 +104,9 @@ fn pose_transform_is_tool_down_and_its_own_inverse() {
 #[test]
 fn a_session_follows_the_documented_sequence_and_tracks_set_points() {
     let (server, profile) = start(FaultPlan::default());
+    let t_connect = Instant::now();
     let mut rig = Guarded::new(CobottaRig::connect(&profile).unwrap(), &profile);
+    let connected_in = t_connect.elapsed();
     let home = rig.pose();
     assert!(
         home.distance_mm(&Pose::at(250.0, -60.0, 85.0)) < 1e-6,
@@ -137,6 +139,12 @@ fn a_session_follows_the_documented_sequence_and_tracks_set_points() {
     let h = rig.link_health();
     assert!(h.frames_ok > 200 && h.frames_malformed == 0, "{h:?}");
     assert!(rig.inner().slave_cycles() > 10);
+    let run = t_connect.elapsed().as_secs_f64();
+    eprintln!(
+        "connect {connected_in:?}; {} slvMove in {run:.2} s = {:.1} ms per slave cycle; {h:?}",
+        rig.inner().slave_cycles(),
+        run * 1e3 / rig.inner().slave_cycles() as f64
+    );
     rig.shutdown().unwrap();
     let log = server.log();
     assert_in_order(
