@@ -67,10 +67,12 @@ fn sim_cobotta_serves_the_cobotta_profile_through_its_symlinks() {
     let mut rig = Guarded::new(CobottaRig::connect(&profile).unwrap(), &profile);
     let to = rig.pose().translated_local(0.0, 0.0, 5.0);
     rig.servo(to).unwrap();
-    for _ in 0..100 {
+    // Until the slave cycle has delivered the last set-point (bounded: a busy machine is slow).
+    let t0 = std::time::Instant::now();
+    while rig.pose().distance_mm(&to) >= 0.01 {
         rig.next_sample().unwrap();
+        assert!(t0.elapsed().as_secs() < 5, "{}", rig.pose());
     }
-    assert!(rig.pose().distance_mm(&to) < 0.01, "{}", rig.pose());
     rig.shutdown().unwrap();
 
     kill(Pid::from_raw(child.id() as i32), Signal::SIGTERM).unwrap();

@@ -54,11 +54,12 @@ fn a_move_and_stop_through_the_virtual_cobotta_rings_the_fingers() {
         &mut |_| {},
     )
     .unwrap();
-    for _ in 0..40 {
+    // The virtual arm arrives (bounded wait: a busy machine is slow).
+    let t0 = std::time::Instant::now();
+    while server.with_rig(|r| r.pose()).unwrap().distance_mm(&end) >= 0.5 {
         rig.next_sample().unwrap();
+        assert!(t0.elapsed().as_secs() < 5, "arm never arrived at {end}");
     }
-    let on_server = server.with_rig(|r| r.pose()).unwrap();
-    assert!(on_server.distance_mm(&end) < 0.5, "{on_server} vs {end}");
     let t21 = trace.channel_by_name("t21").unwrap();
     let t22 = trace.channel_by_name("t22").unwrap();
     eprintln!(

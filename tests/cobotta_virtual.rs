@@ -17,7 +17,7 @@ use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
 fn start(faults: FaultPlan) -> (VirtualCobotta, Profile) {
-    start_with(faults, 250.0)
+    start_with(faults, 1000.0)
 }
 
 fn start_with(faults: FaultPlan, watchdog_ms: f64) -> (VirtualCobotta, Profile) {
@@ -44,7 +44,7 @@ fn start_with(faults: FaultPlan, watchdog_ms: f64) -> (VirtualCobotta, Profile) 
                 ports[0].display().to_string(),
                 ports[1].display().to_string(),
             ];
-            c.timeout_ms = 200;
+            c.timeout_ms = 500;
             // A shared 2-core CI machine deschedules threads for tens of ms; the 20 ms watchdog
             // is tested on its own (src/safety.rs), here it must not pre-empt the faults.
             raw.safety.watchdog_ms = watchdog_ms;
@@ -115,10 +115,12 @@ fn a_session_follows_the_documented_sequence_and_tracks_set_points() {
     let target = home.translated_local(10.0, 0.0, -5.0);
     drive(&mut rig, target, 80).unwrap();
     // Let the 8 ms slave cycle deliver the last set-point.
-    for _ in 0..40 {
+    // Until the slave cycle has delivered the last set-point (bounded: a busy machine is slow).
+    let t0 = std::time::Instant::now();
+    while rig.pose().distance_mm(&target) >= 0.01 {
         rig.next_sample().unwrap();
+        assert!(t0.elapsed().as_secs() < 5, "{}", rig.pose());
     }
-    assert!(rig.pose().distance_mm(&target) < 0.01, "{}", rig.pose());
     let on_server = server.with_rig(|r| r.pose()).unwrap();
     assert!(on_server.distance_mm(&target) < 0.01);
     // The gripper: position mode, then force mode; busy until the controller says done.
@@ -180,15 +182,15 @@ fn robot_move_waits_through_keepalives() {
     let mut s = Session::open(
         &c.bcap_addr,
         "localhost",
-        Duration::from_millis(200),
+        Duration::from_millis(300),
         [100.0; 3],
     )
     .unwrap();
     let home = s.hand_pose().unwrap();
-    let target = home.translated_local(0.0, 30.0, 0.0);
-    // 30 mm at 150 mm/s with 1000 mm/s² ramps ≈ 0.35 s: longer than the 200 ms reply timeout.
+    let target = home.translated_local(0.0, 60.0, 0.0);
+    // 60 mm at 150 mm/s with 1000 mm/s² ramps = 0.55 s: longer than the 300 ms reply timeout.
     s.move_linear(&target).unwrap();
-    assert!(s.client.keepalives >= 3, "{}", s.client.keepalives);
+    assert!(s.client.keepalives >= 5, "{}", s.client.keepalives);
     assert!(s.hand_pose().unwrap().distance_mm(&target) < 1e-6);
     assert!(s.teardown().is_none());
     assert_in_order(&server.log(), &["Robot_Move", "Service_Stop"]);
@@ -234,7 +236,7 @@ fn a_stalled_controller_times_out_and_its_watchdog_halts_the_arm() {
     let e = drive_until_error(&mut rig);
     assert_eq!(
         e.to_string(),
-        "robot: Robot_Execute \"slvMove\": no reply within 200 ms"
+        "robot: Robot_Execute \"slvMove\": no reply within 500 ms"
     );
     // The client could not reach the controller to halt it; the controller's WDT did.
     wait_for(&server, "halt: watchdog");
