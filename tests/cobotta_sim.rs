@@ -90,3 +90,16 @@ fn a_move_and_stop_through_the_virtual_cobotta_rings_the_fingers() {
     assert_eq!(rig.link_health().frames_malformed, 0);
     rig.shutdown().unwrap();
 }
+
+#[test]
+fn the_guard_leaves_a_simulated_move_and_stop_bit_identical() {
+    let p = Profile::load("profiles/m6-sim.toml").unwrap();
+    let mut bare = SimRig::new(&p).unwrap();
+    let mut guarded = Guarded::new(SimRig::new(&p).unwrap(), &p);
+    let (s0, s1) = (bare.pose(), guarded.pose());
+    assert_eq!(s0, s1);
+    let (a, _) = move_and_stop(&mut bare, p.move_stop(), s0, p.period_s(), &mut |_| {}).unwrap();
+    let (b, _) = move_and_stop(&mut guarded, p.move_stop(), s1, p.period_s(), &mut |_| {}).unwrap();
+    assert_eq!(a.to_csv(), b.to_csv());
+    assert_eq!(guarded.stats.limited_cycles, 0);
+}
