@@ -39,6 +39,9 @@ struct Shared {
     measured: Pose,
     jaw_width: f64,
     jaws_busy: bool,
+    /// Gripper commands issued by the caller / executed by the robot thread: a poll answered
+    /// before the newest command ran must not clear `jaws_busy`.
+    hand_issued: u64,
     fault: Option<String>,
     /// When the main thread last took a sample (robot-thread watchdog).
     last_sample_at: Instant,
@@ -106,6 +109,7 @@ impl CobottaRig {
             measured,
             jaw_width: width,
             jaws_busy: false,
+            hand_issued: 0,
             fault: None,
             last_sample_at: Instant::now(),
             slave_cycles: 0,
@@ -193,6 +197,7 @@ fn robot_loop(
 ) -> Session {
     let mut next = Instant::now();
     let backstop = (watchdog * 5).max(Duration::from_millis(100));
+    let mut hand_done = 0u64;
     let mut cycle = 0u64;
     let fail = |session: &mut Session, why: String, halt: bool| {
         tracing::error!("COBOTTA: {why}");
@@ -221,8 +226,14 @@ fn robot_loop(
                 Cmd::OpenTo {
                     width_mm,
                     speed_pct,
-                } => session.hand_move_a(width_mm, speed_pct),
-                Cmd::Grip { force_pct } => session.hand_move_h(force_pct, true),
+                } => {
+                    hand_done += 1;
+                    session.hand_move_a(width_mm, speed_pct)
+                }
+                Cmd::Grip { force_pct } => {
+                    hand_done += 1;
+                    session.hand_move_h(force_pct, true)
+                }
             };
             if let Err(e) = r {
                 let dead = e.link_dead();
@@ -284,7 +295,7 @@ fn robot_loop(
             match polled {
                 Ok((b, w)) => {
                     let mut g = lock(&shared);
-                    g.jaws_busy = b;
+                    g.jaws_busy = b || g.hand_issued != hand_done;
                     g.jaw_width = w;
                 }
                 Err(e) => {
@@ -341,7 +352,11 @@ impl Arm for CobottaRig {
 impl Gripper for CobottaRig {
     fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
         self.check()?;
-        lock(&self.shared).jaws_busy = true;
+        {
+            let mut g = lock(&self.shared);
+            g.jaws_busy = true;
+            g.hand_issued += 1;
+        }
         self.send(Cmd::OpenTo {
             width_mm,
             speed_pct: (speed_mm_s / HAND_MAX_SPEED_MM_S * 100.0).clamp(1.0, 100.0),
@@ -351,7 +366,11 @@ impl Gripper for CobottaRig {
     /// HandMoveH has no speed argument; the controller closes at its own force-mode speed.
     fn grip(&mut self, force_n: f64, _speed_mm_s: f64) -> Result<(), RigError> {
         self.check()?;
-        lock(&self.shared).jaws_busy = true;
+        {
+            let mut g = lock(&self.shared);
+            g.jaws_busy = true;
+            g.hand_issued += 1;
+        }
         self.send(Cmd::Grip {
             force_pct: (force_n / HAND_MAX_FORCE_N * 100.0).clamp(1.0, 100.0),
         })
