@@ -373,3 +373,30 @@ fn robot_move_pose_strings_round_trip() {
         assert_eq!(parse_move(bad), None, "{bad}");
     }
 }
+
+#[test]
+fn a_halt_stops_the_arm_and_the_rig_stays_usable() {
+    let (server, profile) = start(FaultPlan::default());
+    let mut rig = Guarded::new(CobottaRig::connect(&profile).unwrap(), &profile);
+    let home = rig.pose();
+    drive(&mut rig, home.translated_local(3.0, 0.0, 0.0), 20).unwrap();
+    rig.halt().unwrap();
+    wait_for(&server, "halt: Robot_Halt");
+    let back = home.translated_local(0.0, 2.0, 0.0);
+    drive(&mut rig, back, 20).unwrap();
+    let t0 = Instant::now();
+    while rig.pose().distance_mm(&back) >= 0.01 {
+        rig.next_sample().unwrap();
+        assert!(t0.elapsed().as_secs() < 5, "{}", rig.pose());
+    }
+    rig.shutdown().unwrap();
+    assert_in_order(
+        &server.log(),
+        &[
+            "Robot_Halt",
+            "Robot_Execute \"slvChangeMode\"",
+            "Robot_Execute \"slvMove\"",
+            "Service_Stop",
+        ],
+    );
+}

@@ -220,8 +220,10 @@ fn robot_loop(
             let r = match cmd {
                 Cmd::Shutdown => return session,
                 Cmd::Halt => {
+                    // Stop now, then take slave mode again so the rig stays usable (the
+                    // controller may leave slave mode on a halt).
                     lock(&shared).setpoint = None;
-                    session.halt()
+                    session.halt().and_then(|()| session.enter_slave())
                 }
                 Cmd::OpenTo {
                     width_mm,
