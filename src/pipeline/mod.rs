@@ -1,2 +1,248 @@
-//! The pick → detect → estimate → place state machine on the rig traits (paper Fig. 1).
-//! (Issue 5 — not built yet.)
+//! The pick → detect → estimate → place state machine on the rig traits (paper Fig. 1), the same
+//! code for the simulation, the virtual COBOTTA and the real one.
+//!
+//! One task = pick until exactly one bolt is believed held, place it, done — or give up after
+//! `campaign.max_attempts` picks or `campaign.task_budget_s` of rig time. Time is the sensor
+//! stream: every step pulls samples from the rig, and the task's duration is rig sample time.
+//! Ground truth (simulated rigs only) is copied into the outcome for scoring; no decision reads it.
+
+mod geometry;
+mod run;
+
+pub use geometry::{clamp_to_bin, move_stop_start, random_start};
+pub use run::run_task;
+
+use crate::counting::CountEstimate;
+use crate::grasp::GraspChecks;
+use crate::pose::Pose;
+use crate::rig::RigError;
+use crate::sensor::Sample;
+use serde::{Deserialize, Serialize};
+
+/// Phases of one pick attempt, in the order they normally run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Phase {
+    /// Open the jaws and move above the random start point.
+    Approach,
+    /// Blind descent: Eq. 3 lowers the hand until a fingertip touches the pile.
+    Descent,
+    /// Full 5-DoF feedback (Eqs. 1–5) until the fingers sit in the pile.
+    Feedback,
+    /// Close in force mode; grasp check 1 right after.
+    Close,
+    /// Lift clear of the pile; grasp check 2 before the move-and-stop.
+    Lift,
+    /// The move-and-stop excitation (estimation only).
+    MoveStop,
+    /// Carry the hand over the output bin.
+    Transport,
+    /// Open over the output bin.
+    Place,
+    /// Open over the pick bin to let go of a rejected grasp.
+    DropBack,
+}
+
+impl Phase {
+    pub const ALL: [Phase; 9] = [
+        Phase::Approach,
+        Phase::Descent,
+        Phase::Feedback,
+        Phase::Close,
+        Phase::Lift,
+        Phase::MoveStop,
+        Phase::Transport,
+        Phase::Place,
+        Phase::DropBack,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::Approach => "approach",
+            Phase::Descent => "descent",
+            Phase::Feedback => "feedback",
+            Phase::Close => "close",
+            Phase::Lift => "lift",
+            Phase::MoveStop => "move-stop",
+            Phase::Transport => "transport",
+            Phase::Place => "place",
+            Phase::DropBack => "drop-back",
+        }
+    }
+}
+
+/// Why an attempt did not end in a placement.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RetryReason {
+    /// The descent never touched anything before `control.feedback_timeout_s`.
+    NoContact,
+    /// Neither grasp check exceeded the Eq. 6 threshold.
+    NotGrasped,
+    /// The estimator said 0 or 2+.
+    CountNotOne,
+}
+
+/// Everything the pipeline reports while it runs (for the TUI's live view and for logs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "event", rename_all = "snake_case")]
+pub enum Event {
+    TaskStarted {
+        seed: u64,
+    },
+    AttemptStarted {
+        attempt: u32,
+        start: Pose,
+    },
+    PhaseEntered {
+        attempt: u32,
+        phase: Phase,
+        t: f64,
+    },
+    /// The first fingertip contact of the descent.
+    Contact {
+        t: f64,
+        pose: Pose,
+    },
+    /// The feedback settled (or timed out: `converged` false).
+    Settled {
+        converged: bool,
+        pose: Pose,
+    },
+    /// One Eq. 6 check (`which` 1 = after closing, 2 = before the move-and-stop).
+    GraspCheck {
+        which: u8,
+        l2: f64,
+        threshold: f64,
+    },
+    Estimate {
+        estimate: CountEstimate,
+    },
+    Retry {
+        attempt: u32,
+        reason: RetryReason,
+    },
+    Placed {
+        attempt: u32,
+    },
+    /// Every [`SAMPLE_EVENT_EVERY`]th sample, for live display.
+    Sample {
+        sample: Sample,
+        pose: Pose,
+    },
+    TaskFinished {
+        end: TaskEnd,
+        time_s: f64,
+    },
+}
+
+/// Sample events are sent at 1/N of the 200 Hz stream (20 Hz) to keep displays cheap.
+pub const SAMPLE_EVENT_EVERY: u64 = 10;
+
+/// How a task ended.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TaskEnd {
+    /// Something judged to be one bolt was opened over the output bin.
+    Placed,
+    /// `campaign.max_attempts` picks without a placement.
+    AttemptsExhausted,
+    /// `campaign.task_budget_s` of rig time ran out.
+    BudgetExceeded,
+    /// The rig refused a command or the simulation failed; the campaign goes on.
+    RigFault(String),
+}
+
+/// One pick attempt as recorded.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Attempt {
+    /// Hand x, y of the random start point (base frame, mm).
+    pub start_xy: [f64; 2],
+    /// Rig time of the first contact since the task began, s.
+    pub contact_s: Option<f64>,
+    pub converged: bool,
+    pub checks: Option<GraspChecks>,
+    pub grasped: bool,
+    pub estimate: Option<CountEstimate>,
+    /// Bolts really held when the count was estimated (sim only; scoring only).
+    pub true_held: Option<u32>,
+    pub retry: Option<RetryReason>,
+}
+
+/// Rig time spent in each phase over the whole task, s.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct PhaseTimes {
+    pub approach: f64,
+    pub descent: f64,
+    pub feedback: f64,
+    pub close: f64,
+    pub lift: f64,
+    pub move_stop: f64,
+    pub transport: f64,
+    pub place: f64,
+    pub drop_back: f64,
+}
+
+impl PhaseTimes {
+    pub fn slot(&mut self, p: Phase) -> &mut f64 {
+        match p {
+            Phase::Approach => &mut self.approach,
+            Phase::Descent => &mut self.descent,
+            Phase::Feedback => &mut self.feedback,
+            Phase::Close => &mut self.close,
+            Phase::Lift => &mut self.lift,
+            Phase::MoveStop => &mut self.move_stop,
+            Phase::Transport => &mut self.transport,
+            Phase::Place => &mut self.place,
+            Phase::DropBack => &mut self.drop_back,
+        }
+    }
+
+    pub fn total(&self) -> f64 {
+        self.approach
+            + self.descent
+            + self.feedback
+            + self.close
+            + self.lift
+            + self.move_stop
+            + self.transport
+            + self.place
+            + self.drop_back
+    }
+}
+
+/// The result of one task.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TaskOutcome {
+    pub seed: u64,
+    pub end: TaskEnd,
+    /// Task time: rig sample time from the first sample to the end, s.
+    pub time_s: f64,
+    pub phase_times: PhaseTimes,
+    pub attempts: Vec<Attempt>,
+    /// Bolts that landed in the output bin during this task (sim only).
+    pub placed_true: Option<u32>,
+}
+
+impl TaskOutcome {
+    pub fn retries(&self) -> u32 {
+        (self.attempts.len() as u32).saturating_sub(1)
+    }
+
+    /// Success as the paper scores it: exactly one bolt placed. `None` when unscored (real rig).
+    pub fn success(&self) -> Option<bool> {
+        self.placed_true.map(|n| n == 1)
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PipelineError {
+    #[error(transparent)]
+    Rig(#[from] RigError),
+    #[error("stopped")]
+    Stopped,
+    #[error("count estimator: {0}")]
+    Estimator(String),
+    #[error("the profile asks for estimation but no count estimator was given")]
+    NoEstimator,
+}

@@ -1,0 +1,506 @@
+//! The state machine itself. Every rig call goes through [`Meter`], which counts rig time, sends
+//! the live sample events and turns "budget spent" and "stop requested" into an early exit from
+//! whatever move is running.
+
+use super::geometry::{clamp_to_bin, clamp_to_workspace, move_stop_start, over_bin, random_start};
+use super::{Attempt, Event, Phase, PhaseTimes, PipelineError, RetryReason, TaskEnd, TaskOutcome};
+use crate::control::{Convergence, feedback};
+use crate::counting::CountEstimator;
+use crate::grasp::{GraspChecks, l2_norm};
+use crate::motion::{dwell, move_linear};
+use crate::movestop::move_and_stop;
+use crate::pose::Pose;
+use crate::profile::Profile;
+use crate::rig::{Arm, Gripper, LinkHealth, Rig, RigError, SensorStream};
+use crate::rng::Rng;
+use crate::sensor::Sample;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Stream index of the pipeline's own random numbers (start points) under the task seed, so they
+/// never coincide with the rig's noise stream seeded from the same task seed.
+const PIPELINE_STREAM: u64 = 0x5049_434B; // "PICK"
+/// Wait after a move or a jaw stop before a grasp check reads the sensors: the stop's transient.
+const SETTLE_S: f64 = 0.1;
+/// Wait after opening over a bin so released bolts have landed before the hand moves on.
+const RELEASE_S: f64 = 0.4;
+/// Clearance of the fingertips above the output bin's rim when opening.
+const PLACE_CLEARANCE_MM: f64 = 5.0;
+
+/// Run one task from `rig.begin_task(task_seed)` to a placement or a give-up.
+///
+/// `stop` is polled every sample (the campaign's Ctrl-C / TUI stop); `on_event` sees every state
+/// change and every [`super::SAMPLE_EVENT_EVERY`]th sample. A refused command or a simulation
+/// failure ends the task as [`TaskEnd::RigFault`]; other rig errors are returned.
+pub fn run_task(
+    rig: &mut dyn Rig,
+    profile: &Profile,
+    estimator: Option<&dyn CountEstimator>,
+    task_seed: u64,
+    stop: &AtomicBool,
+    on_event: &mut (dyn FnMut(&Event) + Send),
+) -> Result<TaskOutcome, PipelineError> {
+    let estimator = match (profile.campaign().estimation, estimator) {
+        (true, None) => return Err(PipelineError::NoEstimator),
+        (true, e) => e,
+        (false, _) => None,
+    };
+    rig.begin_task(task_seed)?;
+    let truth0 = rig.ground_truth();
+    on_event(&Event::TaskStarted { seed: task_seed });
+    let mut run = Runner {
+        m: Meter {
+            inner: rig,
+            stop,
+            on_event,
+            t_first: None,
+            t_last: 0.0,
+            samples: 0,
+            period: profile.period_s(),
+            budget_s: profile.campaign().task_budget_s,
+            over_budget: false,
+            stop_seen: false,
+        },
+        p: profile,
+        est: estimator,
+        rng: Rng::new(Rng::derive(task_seed, PIPELINE_STREAM)),
+        attempts: Vec::new(),
+        times: PhaseTimes::default(),
+        phase: None,
+        phase_start: 0.0,
+        attempt: 0,
+        cmd: Pose::default(),
+        last: Sample::default(),
+    };
+    let end = match run.run() {
+        Ok(end) => end,
+        Err(Halt::Rig(RigError::Stopped)) if run.m.over_budget => TaskEnd::BudgetExceeded,
+        Err(Halt::Rig(RigError::Stopped)) if run.m.stop_seen => {
+            let _ = run.m.inner.halt();
+            return Err(PipelineError::Stopped);
+        }
+        Err(Halt::Rig(e @ (RigError::Refused(_) | RigError::Sim(_)))) => {
+            let _ = run.m.inner.halt();
+            TaskEnd::RigFault(e.to_string())
+        }
+        Err(Halt::Rig(e)) => return Err(e.into()),
+        Err(Halt::Estimator(e)) => return Err(PipelineError::Estimator(e)),
+    };
+    run.close_phase();
+    let time_s = run.m.elapsed();
+    let placed_true = match (truth0, run.m.inner.ground_truth()) {
+        (Some(a), Some(b)) => Some(b.in_output_bin.saturating_sub(a.in_output_bin)),
+        _ => None,
+    };
+    (run.m.on_event)(&Event::TaskFinished {
+        end: end.clone(),
+        time_s,
+    });
+    Ok(TaskOutcome {
+        seed: task_seed,
+        end,
+        time_s,
+        phase_times: run.times,
+        attempts: run.attempts,
+        placed_true,
+    })
+}
+
+/// Why the state machine left early.
+enum Halt {
+    Rig(RigError),
+    Estimator(String),
+}
+
+impl From<RigError> for Halt {
+    fn from(e: RigError) -> Halt {
+        Halt::Rig(e)
+    }
+}
+
+/// The rig as the state machine sees it: time keeping, live events, budget and stop.
+struct Meter<'a> {
+    inner: &'a mut dyn Rig,
+    stop: &'a AtomicBool,
+    on_event: &'a mut (dyn FnMut(&Event) + Send),
+    t_first: Option<f64>,
+    t_last: f64,
+    samples: u64,
+    period: f64,
+    budget_s: f64,
+    over_budget: bool,
+    stop_seen: bool,
+}
+
+impl Meter<'_> {
+    /// Rig time since the task began: the first sample counts one period.
+    fn elapsed(&self) -> f64 {
+        match self.t_first {
+            Some(t0) => self.t_last - t0 + self.period,
+            None => 0.0,
+        }
+    }
+
+    fn emit(&mut self, e: Event) {
+        (self.on_event)(&e);
+    }
+}
+
+impl SensorStream for Meter<'_> {
+    fn next_sample(&mut self) -> Result<Sample, RigError> {
+        if self.stop.load(Ordering::Relaxed) {
+            self.stop_seen = true;
+            return Err(RigError::Stopped);
+        }
+        let s = self.inner.next_sample()?;
+        self.t_first.get_or_insert(s.t);
+        self.t_last = s.t;
+        self.samples += 1;
+        if self.samples % super::SAMPLE_EVENT_EVERY == 0 {
+            let pose = self.inner.pose();
+            (self.on_event)(&Event::Sample { sample: s, pose });
+        }
+        if self.elapsed() > self.budget_s {
+            self.over_budget = true;
+            return Err(RigError::Stopped);
+        }
+        Ok(s)
+    }
+    fn link_health(&self) -> LinkHealth {
+        self.inner.link_health()
+    }
+}
+
+impl Arm for Meter<'_> {
+    fn servo(&mut self, target: Pose) -> Result<(), RigError> {
+        self.inner.servo(target)
+    }
+    fn pose(&self) -> Pose {
+        self.inner.pose()
+    }
+    fn halt(&mut self) -> Result<(), RigError> {
+        self.inner.halt()
+    }
+}
+
+impl Gripper for Meter<'_> {
+    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        self.inner.open_to(width_mm, speed_mm_s)
+    }
+    fn grip(&mut self, force_n: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        self.inner.grip(force_n, speed_mm_s)
+    }
+    fn jaw_width(&self) -> f64 {
+        self.inner.jaw_width()
+    }
+    fn jaws_busy(&self) -> bool {
+        self.inner.jaws_busy()
+    }
+}
+
+impl Rig for Meter<'_> {
+    fn describe(&self) -> String {
+        self.inner.describe()
+    }
+    fn ground_truth(&self) -> Option<crate::rig::GroundTruth> {
+        self.inner.ground_truth()
+    }
+}
+
+/// How an attempt ended.
+enum AttemptEnd {
+    Placed,
+    Retry(RetryReason),
+}
+
+struct Runner<'a> {
+    m: Meter<'a>,
+    p: &'a Profile,
+    est: Option<&'a dyn CountEstimator>,
+    rng: Rng,
+    attempts: Vec<Attempt>,
+    times: PhaseTimes,
+    phase: Option<Phase>,
+    phase_start: f64,
+    attempt: u32,
+    /// The newest set-point; corrections accumulate on it, not on the lagging measured pose.
+    cmd: Pose,
+    last: Sample,
+}
+
+impl Runner<'_> {
+    fn run(&mut self) -> Result<TaskEnd, Halt> {
+        self.cmd = self.m.inner.pose();
+        for attempt in 1..=self.p.campaign().max_attempts {
+            self.attempt = attempt;
+            match self.attempt_once()? {
+                AttemptEnd::Placed => {
+                    self.m.emit(Event::Placed { attempt });
+                    return Ok(TaskEnd::Placed);
+                }
+                AttemptEnd::Retry(reason) => {
+                    if let Some(a) = self.attempts.last_mut() {
+                        a.retry = Some(reason);
+                    }
+                    self.m.emit(Event::Retry { attempt, reason });
+                }
+            }
+        }
+        Ok(TaskEnd::AttemptsExhausted)
+    }
+
+    fn current(&mut self) -> &mut Attempt {
+        self.attempts.last_mut().expect("an attempt is running")
+    }
+
+    fn now(&self) -> f64 {
+        self.m.elapsed()
+    }
+
+    fn close_phase(&mut self) {
+        if let Some(p) = self.phase {
+            *self.times.slot(p) += self.now() - self.phase_start;
+        }
+    }
+
+    fn enter(&mut self, phase: Phase) {
+        self.close_phase();
+        self.phase = Some(phase);
+        self.phase_start = self.now();
+        let (attempt, t) = (self.attempt, self.phase_start);
+        self.m.emit(Event::PhaseEntered { attempt, phase, t });
+    }
+
+    fn tick(&mut self) -> Result<Sample, Halt> {
+        self.last = self.m.next_sample()?;
+        Ok(self.last)
+    }
+
+    fn hold(&mut self, seconds: f64) -> Result<Sample, Halt> {
+        let period = self.p.period_s();
+        let mut last = None;
+        dwell(&mut self.m, seconds, period, &mut |s| last = Some(*s))?;
+        match last {
+            Some(s) => self.last = s,
+            None => {
+                self.tick()?;
+            }
+        }
+        Ok(self.last)
+    }
+
+    /// A straight move at the transport speed, every sample metered.
+    fn line(&mut self, to: Pose) -> Result<(), Halt> {
+        let to = clamp_to_workspace(self.p, to);
+        if to.distance_mm(&self.cmd) < 1e-9 && to.angle_diff_deg(&self.cmd) < 1e-9 {
+            return Ok(());
+        }
+        let g = self.p.grasp();
+        // Transport shares the excitation's gentle ramps: nothing held is shaken harder in transit
+        // than by the measured move itself.
+        let accel = self.p.move_stop().accel_mm_s2.min(self.p.safety().max_accel_mm_s2);
+        let speed = g.lift_speed_mm_s.min(self.p.safety().max_speed_mm_s);
+        let period = self.p.period_s();
+        let mut last = None;
+        self.cmd = move_linear(&mut self.m, self.cmd, to, speed, accel, period, &mut |s| {
+            last = Some(*s)
+        })?;
+        if let Some(s) = last {
+            self.last = s;
+        }
+        Ok(())
+    }
+
+    /// Up to the travel height, across, and down to `to`.
+    fn transit(&mut self, to: Pose) -> Result<(), Halt> {
+        let travel = (self.p.rig().bin.center_mm[2] + self.p.control().approach_height_mm)
+            .max(self.cmd.z)
+            .max(to.z);
+        let up = Pose {
+            z: travel,
+            ..self.cmd
+        };
+        self.line(up)?;
+        self.line(Pose { z: travel, ..to })?;
+        self.line(to)
+    }
+
+    fn wait_jaws(&mut self, speed_mm_s: f64) -> Result<(), Halt> {
+        let limit = self.p.grasp().open_width_mm / speed_mm_s * 2.0 + 1.0;
+        let t0 = self.now();
+        self.tick()?;
+        while self.m.jaws_busy() && self.now() - t0 < limit {
+            self.tick()?;
+        }
+        Ok(())
+    }
+
+    fn open(&mut self) -> Result<(), Halt> {
+        let g = self.p.grasp();
+        let (w, v) = (g.open_width_mm, g.close_speed_mm_s);
+        self.m.open_to(w, v)?;
+        self.wait_jaws(v)
+    }
+
+    fn attempt_once(&mut self) -> Result<AttemptEnd, Halt> {
+        let start = random_start(self.p, &mut self.rng);
+        self.attempts.push(Attempt {
+            start_xy: [start.x, start.y],
+            contact_s: None,
+            converged: false,
+            checks: None,
+            grasped: false,
+            estimate: None,
+            true_held: None,
+            retry: None,
+        });
+        let attempt = self.attempt;
+        self.m.emit(Event::AttemptStarted { attempt, start });
+
+        self.enter(Phase::Approach);
+        let g = self.p.grasp().clone();
+        self.m.open_to(g.open_width_mm, g.close_speed_mm_s)?;
+        self.transit(start)?;
+        self.wait_jaws(g.close_speed_mm_s)?;
+
+        if !self.descend()? {
+            return Ok(AttemptEnd::Retry(RetryReason::NoContact));
+        }
+
+        self.enter(Phase::Close);
+        self.m.grip(g.close_force_n, g.close_speed_mm_s)?;
+        self.wait_jaws(g.close_speed_mm_s)?;
+        let s = self.hold(SETTLE_S)?;
+        let after_close = l2_norm(&s);
+        self.check(1, after_close);
+
+        self.enter(Phase::Lift);
+        let lifted = Pose {
+            z: self.cmd.z + g.lift_mm,
+            ..self.cmd
+        };
+        self.line(lifted)?;
+
+        let estimating = self.est.is_some();
+        if estimating {
+            // Check 2 is read where the move-and-stop starts, right before it.
+            self.enter(Phase::MoveStop);
+            let z = self.cmd.z;
+            self.transit(move_stop_start(self.p, z))?;
+        }
+        let s = self.hold(SETTLE_S)?;
+        let checks = GraspChecks {
+            after_close,
+            before_move: l2_norm(&s),
+        };
+        self.check(2, checks.before_move);
+        let grasped = checks.grasped(g.l2_threshold);
+        let a = self.current();
+        a.checks = Some(checks);
+        a.grasped = grasped;
+        if !grasped {
+            self.drop_back()?;
+            return Ok(AttemptEnd::Retry(RetryReason::NotGrasped));
+        }
+
+        if let Some(est) = self.est {
+            let period = self.p.period_s();
+            let cfg = self.p.move_stop().clone();
+            let mut last = None;
+            let (trace, end) = move_and_stop(&mut self.m, &cfg, self.cmd, period, &mut |s| {
+                last = Some(*s)
+            })?;
+            self.cmd = end;
+            if let Some(s) = last {
+                self.last = s;
+            }
+            let estimate = est.estimate(&trace).map_err(Halt::Estimator)?;
+            let true_held = self.m.ground_truth().map(|t| t.held);
+            let a = self.current();
+            a.estimate = Some(estimate);
+            a.true_held = true_held;
+            self.m.emit(Event::Estimate { estimate });
+            if estimate.count != 1 {
+                self.drop_back()?;
+                return Ok(AttemptEnd::Retry(RetryReason::CountNotOne));
+            }
+        }
+
+        self.enter(Phase::Transport);
+        let out = &self.p.rig().output_bin;
+        let z = out.center_mm[2] + out.size_mm[2] + PLACE_CLEARANCE_MM;
+        let over = over_bin(out, z);
+        self.transit(over)?;
+        self.enter(Phase::Place);
+        self.open()?;
+        self.hold(RELEASE_S)?;
+        Ok(AttemptEnd::Placed)
+    }
+
+    fn check(&mut self, which: u8, l2: f64) {
+        let threshold = self.p.grasp().l2_threshold;
+        self.m.emit(Event::GraspCheck {
+            which,
+            l2,
+            threshold,
+        });
+    }
+
+    /// Blind descent then 5-DoF feedback. Returns whether the fingers touched the pile; the
+    /// attempt records whether the feedback converged before `control.feedback_timeout_s`.
+    fn descend(&mut self) -> Result<bool, Halt> {
+        self.enter(Phase::Descent);
+        let k = self.p.control().clone();
+        let sensor = self.p.sensor().clone();
+        let period = self.p.period_s();
+        let t0 = self.now();
+        let mut conv = Convergence::default();
+        let mut contact = false;
+        let mut s = self.last;
+        loop {
+            let c = feedback(&s, &k, period);
+            self.cmd = clamp_to_bin(self.p, c.apply(&self.cmd));
+            self.m.servo(self.cmd)?;
+            s = self.tick()?;
+            if !contact && touches(&s, &sensor) {
+                contact = true;
+                let t = self.now();
+                let pose = self.cmd;
+                self.current().contact_s = Some(t);
+                self.m.emit(Event::Contact { t, pose });
+                self.enter(Phase::Feedback);
+            }
+            if contact && conv.update(&s, &k) {
+                self.current().converged = true;
+                break;
+            }
+            if self.now() - t0 > k.feedback_timeout_s {
+                break;
+            }
+        }
+        let (converged, pose) = (self.current().converged, self.cmd);
+        if contact {
+            self.m.emit(Event::Settled { converged, pose });
+        }
+        Ok(contact)
+    }
+
+    /// Open over the pick bin (the hand is above it whenever a grasp is rejected).
+    fn drop_back(&mut self) -> Result<(), Halt> {
+        self.enter(Phase::DropBack);
+        self.open()?;
+        self.hold(RELEASE_S)?;
+        Ok(())
+    }
+}
+
+/// A fingertip touches something: a sheet pressed past its rest reading by more than the
+/// convergence tolerance, or a tilt of at least two sensor steps (noise stays within one).
+fn touches(s: &Sample, sensor: &crate::profile::SensorSection) -> bool {
+    let rest = 2.0 * sensor.depression_rest_mm;
+    let [a, b] = s.fingers;
+    let tilt = [a.t1, a.t2, b.t1, b.t2]
+        .iter()
+        .any(|t| t.abs() >= 2.0 * sensor.tilt_step_deg - 1e-9);
+    let pressed = a.d + b.d - rest > 2.0 * sensor.depression_step_mm.max(sensor.depression_noise_mm * 3.0);
+    tilt || pressed
+}
