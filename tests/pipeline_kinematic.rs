@@ -1,29 +1,268 @@
-//! The pick state machine on the kinematic test rig: every branch of Fig. 1 is reachable, the
-//! events tell the story in order, and nothing depends on anything but the seed.
+//! The pick state machine on the kinematic test rig: the branches of Fig. 1, the events in order,
+//! the bounds (attempts, time budget, stop, rig faults), and decisions that never read the truth.
 
 mod common;
 
 use common::{FreqEstimator, KinRig, small};
-use ffpick::pipeline::{Event, Phase, RetryReason, TaskEnd, run_task};
+use ffpick::counting::CountEstimator;
+use ffpick::pipeline::{Event, Phase, PipelineError, RetryReason, TaskEnd, TaskOutcome, run_task};
+use ffpick::pose::Pose;
+use ffpick::profile::Profile;
+use ffpick::rig::{Arm, Gripper, GroundTruth, Rig, RigError, SensorStream};
+use ffpick::sensor::Sample;
 use std::sync::atomic::AtomicBool;
 
-#[test]
-fn probe_outcomes() {
-    let p = small("m6-sim", 1, true);
-    let est = FreqEstimator::new(&p);
-    let mut rig = KinRig::new(&p);
-    let stop = AtomicBool::new(false);
-    for seed in 0..12 {
-        let mut events = vec![];
-        let out = run_task(&mut rig, &p, Some(&est), seed, &stop, &mut |e| {
-            if !matches!(e, Event::Sample { .. }) {
-                events.push(e.clone())
-            }
+fn run(rig: &mut dyn Rig, p: &Profile, seed: u64) -> (TaskOutcome, Vec<Event>) {
+    let est = FreqEstimator::new(p);
+    let est: Option<&dyn CountEstimator> = p.campaign().estimation.then_some(&est as _);
+    let mut events = vec![];
+    let out = run_task(rig, p, est, seed, &AtomicBool::new(false), &mut |e| {
+        events.push(e.clone())
+    })
+    .unwrap();
+    (out, events)
+}
+
+fn phases_of_last_attempt(events: &[Event]) -> Vec<Phase> {
+    let last = events
+        .iter()
+        .filter_map(|e| match e {
+            Event::AttemptStarted { attempt, .. } => Some(*attempt),
+            _ => None,
         })
+        .max()
         .unwrap();
-        println!("{seed}: {:?} t={:.2} placed={:?}", out.end, out.time_s, out.placed_true);
+    events
+        .iter()
+        .filter_map(|e| match e {
+            Event::PhaseEntered { attempt, phase, .. } if *attempt == last => Some(*phase),
+            _ => None,
+        })
+        .collect()
+}
+
+#[test]
+fn a_placed_task_runs_fig1_in_order_and_times_add_up() {
+    let p = small("m6-sim", 1, true);
+    let mut rig = KinRig::new(&p);
+    let mut seen_retry = [false; 2];
+    let mut placed = 0;
+    for seed in 0..12 {
+        let (out, ev) = run(&mut rig, &p, seed);
+        assert!(matches!(ev.first(), Some(Event::TaskStarted { .. })));
+        assert!(matches!(ev.last(), Some(Event::TaskFinished { .. })));
+        assert!(out.attempts.len() as u32 <= p.campaign().max_attempts);
+        // Task time is rig time, all of it inside some phase.
+        assert!(
+            (out.phase_times.total() - out.time_s).abs() < 1e-6,
+            "{out:?}"
+        );
+        let samples = ev
+            .iter()
+            .filter(|e| matches!(e, Event::Sample { .. }))
+            .count();
+        let expect = (out.time_s / p.period_s()).round() as usize / 10;
+        assert!(samples.abs_diff(expect) <= 1, "{samples} vs {expect}");
         for a in &out.attempts {
-            println!("   {:?}", a);
+            match a.retry {
+                Some(RetryReason::NotGrasped) => seen_retry[0] = true,
+                Some(RetryReason::CountNotOne) => seen_retry[1] = true,
+                _ => {}
+            }
+            // An estimate is only made for a detected grasp.
+            assert!(a.estimate.is_none() || a.grasped);
+        }
+        if out.end == TaskEnd::Placed {
+            placed += 1;
+            use Phase::*;
+            assert_eq!(
+                phases_of_last_attempt(&ev),
+                [
+                    Approach, Descent, Feedback, Close, Lift, MoveStop, Transport, Place
+                ]
+            );
+            let last = out.attempts.last().unwrap();
+            assert_eq!(last.estimate.unwrap().count, 1);
+            // The order of the checks and the estimate within the last attempt.
+            let tail: Vec<&Event> = ev
+                .iter()
+                .rev()
+                .take_while(|e| !matches!(e, Event::AttemptStarted { .. }))
+                .filter(|e| matches!(e, Event::GraspCheck { .. } | Event::Estimate { .. }))
+                .collect();
+            assert!(matches!(
+                tail[..],
+                [
+                    Event::Estimate { .. },
+                    Event::GraspCheck { which: 2, .. },
+                    Event::GraspCheck { which: 1, .. }
+                ]
+            ));
         }
     }
+    assert!(placed >= 3, "placed {placed}");
+    assert_eq!(
+        seen_retry,
+        [true, true],
+        "both retry branches are exercised"
+    );
+}
+
+#[test]
+fn five_dof_only_never_moves_and_stops() {
+    let p = small("m6-sim", 1, false);
+    let mut rig = KinRig::new(&p);
+    let mut outcomes = vec![];
+    for seed in 0..8 {
+        let (out, ev) = run(&mut rig, &p, seed);
+        assert!(!ev.iter().any(|e| matches!(
+            e,
+            Event::PhaseEntered {
+                phase: Phase::MoveStop,
+                ..
+            } | Event::Estimate { .. }
+        )));
+        assert_eq!(out.phase_times.move_stop, 0.0);
+        for a in &out.attempts {
+            // Placed as soon as a grasp is detected.
+            assert_eq!(a.retry.is_none(), a.grasped, "{a:?}");
+        }
+        outcomes.push(out);
+    }
+    // Without estimation, multiples get placed too.
+    assert!(outcomes.iter().any(|o| o.placed_true == Some(1)));
+    assert!(outcomes.iter().any(|o| o.placed_true.unwrap_or(0) >= 2));
+}
+
+#[test]
+fn tasks_are_independent_of_what_ran_before() {
+    let p = small("m6-sim", 1, true);
+    let mut used = KinRig::new(&p);
+    for seed in 0..3 {
+        run(&mut used, &p, seed);
+    }
+    let (a, _) = run(&mut used, &p, 7);
+    let (b, _) = run(&mut KinRig::new(&p), &p, 7);
+    assert_eq!(a, b);
+}
+
+/// A rig whose ground truth is nonsense: the decisions must not change.
+struct Liar(KinRig, u32);
+
+impl SensorStream for Liar {
+    fn next_sample(&mut self) -> Result<Sample, RigError> {
+        self.1 = self.1.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+        self.0.next_sample()
+    }
+}
+impl Arm for Liar {
+    fn servo(&mut self, t: Pose) -> Result<(), RigError> {
+        self.0.servo(t)
+    }
+    fn pose(&self) -> Pose {
+        self.0.pose()
+    }
+    fn halt(&mut self) -> Result<(), RigError> {
+        self.0.halt()
+    }
+}
+impl Gripper for Liar {
+    fn open_to(&mut self, w: f64, v: f64) -> Result<(), RigError> {
+        self.0.open_to(w, v)
+    }
+    fn grip(&mut self, f: f64, v: f64) -> Result<(), RigError> {
+        self.0.grip(f, v)
+    }
+    fn jaw_width(&self) -> f64 {
+        self.0.jaw_width()
+    }
+    fn jaws_busy(&self) -> bool {
+        self.0.jaws_busy()
+    }
+}
+impl Rig for Liar {
+    fn describe(&self) -> String {
+        "liar".into()
+    }
+    fn begin_task(&mut self, s: u64) -> Result<(), RigError> {
+        self.0.begin_task(s)
+    }
+    fn ground_truth(&self) -> Option<GroundTruth> {
+        Some(GroundTruth {
+            held: self.1 % 4,
+            in_output_bin: self.1 % 7,
+            lost: 0,
+        })
+    }
+}
+
+#[test]
+fn decisions_never_read_the_ground_truth() {
+    let p = small("m6-sim", 1, true);
+    for seed in 0..4 {
+        let (mut honest, _) = run(&mut KinRig::new(&p), &p, seed);
+        let (mut lied, _) = run(&mut Liar(KinRig::new(&p), 1), &p, seed);
+        for o in [&mut honest, &mut lied] {
+            o.placed_true = None;
+            for a in &mut o.attempts {
+                a.true_held = None;
+            }
+        }
+        assert_eq!(honest, lied);
+    }
+}
+
+#[test]
+fn attempts_budget_stop_and_faults_bound_a_task() {
+    // Budget: a task that cannot finish in 4 s of rig time ends there.
+    let p = small("m6-sim", 1, true)
+        .edited(|r| r.campaign.task_budget_s = 4.0)
+        .unwrap();
+    let (out, _) = run(&mut KinRig::new(&p), &p, 1);
+    assert_eq!(out.end, TaskEnd::BudgetExceeded);
+    assert!(
+        out.time_s <= 4.0 + p.period_s() + 1e-9 && out.time_s > 3.9,
+        "{}",
+        out.time_s
+    );
+
+    // Attempts: one attempt only, never more.
+    let p1 = small("m6-sim", 1, true)
+        .edited(|r| r.campaign.max_attempts = 1)
+        .unwrap();
+    for seed in 0..6 {
+        let (out, _) = run(&mut KinRig::new(&p1), &p1, seed);
+        assert_eq!(out.attempts.len(), 1);
+        if out.attempts[0].retry.is_some() {
+            assert_eq!(out.end, TaskEnd::AttemptsExhausted);
+        }
+    }
+
+    // Stop: a raised flag ends the task at the next sample, unrecorded.
+    let p = small("m6-sim", 1, true);
+    let est = FreqEstimator::new(&p);
+    let stop = AtomicBool::new(true);
+    let r = run_task(&mut KinRig::new(&p), &p, Some(&est), 1, &stop, &mut |_| {});
+    assert_eq!(r, Err(PipelineError::Stopped));
+
+    // Estimation asked for but no estimator: refused up front.
+    let r = run_task(
+        &mut KinRig::new(&p),
+        &p,
+        None,
+        1,
+        &AtomicBool::new(false),
+        &mut |_| {},
+    );
+    assert_eq!(r, Err(PipelineError::NoEstimator));
+
+    // A refused command ends the task as a rig fault.
+    let mut rig = KinRig::new(&p);
+    rig.fail_after = Some(300);
+    let (out, _) = run(&mut rig, &p, 1);
+    assert!(
+        matches!(out.end, TaskEnd::RigFault(ref m) if m.contains("test fault")),
+        "{:?}",
+        out.end
+    );
 }

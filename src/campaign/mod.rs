@@ -1,2 +1,243 @@
-//! N-trial campaigns and their statistics (paper Table II).
-//! (Issue 5 — not built yet.)
+//! N-trial campaigns (paper §IV-D, Table II): independent tasks with seeds derived from
+//! (campaign seed, task index), run on `jobs` rayon workers, each with its own rig, and handed to
+//! a sink strictly in task-index order — so the record is the same for any number of workers and
+//! an interrupted campaign resumes by skipping the tasks already written.
+
+mod stats;
+
+pub use stats::{Confusion, Placed, Summary, summarize};
+
+use crate::counting::CountEstimator;
+use crate::pipeline::{Event, PipelineError, TaskOutcome, run_task};
+use crate::profile::Profile;
+use crate::rig::Rig;
+use crate::rng::Rng;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::mpsc;
+
+/// Start/pause/stop of a running campaign, shared with the TUI or the Ctrl-C handler.
+/// Pause takes effect between tasks; stop within a sample (the task in flight is dropped).
+#[derive(Debug, Default)]
+pub struct CampaignControl {
+    stop: AtomicBool,
+    pause: AtomicBool,
+}
+
+impl CampaignControl {
+    pub fn new() -> Arc<CampaignControl> {
+        Arc::new(CampaignControl::default())
+    }
+    pub fn stop(&self) {
+        self.stop.store(true, Ordering::SeqCst);
+    }
+    pub fn is_stopped(&self) -> bool {
+        self.stop.load(Ordering::SeqCst)
+    }
+    pub fn set_paused(&self, paused: bool) {
+        self.pause.store(paused, Ordering::SeqCst);
+    }
+    pub fn is_paused(&self) -> bool {
+        self.pause.load(Ordering::SeqCst)
+    }
+    /// The flag the pipeline polls every sample.
+    pub fn stop_flag(&self) -> &AtomicBool {
+        &self.stop
+    }
+}
+
+/// One line of a campaign record.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TaskRecord {
+    pub index: u64,
+    #[serde(flatten)]
+    pub outcome: TaskOutcome,
+}
+
+/// The seed of task `index` of a campaign seeded `seed`.
+pub fn task_seed(seed: u64, index: u64) -> u64 {
+    Rng::derive(seed, index)
+}
+
+/// Makes one rig per worker.
+pub type RigFactory<'a> = dyn Fn() -> Result<Box<dyn Rig>, String> + Sync + 'a;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Options {
+    /// Parallel workers (each with its own rig).
+    pub jobs: usize,
+    /// First task index to run (tasks before it are already recorded).
+    pub first: u64,
+    /// One past the last task index to run (default: the profile's campaign.trials).
+    pub end: Option<u64>,
+}
+
+impl Default for Options {
+    fn default() -> Options {
+        Options {
+            jobs: 1,
+            first: 0,
+            end: None,
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum CampaignError {
+    #[error("task {index}: {error}")]
+    Task { index: u64, error: PipelineError },
+    #[error("cannot make a rig: {0}")]
+    Rig(String),
+    #[error("worker pool: {0}")]
+    Pool(String),
+    #[error("record: {0}")]
+    Sink(String),
+}
+
+/// Receives finished tasks in index order.
+pub trait TaskSink {
+    fn task(&mut self, rec: &TaskRecord) -> Result<(), String>;
+}
+
+impl TaskSink for Vec<TaskRecord> {
+    fn task(&mut self, rec: &TaskRecord) -> Result<(), String> {
+        self.push(rec.clone());
+        Ok(())
+    }
+}
+
+/// A sink made of a closure.
+pub struct FnSink<F>(pub F);
+
+impl<F: FnMut(&TaskRecord) -> Result<(), String>> TaskSink for FnSink<F> {
+    fn task(&mut self, rec: &TaskRecord) -> Result<(), String> {
+        (self.0)(rec)
+    }
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunEnd {
+    /// One past the last task index handed to the sink.
+    pub next: u64,
+    /// True if stopped before the end.
+    pub stopped: bool,
+}
+
+/// Run tasks `opts.first .. end` of the campaign described by `profile` (trials, seed and the
+/// estimation switch come from its `[campaign]` section). `on_event` is called from the worker
+/// threads with the task index.
+pub fn run(
+    profile: &Profile,
+    estimator: Option<&dyn CountEstimator>,
+    rig_factory: &RigFactory<'_>,
+    opts: Options,
+    control: &CampaignControl,
+    sink: &mut dyn TaskSink,
+    on_event: &(dyn Fn(u64, &Event) + Sync),
+) -> Result<RunEnd, CampaignError> {
+    let end = opts
+        .end
+        .unwrap_or(profile.campaign().trials as u64)
+        .min(profile.campaign().trials as u64);
+    if opts.first >= end {
+        return Ok(RunEnd {
+            next: opts.first.max(end),
+            stopped: false,
+        });
+    }
+    let jobs = opts.jobs.clamp(1, (end - opts.first) as usize);
+    let seed = profile.campaign().seed;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .thread_name(|i| format!("campaign-{i}"))
+        .build()
+        .map_err(|e| CampaignError::Pool(e.to_string()))?;
+    let next_index = AtomicU64::new(opts.first);
+    let (tx, rx) = mpsc::channel::<(u64, Result<TaskOutcome, CampaignError>)>();
+    let mut failure: Option<CampaignError> = None;
+    let mut want = opts.first;
+
+    pool.in_place_scope(|s| {
+        for _ in 0..jobs {
+            let tx = tx.clone();
+            let next_index = &next_index;
+            s.spawn(move |_| {
+                let mut rig = match rig_factory() {
+                    Ok(r) => r,
+                    Err(e) => {
+                        let _ = tx.send((u64::MAX, Err(CampaignError::Rig(e))));
+                        return;
+                    }
+                };
+                loop {
+                    while control.is_paused() && !control.is_stopped() {
+                        // Pausing is an operator action on wall-clock time, not rig time.
+                        std::thread::sleep(std::time::Duration::from_millis(20));
+                    }
+                    if control.is_stopped() {
+                        break;
+                    }
+                    let index = next_index.fetch_add(1, Ordering::SeqCst);
+                    if index >= end {
+                        break;
+                    }
+                    let r = run_task(
+                        rig.as_mut(),
+                        profile,
+                        estimator,
+                        task_seed(seed, index),
+                        control.stop_flag(),
+                        &mut |e| on_event(index, e),
+                    );
+                    let r = r.map_err(|error| CampaignError::Task { index, error });
+                    if tx.send((index, r)).is_err() {
+                        break;
+                    }
+                }
+                let _ = rig.halt();
+            });
+        }
+        drop(tx);
+        let mut pending = BTreeMap::new();
+        for (index, r) in rx {
+            match r {
+                Ok(outcome) => {
+                    pending.insert(index, outcome);
+                }
+                Err(CampaignError::Task {
+                    error: PipelineError::Stopped,
+                    ..
+                }) => {}
+                Err(e) => {
+                    failure.get_or_insert(e);
+                    control.stop();
+                }
+            }
+            while failure.is_none() {
+                let Some(outcome) = pending.remove(&want) else {
+                    break;
+                };
+                let rec = TaskRecord {
+                    index: want,
+                    outcome,
+                };
+                if let Err(e) = sink.task(&rec) {
+                    failure = Some(CampaignError::Sink(e));
+                    control.stop();
+                    break;
+                }
+                want += 1;
+            }
+        }
+    });
+    match failure {
+        Some(e) => Err(e),
+        None => Ok(RunEnd {
+            next: want,
+            stopped: want < end,
+        }),
+    }
+}

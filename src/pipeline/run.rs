@@ -155,7 +155,7 @@ impl SensorStream for Meter<'_> {
         self.t_first.get_or_insert(s.t);
         self.t_last = s.t;
         self.samples += 1;
-        if self.samples % super::SAMPLE_EVENT_EVERY == 0 {
+        if self.samples.is_multiple_of(super::SAMPLE_EVENT_EVERY) {
             let pose = self.inner.pose();
             (self.on_event)(&Event::Sample { sample: s, pose });
         }
@@ -297,7 +297,11 @@ impl Runner<'_> {
         let g = self.p.grasp();
         // Transport shares the excitation's gentle ramps: nothing held is shaken harder in transit
         // than by the measured move itself.
-        let accel = self.p.move_stop().accel_mm_s2.min(self.p.safety().max_accel_mm_s2);
+        let accel = self
+            .p
+            .move_stop()
+            .accel_mm_s2
+            .min(self.p.safety().max_accel_mm_s2);
         let speed = g.lift_speed_mm_s.min(self.p.safety().max_speed_mm_s);
         let period = self.p.period_s();
         let mut last = None;
@@ -501,6 +505,10 @@ fn touches(s: &Sample, sensor: &crate::profile::SensorSection) -> bool {
     let tilt = [a.t1, a.t2, b.t1, b.t2]
         .iter()
         .any(|t| t.abs() >= 2.0 * sensor.tilt_step_deg - 1e-9);
-    let pressed = a.d + b.d - rest > 2.0 * sensor.depression_step_mm.max(sensor.depression_noise_mm * 3.0);
+    let pressed = a.d + b.d - rest
+        > 2.0
+            * sensor
+                .depression_step_mm
+                .max(sensor.depression_noise_mm * 3.0);
     tilt || pressed
 }

@@ -1,2 +1,368 @@
-//! Campaign records under `recordings/campaigns/NAME/`: append-only, resumable, replayable.
-//! (Issue 5 — not built yet.)
+//! Campaign records under `recordings/campaigns/NAME/`:
+//!
+//! - `profile.toml` — the exact resolved profile (its `[campaign]` holds trials, seed, condition);
+//! - `manifest.json` — program version, seed, model hash, profile hash, rig, start time;
+//! - `tasks.jsonl` — one [`TaskRecord`] per finished task, in index order, appended and flushed;
+//! - `summary.json` — the statistics, rewritten when a run ends (also when stopped).
+//!
+//! A crash can only leave a torn last line, which [`open`] drops, so resuming loses at most the
+//! task that was being written. Task lines hold no wall-clock time: same seed ⇒ same bytes.
+
+mod replay;
+
+pub use replay::{Mismatch, ReplayVerdict, compare_line, replay};
+
+use crate::campaign::{Summary, TaskRecord, TaskSink, summarize};
+use crate::profile::{Profile, ProfileError};
+use serde::{Deserialize, Serialize};
+use std::fs::{File, OpenOptions};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+pub const PROFILE_FILE: &str = "profile.toml";
+pub const MANIFEST_FILE: &str = "manifest.json";
+pub const TASKS_FILE: &str = "tasks.jsonl";
+pub const SUMMARY_FILE: &str = "summary.json";
+
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    #[error("{path}: {reason}")]
+    Io { path: String, reason: String },
+    #[error("{path}:{line}: {reason}")]
+    BadLine {
+        path: String,
+        line: usize,
+        reason: String,
+    },
+    #[error(transparent)]
+    Profile(#[from] ProfileError),
+    #[error("{0}")]
+    Invalid(String),
+}
+
+fn io(path: &Path, e: impl std::fmt::Display) -> RecordError {
+    RecordError::Io {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    pub program: String,
+    pub version: String,
+    pub seed: u64,
+    pub trials: u32,
+    pub estimation: bool,
+    /// Content hash of the count model (`None` for 5-DoF-only campaigns).
+    pub model_hash: Option<String>,
+    pub profile_hash: String,
+    /// Where the profile was loaded from when the campaign was created.
+    pub profile_source: String,
+    pub rig: String,
+    /// Wall-clock start, seconds since the Unix epoch, and the same in UTC.
+    pub created_unix_s: u64,
+    pub created_utc: String,
+}
+
+impl Manifest {
+    pub fn new(profile: &Profile, model_hash: Option<String>, rig: String) -> Manifest {
+        let now = unix_now();
+        let c = profile.campaign();
+        Manifest {
+            program: "ffpick".into(),
+            version: env!("CARGO_PKG_VERSION").into(),
+            seed: c.seed,
+            trials: c.trials,
+            estimation: c.estimation,
+            model_hash,
+            profile_hash: profile.hash(),
+            profile_source: profile.source.display().to_string(),
+            rig,
+            created_unix_s: now,
+            created_utc: utc_string(now),
+        }
+    }
+}
+
+/// The summary file: statistics plus whether the campaign ran to its end.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SummaryFile {
+    pub complete: bool,
+    pub finished_unix_s: u64,
+    pub summary: Summary,
+}
+
+/// A record read back from disk.
+#[derive(Debug, Clone)]
+pub struct Record {
+    pub dir: PathBuf,
+    pub manifest: Manifest,
+    pub profile: Profile,
+    pub tasks: Vec<TaskRecord>,
+    /// The task lines exactly as stored (for replay's byte-level comparison).
+    pub lines: Vec<String>,
+}
+
+impl Record {
+    pub fn summary(&self) -> Summary {
+        summarize(self.tasks.iter().map(|t| &t.outcome))
+    }
+    pub fn is_complete(&self) -> bool {
+        self.tasks.len() as u64 >= self.manifest.trials as u64
+    }
+}
+
+/// Create a new record folder (refusing one that already holds tasks).
+pub fn create(dir: &Path, profile: &Profile, manifest: &Manifest) -> Result<Writer, RecordError> {
+    if dir.join(TASKS_FILE).exists() {
+        return Err(RecordError::Invalid(format!(
+            "{} already holds a campaign; use --resume to carry it on",
+            dir.display()
+        )));
+    }
+    std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+    write_atomic(&dir.join(PROFILE_FILE), profile.to_toml().as_bytes())?;
+    let m = serde_json::to_string_pretty(manifest).map_err(|e| io(dir, e))?;
+    write_atomic(&dir.join(MANIFEST_FILE), format!("{m}\n").as_bytes())?;
+    Writer::append(dir)
+}
+
+/// Read a record; a torn (unterminated, unparsable) last task line is dropped.
+pub fn open(dir: &Path) -> Result<Record, RecordError> {
+    let mpath = dir.join(MANIFEST_FILE);
+    let text = std::fs::read_to_string(&mpath).map_err(|e| io(&mpath, e))?;
+    let manifest: Manifest = serde_json::from_str(&text).map_err(|e| io(&mpath, e))?;
+    let profile = Profile::load(dir.join(PROFILE_FILE))?;
+    let tpath = dir.join(TASKS_FILE);
+    let text = match std::fs::read_to_string(&tpath) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => String::new(),
+        Err(e) => return Err(io(&tpath, e)),
+    };
+    let (tasks, lines) = parse_tasks(&tpath, &text)?;
+    Ok(Record {
+        dir: dir.to_path_buf(),
+        manifest,
+        profile,
+        tasks,
+        lines,
+    })
+}
+
+fn parse_tasks(path: &Path, text: &str) -> Result<(Vec<TaskRecord>, Vec<String>), RecordError> {
+    let mut tasks = Vec::new();
+    let mut lines = Vec::new();
+    let complete = complete_len(text);
+    for (i, line) in text[..complete].lines().enumerate() {
+        let rec: TaskRecord = serde_json::from_str(line).map_err(|e| RecordError::BadLine {
+            path: path.display().to_string(),
+            line: i + 1,
+            reason: e.to_string(),
+        })?;
+        if rec.index != i as u64 {
+            return Err(RecordError::BadLine {
+                path: path.display().to_string(),
+                line: i + 1,
+                reason: format!("task index {} where {i} was expected", rec.index),
+            });
+        }
+        tasks.push(rec);
+        lines.push(line.to_string());
+    }
+    Ok((tasks, lines))
+}
+
+/// Length of the newline-terminated prefix: a crash mid-write leaves at most one torn line.
+fn complete_len(text: &str) -> usize {
+    text.rfind('\n').map_or(0, |i| i + 1)
+}
+
+/// Appends task lines, flushing each.
+pub struct Writer {
+    path: PathBuf,
+    file: File,
+}
+
+impl Writer {
+    /// Open `tasks.jsonl` for appending, first cutting off a torn last line if there is one.
+    pub fn append(dir: &Path) -> Result<Writer, RecordError> {
+        let path = dir.join(TASKS_FILE);
+        if let Ok(text) = std::fs::read_to_string(&path) {
+            let keep = complete_len(&text);
+            if keep < text.len() {
+                tracing::warn!("{}: dropping a torn last line", path.display());
+                let f = OpenOptions::new()
+                    .write(true)
+                    .open(&path)
+                    .map_err(|e| io(&path, e))?;
+                f.set_len(keep as u64).map_err(|e| io(&path, e))?;
+            }
+        }
+        let file = OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&path)
+            .map_err(|e| io(&path, e))?;
+        Ok(Writer { path, file })
+    }
+
+    pub fn write(&mut self, rec: &TaskRecord) -> Result<(), RecordError> {
+        let line = serde_json::to_string(rec).map_err(|e| io(&self.path, e))?;
+        self.file
+            .write_all(format!("{line}\n").as_bytes())
+            .and_then(|_| self.file.flush())
+            .and_then(|_| self.file.sync_data())
+            .map_err(|e| io(&self.path, e))
+    }
+}
+
+impl TaskSink for Writer {
+    fn task(&mut self, rec: &TaskRecord) -> Result<(), String> {
+        self.write(rec).map_err(|e| e.to_string())
+    }
+}
+
+/// Write `summary.json` for the tasks now in the record.
+pub fn write_summary(dir: &Path, summary: &Summary, complete: bool) -> Result<(), RecordError> {
+    let file = SummaryFile {
+        complete,
+        finished_unix_s: unix_now(),
+        summary: summary.clone(),
+    };
+    let text = serde_json::to_string_pretty(&file).map_err(|e| io(dir, e))?;
+    write_atomic(&dir.join(SUMMARY_FILE), format!("{text}\n").as_bytes())
+}
+
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RecordError> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, bytes).map_err(|e| io(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| io(path, e))
+}
+
+pub fn unix_now() -> u64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs())
+}
+
+/// `YYYY-MM-DDTHH:MM:SSZ` (civil-from-days, proleptic Gregorian).
+pub fn utc_string(unix_s: u64) -> String {
+    let days = (unix_s / 86_400) as i64;
+    let secs = unix_s % 86_400;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+        secs / 3600,
+        secs / 60 % 60,
+        secs % 60
+    )
+}
+
+/// A default folder name: `m6-sim-est-s1-n200-20261212T171500Z`.
+pub fn default_name(profile: &Profile) -> String {
+    let stem = profile
+        .source
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("campaign")
+        .to_string();
+    let c = profile.campaign();
+    let cond = if c.estimation { "est" } else { "5dof" };
+    let when = utc_string(unix_now()).replace(['-', ':'], "");
+    format!("{stem}-{cond}-s{}-n{}-{when}", c.seed, c.trials)
+}
+
+/// How [`run_campaign`] begins.
+pub enum Start<'a> {
+    /// A new record in an empty (or missing) folder.
+    New {
+        profile: &'a Profile,
+        manifest: Manifest,
+    },
+    /// Carry on the record already in the folder.
+    Resume,
+}
+
+/// A campaign written to a record folder: create or resume, run the missing tasks (appending each
+/// as it finishes, in order), rewrite the summary. Returns the record as it now stands and
+/// whether the run was stopped before the end.
+#[allow(clippy::too_many_arguments)]
+pub fn run_campaign(
+    dir: &Path,
+    start: Start<'_>,
+    estimator: Option<&dyn crate::counting::CountEstimator>,
+    rig_factory: &crate::campaign::RigFactory<'_>,
+    jobs: usize,
+    control: &crate::campaign::CampaignControl,
+    on_task: &mut dyn FnMut(&TaskRecord),
+    on_event: &(dyn Fn(u64, &crate::pipeline::Event) + Sync),
+) -> Result<(Record, bool), RecordError> {
+    let mut writer = match start {
+        Start::New { profile, manifest } => create(dir, profile, &manifest)?,
+        Start::Resume => Writer::append(dir)?,
+    };
+    let before = open(dir)?;
+    let m = &before.manifest;
+    if m.estimation && estimator.map(|e| e.model_hash()) != m.model_hash {
+        return Err(RecordError::Invalid(format!(
+            "{}: recorded with model {}, but the model now is {}",
+            dir.display(),
+            m.model_hash.as_deref().unwrap_or("(none)"),
+            estimator
+                .map(|e| e.model_hash())
+                .unwrap_or_else(|| "(none)".into())
+        )));
+    }
+    let opts = crate::campaign::Options {
+        jobs,
+        first: before.tasks.len() as u64,
+        end: None,
+    };
+    let mut sink = crate::campaign::FnSink(|rec: &TaskRecord| {
+        writer.write(rec).map_err(|e| e.to_string())?;
+        on_task(rec);
+        Ok(())
+    });
+    let result = crate::campaign::run(
+        &before.profile,
+        estimator,
+        rig_factory,
+        opts,
+        control,
+        &mut sink,
+        on_event,
+    );
+    // Whatever happened, the summary matches the tasks on disk.
+    let after = open(dir)?;
+    write_summary(dir, &after.summary(), after.is_complete())?;
+    let end = result.map_err(|e| RecordError::Invalid(e.to_string()))?;
+    Ok((after, end.stopped))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn utc_dates() {
+        assert_eq!(utc_string(0), "1970-01-01T00:00:00Z");
+        assert_eq!(utc_string(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(utc_string(1_797_000_000), "2026-12-11T14:40:00Z");
+    }
+
+    #[test]
+    fn torn_tail_is_not_a_task() {
+        assert_eq!(complete_len("a\nb\nc"), 4);
+        assert_eq!(complete_len("a\n"), 2);
+        assert_eq!(complete_len("abc"), 0);
+    }
+}

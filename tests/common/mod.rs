@@ -7,14 +7,18 @@
 use ffpick::counting::{CountEstimate, CountEstimator};
 use ffpick::pose::Pose;
 use ffpick::profile::Profile;
-use ffpick::rig::{Arm, GroundTruth, Gripper, Rig, RigError, SensorStream};
+use ffpick::rig::{Arm, Gripper, GroundTruth, Rig, RigError, SensorStream};
 use ffpick::rng::Rng;
 use ffpick::sensor::{Deflection, Sample, Tk01};
 use ffpick::trace::Trace;
 use nalgebra::Point3;
 
 pub fn profile(name: &str) -> Profile {
-    Profile::load(format!("{}/profiles/{name}.toml", env!("CARGO_MANIFEST_DIR"))).unwrap()
+    Profile::load(format!(
+        "{}/profiles/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
 }
 
 /// A small campaign profile: few attempts, short budget.
@@ -81,7 +85,10 @@ impl KinRig {
                 ]
             })
             .collect();
-        let phase = [r.range(0.0, 6.28), r.range(0.0, 6.28)];
+        let phase = [
+            r.range(0.0, std::f64::consts::TAU),
+            r.range(0.0, std::f64::consts::TAU),
+        ];
         let mut k = KinRig {
             p: p.clone(),
             tk: Tk01::new(p.sensor()),
@@ -210,7 +217,9 @@ impl SensorStream for KinRig {
             defl[0].t1_deg += 3.0;
             defl[1].t1_deg -= 3.0;
         }
-        Ok(self.tk.sample(self.seq, self.t, defl, Some(&mut self.noise)))
+        Ok(self
+            .tk
+            .sample(self.seq, self.t, defl, Some(&mut self.noise)))
     }
 }
 
@@ -225,7 +234,9 @@ impl Arm for KinRig {
         let p = target.position();
         for i in 0..3 {
             if p[i] < s.workspace_min_mm[i] || p[i] > s.workspace_max_mm[i] {
-                return Err(RigError::Refused(format!("outside the workspace: {target}")));
+                return Err(RigError::Refused(format!(
+                    "outside the workspace: {target}"
+                )));
             }
         }
         self.pose = target;

@@ -1,0 +1,252 @@
+//! Campaign statistics: the paper's Table II row, the in-pipeline estimation confusion matrix
+//! (Fig. 15) and picks per hour. Computed from task outcomes alone, so a record re-summarises to
+//! the same numbers.
+
+use crate::pipeline::{TaskEnd, TaskOutcome};
+use serde::{Deserialize, Serialize};
+
+/// Tasks by how many bolts really landed in the output bin.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Placed {
+    pub one: u64,
+    pub zero: u64,
+    pub multiple: u64,
+}
+
+/// Rows: true count held (0, 1, 2+); columns: estimated count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Confusion(pub [[u64; 3]; 3]);
+
+impl Confusion {
+    pub fn total(&self) -> u64 {
+        self.0.iter().flatten().sum()
+    }
+    pub fn correct(&self) -> u64 {
+        (0..3).map(|i| self.0[i][i]).sum()
+    }
+    pub fn accuracy(&self) -> Option<f64> {
+        let n = self.total();
+        (n > 0).then(|| self.correct() as f64 / n as f64)
+    }
+}
+
+#[derive(Serialize)]
+struct JsonSummary {
+    trials: u64,
+    success_rate: Option<f64>,
+    mean_task_time_s: f64,
+    placed: Placed,
+    estimation_accuracy: Option<f64>,
+    picks_per_hour: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Summary {
+    /// Tasks finished.
+    pub trials: u64,
+    /// Tasks with ground truth (simulated rigs).
+    pub scored: u64,
+    pub successes: u64,
+    /// Fraction of scored tasks that placed exactly one bolt.
+    pub success_rate: Option<f64>,
+    /// Mean rig time per task, s.
+    pub mean_task_time_s: f64,
+    pub placed: Placed,
+    /// In-pipeline estimation accuracy over every estimate made (with ground truth).
+    pub estimation_accuracy: Option<f64>,
+    pub confusion: Confusion,
+    /// Successful tasks (placements, if unscored) per hour of task time.
+    pub picks_per_hour: f64,
+    pub mean_attempts: f64,
+    pub ended_placed: u64,
+    pub ended_attempts_exhausted: u64,
+    pub ended_budget: u64,
+    pub ended_rig_fault: u64,
+}
+
+pub fn summarize<'a>(outcomes: impl IntoIterator<Item = &'a TaskOutcome>) -> Summary {
+    let mut s = Summary::default();
+    let mut time = 0.0;
+    let mut attempts = 0u64;
+    for o in outcomes {
+        s.trials += 1;
+        time += o.time_s;
+        attempts += o.attempts.len() as u64;
+        match &o.end {
+            TaskEnd::Placed => s.ended_placed += 1,
+            TaskEnd::AttemptsExhausted => s.ended_attempts_exhausted += 1,
+            TaskEnd::BudgetExceeded => s.ended_budget += 1,
+            TaskEnd::RigFault(_) => s.ended_rig_fault += 1,
+        }
+        if let Some(n) = o.placed_true {
+            s.scored += 1;
+            match n {
+                0 => s.placed.zero += 1,
+                1 => s.placed.one += 1,
+                _ => s.placed.multiple += 1,
+            }
+        }
+        for a in &o.attempts {
+            if let (Some(e), Some(t)) = (a.estimate, a.true_held) {
+                s.confusion.0[t.min(2) as usize][e.count.min(2) as usize] += 1;
+            }
+        }
+    }
+    s.successes = s.placed.one;
+    if s.trials > 0 {
+        s.mean_task_time_s = time / s.trials as f64;
+        s.mean_attempts = attempts as f64 / s.trials as f64;
+    }
+    s.success_rate = (s.scored > 0).then(|| s.successes as f64 / s.scored as f64);
+    s.estimation_accuracy = s.confusion.accuracy();
+    let good = if s.scored > 0 {
+        s.successes
+    } else {
+        s.ended_placed
+    };
+    if time > 0.0 {
+        s.picks_per_hour = good as f64 * 3600.0 / time;
+    }
+    s
+}
+
+impl Summary {
+    /// The `--json` form: exactly the keys of the issue, in its order.
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::to_value(self.json_form()).expect("plain numbers")
+    }
+
+    /// The `--json` line, keys in the issue's order.
+    pub fn to_json_line(&self) -> String {
+        serde_json::to_string(&self.json_form()).expect("plain numbers")
+    }
+
+    fn json_form(&self) -> JsonSummary {
+        JsonSummary {
+            trials: self.trials,
+            success_rate: self.success_rate,
+            mean_task_time_s: self.mean_task_time_s,
+            placed: self.placed,
+            estimation_accuracy: self.estimation_accuracy,
+            picks_per_hour: self.picks_per_hour,
+        }
+    }
+
+    /// A Table II row plus the confusion matrix, as plain text.
+    pub fn to_text(&self, label: &str) -> String {
+        let pct = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:.1} %", v * 100.0));
+        let mut out = String::new();
+        out.push_str(&format!("{label}\n"));
+        out.push_str(
+            "  tasks  mean time [s]  success rate  placed 1 / 0 / multiple  picks/h  attempts\n",
+        );
+        out.push_str(&format!(
+            "  {:>5}  {:>13.1}  {:>12}  {:>8} / {} / {:<8}  {:>7.0}  {:>8.2}\n",
+            self.trials,
+            self.mean_task_time_s,
+            pct(self.success_rate),
+            self.placed.one,
+            self.placed.zero,
+            self.placed.multiple,
+            self.picks_per_hour,
+            self.mean_attempts,
+        ));
+        out.push_str(&format!(
+            "  ended: {} placed, {} out of attempts, {} out of time, {} rig faults\n",
+            self.ended_placed,
+            self.ended_attempts_exhausted,
+            self.ended_budget,
+            self.ended_rig_fault
+        ));
+        if self.confusion.total() > 0 {
+            out.push_str(&format!(
+                "  estimation in the pipeline: {} of {} correct ({})\n",
+                self.confusion.correct(),
+                self.confusion.total(),
+                pct(self.estimation_accuracy)
+            ));
+            out.push_str("    true \\ est      0      1     2+\n");
+            for (i, row) in self.confusion.0.iter().enumerate() {
+                let name = ["0", "1", "2+"][i];
+                out.push_str(&format!(
+                    "    {name:>10} {:>6} {:>6} {:>6}\n",
+                    row[0], row[1], row[2]
+                ));
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::counting::CountEstimate;
+    use crate::pipeline::{Attempt, PhaseTimes};
+
+    fn outcome(time_s: f64, placed: u32, est: &[(u32, u32)]) -> TaskOutcome {
+        TaskOutcome {
+            seed: 0,
+            end: TaskEnd::Placed,
+            time_s,
+            phase_times: PhaseTimes::default(),
+            attempts: est
+                .iter()
+                .map(|&(e, t)| Attempt {
+                    start_xy: [0.0, 0.0],
+                    contact_s: None,
+                    converged: true,
+                    checks: None,
+                    grasped: true,
+                    estimate: Some(CountEstimate {
+                        count: e,
+                        votes: [0; 3],
+                    }),
+                    true_held: Some(t),
+                    retry: None,
+                })
+                .collect(),
+            placed_true: Some(placed),
+        }
+    }
+
+    #[test]
+    fn table_row_and_confusion_by_hand() {
+        let o = [
+            outcome(10.0, 1, &[(1, 1)]),
+            outcome(20.0, 1, &[(2, 2), (1, 1)]),
+            outcome(30.0, 2, &[(1, 3)]),
+            outcome(40.0, 0, &[(0, 1), (1, 0)]),
+        ];
+        let s = summarize(&o);
+        assert_eq!(s.trials, 4);
+        assert_eq!(
+            s.placed,
+            Placed {
+                one: 2,
+                zero: 1,
+                multiple: 1
+            }
+        );
+        assert_eq!(s.success_rate, Some(0.5));
+        assert_eq!(s.mean_task_time_s, 25.0);
+        // 2 successes in 100 s of task time.
+        assert!((s.picks_per_hour - 72.0).abs() < 1e-9);
+        assert_eq!(s.confusion.0, [[0, 1, 0], [1, 2, 0], [0, 1, 1]]);
+        assert_eq!(s.estimation_accuracy, Some(0.5));
+        let j = s.to_json();
+        assert_eq!(j["placed"]["multiple"], 1);
+        assert!(
+            s.to_json_line().starts_with(r#"{"trials":4,"success_rate":0.5,"mean_task_time_s":25.0,"placed":{"one":2,"zero":1,"multiple":1},"estimation_accuracy":0.5,"picks_per_hour":72"#),
+            "{}",
+            s.to_json_line()
+        );
+    }
+
+    #[test]
+    fn no_estimates_means_no_accuracy() {
+        let s = summarize(&[outcome(5.0, 1, &[])]);
+        assert_eq!(s.estimation_accuracy, None);
+        assert!(s.to_json()["estimation_accuracy"].is_null());
+    }
+}

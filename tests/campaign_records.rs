@@ -1,0 +1,191 @@
+//! Campaign records on the kinematic test rig: reproducible for a seed, the same for any number of
+//! workers, resumable after a kill, and replay catches a tampered record.
+
+mod common;
+
+use common::{FreqEstimator, KinRig, small};
+use ffpick::campaign::{CampaignControl, TaskRecord};
+use ffpick::counting::CountEstimator;
+use ffpick::profile::Profile;
+use ffpick::records::{self, Manifest, Start};
+use ffpick::rig::Rig;
+use std::path::{Path, PathBuf};
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("campaign-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn factory(p: &Profile) -> impl Fn() -> Result<Box<dyn Rig>, String> + Sync + '_ {
+    move || Ok(Box::new(KinRig::new(p)) as Box<dyn Rig>)
+}
+
+/// Run (or resume) a recorded campaign; `stop_after` stops it once that many tasks are written.
+fn campaign(
+    dir: &Path,
+    p: &Profile,
+    jobs: usize,
+    resume: bool,
+    stop_after: Option<usize>,
+) -> records::Record {
+    let est = FreqEstimator::new(p);
+    let est: Option<&dyn CountEstimator> = p.campaign().estimation.then_some(&est as _);
+    let control = CampaignControl::new();
+    let start = if resume {
+        Start::Resume
+    } else {
+        Start::New {
+            profile: p,
+            manifest: Manifest::new(p, est.map(|e| e.model_hash()), "kinematic".into()),
+        }
+    };
+    let mut written = 0;
+    let (rec, _stopped) = records::run_campaign(
+        dir,
+        start,
+        est,
+        &factory(p),
+        jobs,
+        &control,
+        &mut |_: &TaskRecord| {
+            written += 1;
+            if Some(written) == stop_after {
+                control.stop();
+            }
+        },
+        &|_, _| {},
+    )
+    .unwrap();
+    rec
+}
+
+fn tasks_text(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join(records::TASKS_FILE)).unwrap()
+}
+
+fn summary_without_time(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join(records::SUMMARY_FILE)).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v.as_object_mut().unwrap().remove("finished_unix_s");
+    v
+}
+
+#[test]
+fn same_seed_twice_gives_identical_records() {
+    let p = small("m6-sim", 6, true);
+    let (a, b) = (tmp("same-a"), tmp("same-b"));
+    let ra = campaign(&a, &p, 1, false, None);
+    campaign(&b, &p, 1, false, None);
+    assert_eq!(ra.tasks.len(), 6);
+    assert_eq!(tasks_text(&a), tasks_text(&b));
+    assert_eq!(summary_without_time(&a), summary_without_time(&b));
+    assert_eq!(
+        std::fs::read_to_string(a.join(records::PROFILE_FILE)).unwrap(),
+        std::fs::read_to_string(b.join(records::PROFILE_FILE)).unwrap()
+    );
+    // The stored profile is the resolved one: it loads and carries the campaign settings.
+    assert_eq!(ra.profile.campaign().trials, 6);
+    assert_eq!(
+        ra.manifest.model_hash.as_deref(),
+        Some("freq-test-estimator")
+    );
+    // Not a constant: tasks differ among themselves, and another seed gives another record.
+    assert!(
+        ra.tasks
+            .windows(2)
+            .any(|w| w[0].outcome.time_s != w[1].outcome.time_s)
+    );
+    let other = p.edited(|r| r.campaign.seed = 2).unwrap();
+    let c = tmp("same-c");
+    campaign(&c, &other, 1, false, None);
+    assert_ne!(tasks_text(&a), tasks_text(&c));
+}
+
+#[test]
+fn one_and_two_workers_agree() {
+    let p = small("m6-sim", 7, true);
+    let (a, b) = (tmp("jobs-1"), tmp("jobs-2"));
+    campaign(&a, &p, 1, false, None);
+    campaign(&b, &p, 2, false, None);
+    assert_eq!(tasks_text(&a), tasks_text(&b));
+    assert_eq!(summary_without_time(&a), summary_without_time(&b));
+}
+
+#[test]
+fn a_killed_campaign_resumes_to_the_same_result() {
+    let p = small("m6-sim", 6, false);
+    let full = tmp("resume-full");
+    campaign(&full, &p, 1, false, None);
+
+    let cut = tmp("resume-cut");
+    let partial = campaign(&cut, &p, 2, false, Some(2));
+    assert!(
+        partial.tasks.len() >= 2 && partial.tasks.len() < 6,
+        "{}",
+        partial.tasks.len()
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(cut.join(records::SUMMARY_FILE)).unwrap())
+            .unwrap();
+    assert_eq!(summary["complete"], false);
+    // A crash in the middle of writing the next line leaves it torn.
+    let torn = &tasks_text(&full)[tasks_text(&cut).len()..][..40];
+    let mut f = std::fs::OpenOptions::new()
+        .append(true)
+        .open(cut.join(records::TASKS_FILE))
+        .unwrap();
+    std::io::Write::write_all(&mut f, torn.as_bytes()).unwrap();
+    drop(f);
+    assert_eq!(
+        records::open(&cut).unwrap().tasks.len(),
+        partial.tasks.len()
+    );
+
+    let resumed = campaign(&cut, &p, 1, true, None);
+    assert_eq!(resumed.tasks.len(), 6);
+    assert_eq!(tasks_text(&full), tasks_text(&cut));
+    assert_eq!(summary_without_time(&full), summary_without_time(&cut));
+}
+
+#[test]
+fn replay_passes_a_clean_record_and_names_the_first_tampered_task() {
+    let p = small("m6-sim", 5, true);
+    let dir = tmp("replay");
+    let rec = campaign(&dir, &p, 2, false, None);
+    let est = FreqEstimator::new(&p);
+    let control = CampaignControl::new();
+    let v = records::replay(&rec, Some(&est), &factory(&p), 2, &control).unwrap();
+    assert_eq!((v.matched, v.mismatch), (5, None));
+
+    // Tamper with task 3's time, by text, leaving every other byte alone.
+    let text = tasks_text(&dir);
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let key = "\"time_s\":";
+    let at = lines[3].find(key).unwrap() + key.len();
+    let len = lines[3][at..].find(',').unwrap();
+    lines[3].replace_range(at..at + len, "12.5");
+    std::fs::write(dir.join(records::TASKS_FILE), lines.join("\n") + "\n").unwrap();
+
+    let rec = records::open(&dir).unwrap();
+    let control = CampaignControl::new();
+    let v = records::replay(&rec, Some(&est), &factory(&p), 1, &control).unwrap();
+    let m = v.mismatch.expect("tampering is caught");
+    assert_eq!((m.index, m.field.as_str()), (3, "time_s"), "{m}");
+    assert_eq!(v.matched, 3);
+
+    // A replay with another model is refused rather than reported as a mismatch.
+    struct Other;
+    impl CountEstimator for Other {
+        fn estimate(
+            &self,
+            _: &ffpick::trace::Trace,
+        ) -> Result<ffpick::counting::CountEstimate, String> {
+            Err("unused".into())
+        }
+        fn model_hash(&self) -> String {
+            "other".into()
+        }
+    }
+    assert!(records::replay(&rec, Some(&Other), &factory(&p), 1, &CampaignControl::new()).is_err());
+}
