@@ -1,5 +1,15 @@
+//! `ffpick campaign`: run (or resume) an N-task campaign into a record folder and print the
+//! paper's Table II row.
+
+use anyhow::{Context, bail};
+use ffpick::campaign::{CampaignControl, RigFactory, TaskRecord};
+use ffpick::counting::CountEstimator;
+use ffpick::pipeline::TaskEnd;
+use ffpick::profile::{Profile, RigKind};
+use ffpick::records::{self, Manifest, Start};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::Arc;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -21,7 +31,8 @@ pub struct Args {
     /// Record folder (default: recordings/campaigns/<generated name>).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Carry on an interrupted campaign from its record folder.
+    /// Carry on an interrupted campaign from its record folder (its stored profile, seed and
+    /// condition are used; --profile, --trials, --seed, --no-estimation and --out are ignored).
     #[arg(long)]
     pub resume: Option<PathBuf>,
     /// Print the summary as JSON.
@@ -29,6 +40,145 @@ pub struct Args {
     pub json: bool,
 }
 
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    super::not_built("campaign")
+/// The count estimator a profile asks for (none for 5-DoF-only campaigns).
+pub fn load_estimator(profile: &Profile) -> anyhow::Result<Option<Box<dyn CountEstimator>>> {
+    if !profile.campaign().estimation {
+        return Ok(None);
+    }
+    estimator_for(profile).map(Some)
+}
+
+fn estimator_for(profile: &Profile) -> anyhow::Result<Box<dyn CountEstimator>> {
+    let _ = profile;
+    bail!("the count estimator is not built yet")
+}
+
+/// One rig per worker for the profile's rig kind.
+pub fn rig_factory(profile: &Profile) -> anyhow::Result<Box<RigFactory<'static>>> {
+    match profile.rig().kind {
+        RigKind::Sim => {
+            let _ = profile;
+            bail!("the simulated rig is not built yet")
+        }
+        RigKind::Cobotta => bail!(
+            "{}: rig.kind = \"cobotta\": campaigns on the COBOTTA are not wired yet; use a sim profile",
+            profile.source.display()
+        ),
+    }
+}
+
+fn describe(end: &TaskEnd) -> &'static str {
+    match end {
+        TaskEnd::Placed => "placed",
+        TaskEnd::AttemptsExhausted => "out of attempts",
+        TaskEnd::BudgetExceeded => "out of time",
+        TaskEnd::RigFault(_) => "rig fault",
+    }
+}
+
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let (dir, profile, resume) = match &args.resume {
+        Some(dir) => {
+            if args.trials.is_some()
+                || args.seed.is_some()
+                || args.no_estimation
+                || args.out.is_some()
+            {
+                eprintln!(
+                    "ffpick campaign: --resume uses the record's own settings; other flags ignored"
+                );
+            }
+            let rec = records::open(dir).with_context(|| format!("open {}", dir.display()))?;
+            (dir.clone(), rec.profile, true)
+        }
+        None => {
+            let p = super::load_profile(&args.profile)?;
+            let p = p.edited(|r| {
+                if let Some(t) = args.trials {
+                    r.campaign.trials = t;
+                }
+                if let Some(s) = args.seed {
+                    r.campaign.seed = s;
+                }
+                if args.no_estimation {
+                    r.campaign.estimation = false;
+                }
+            })?;
+            let dir = args.out.clone().unwrap_or_else(|| {
+                PathBuf::from("recordings/campaigns").join(records::default_name(&p))
+            });
+            (dir, p, false)
+        }
+    };
+    let estimator = load_estimator(&profile)?;
+    let factory = rig_factory(&profile)?;
+    let start = if resume {
+        Start::Resume
+    } else {
+        let rig = factory().map_err(anyhow::Error::msg)?;
+        let manifest = Manifest::new(
+            &profile,
+            estimator.as_ref().map(|e| e.model_hash()),
+            rig.describe(),
+        );
+        Start::New {
+            profile: &profile,
+            manifest,
+        }
+    };
+
+    let control = CampaignControl::new();
+    {
+        let c = Arc::clone(&control);
+        // A second handler (tests calling run twice) cannot be installed; Ctrl-C then just kills.
+        let _ = ctrlc::set_handler(move || c.stop());
+    }
+    let trials = profile.campaign().trials;
+    let mut on_task = |t: &TaskRecord| {
+        let placed = t
+            .outcome
+            .placed_true
+            .map_or("?".to_string(), |n| n.to_string());
+        eprintln!(
+            "task {:>4}/{trials}: {:<15} placed {placed}  {:>5.1} s  {} attempt(s)",
+            t.index + 1,
+            describe(&t.outcome.end),
+            t.outcome.time_s,
+            t.outcome.attempts.len(),
+        );
+    };
+    let (rec, stopped) = records::run_campaign(
+        &dir,
+        start,
+        estimator.as_deref(),
+        factory.as_ref(),
+        args.jobs.max(1),
+        &control,
+        &mut on_task,
+        &|_, _| {},
+    )?;
+    let summary = rec.summary();
+    if args.json {
+        println!("{}", summary.to_json_line());
+    } else {
+        let cond = if profile.campaign().estimation {
+            "5-DoF control + estimation"
+        } else {
+            "5-DoF control only"
+        };
+        print!(
+            "{}",
+            summary.to_text(&format!("{} — {cond}", profile.object().name))
+        );
+        println!("record: {}", dir.display());
+    }
+    if stopped {
+        eprintln!(
+            "stopped after {} of {trials} tasks; carry on with: ffpick campaign --resume {}",
+            rec.tasks.len(),
+            dir.display()
+        );
+        return Ok(ExitCode::from(130));
+    }
+    Ok(ExitCode::SUCCESS)
 }
