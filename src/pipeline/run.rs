@@ -4,7 +4,7 @@
 
 use super::geometry::{clamp_to_bin, clamp_to_workspace, move_stop_start, over_bin, random_start};
 use super::{Attempt, Event, Phase, PhaseTimes, PipelineError, RetryReason, TaskEnd, TaskOutcome};
-use crate::control::{Convergence, feedback};
+use crate::control::{Convergence, Correction, feedback};
 use crate::counting::CountEstimator;
 use crate::grasp::{GraspChecks, l2_norm};
 use crate::motion::{dwell, move_linear};
@@ -461,7 +461,15 @@ impl Runner<'_> {
         let mut contact = false;
         let mut s = self.last;
         loop {
-            let c = feedback(&s, &k, period);
+            let mut c = feedback(&s, &k, period);
+            if !contact {
+                // Blind descent: Eq. 3 alone, so the ringing left from the approach does not
+                // steer the hand before anything is touched.
+                c = Correction {
+                    dz: c.dz,
+                    ..Correction::default()
+                };
+            }
             self.cmd = clamp_to_bin(self.p, c.apply(&self.cmd));
             self.m.servo(self.cmd)?;
             s = self.tick()?;
@@ -497,18 +505,10 @@ impl Runner<'_> {
     }
 }
 
-/// A fingertip touches something: a sheet pressed past its rest reading by more than the
-/// convergence tolerance, or a tilt of at least two sensor steps (noise stays within one).
+/// A fingertip touches something: both sheets together pressed more than four depression steps
+/// past rest. Tilts are no sign of contact here: an empty fingertip rings by several tilt steps
+/// (≈ 0.5°) after every stop of the hand.
 fn touches(s: &Sample, sensor: &crate::profile::SensorSection) -> bool {
-    let rest = 2.0 * sensor.depression_rest_mm;
     let [a, b] = s.fingers;
-    let tilt = [a.t1, a.t2, b.t1, b.t2]
-        .iter()
-        .any(|t| t.abs() >= 2.0 * sensor.tilt_step_deg - 1e-9);
-    let pressed = a.d + b.d - rest
-        > 2.0
-            * sensor
-                .depression_step_mm
-                .max(sensor.depression_noise_mm * 3.0);
-    tilt || pressed
+    a.d + b.d - 2.0 * sensor.depression_rest_mm > 4.0 * sensor.depression_step_mm + 1e-9
 }
