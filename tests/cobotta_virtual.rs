@@ -17,7 +17,7 @@ use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
 fn start(faults: FaultPlan) -> (VirtualCobotta, Profile) {
-    start_with(faults, 250.0)
+    start_with(faults, 1000.0)
 }
 
 fn start_with(faults: FaultPlan, watchdog_ms: f64) -> (VirtualCobotta, Profile) {
@@ -44,7 +44,7 @@ fn start_with(faults: FaultPlan, watchdog_ms: f64) -> (VirtualCobotta, Profile) 
                 ports[0].display().to_string(),
                 ports[1].display().to_string(),
             ];
-            c.timeout_ms = 200;
+            c.timeout_ms = 500;
             // A shared 2-core CI machine deschedules threads for tens of ms; the 20 ms watchdog
             // is tested on its own (src/safety.rs), here it must not pre-empt the faults.
             raw.safety.watchdog_ms = watchdog_ms;
@@ -104,7 +104,9 @@ fn pose_transform_is_tool_down_and_its_own_inverse() {
 #[test]
 fn a_session_follows_the_documented_sequence_and_tracks_set_points() {
     let (server, profile) = start(FaultPlan::default());
+    let t_connect = Instant::now();
     let mut rig = Guarded::new(CobottaRig::connect(&profile).unwrap(), &profile);
+    let connected_in = t_connect.elapsed();
     let home = rig.pose();
     assert!(
         home.distance_mm(&Pose::at(250.0, -60.0, 85.0)) < 1e-6,
@@ -113,10 +115,12 @@ fn a_session_follows_the_documented_sequence_and_tracks_set_points() {
     let target = home.translated_local(10.0, 0.0, -5.0);
     drive(&mut rig, target, 80).unwrap();
     // Let the 8 ms slave cycle deliver the last set-point.
-    for _ in 0..40 {
+    // Until the slave cycle has delivered the last set-point (bounded: a busy machine is slow).
+    let t0 = std::time::Instant::now();
+    while rig.pose().distance_mm(&target) >= 0.01 {
         rig.next_sample().unwrap();
+        assert!(t0.elapsed().as_secs() < 5, "{}", rig.pose());
     }
-    assert!(rig.pose().distance_mm(&target) < 0.01, "{}", rig.pose());
     let on_server = server.with_rig(|r| r.pose()).unwrap();
     assert!(on_server.distance_mm(&target) < 0.01);
     // The gripper: position mode, then force mode; busy until the controller says done.
@@ -137,6 +141,12 @@ fn a_session_follows_the_documented_sequence_and_tracks_set_points() {
     let h = rig.link_health();
     assert!(h.frames_ok > 200 && h.frames_malformed == 0, "{h:?}");
     assert!(rig.inner().slave_cycles() > 10);
+    let run = t_connect.elapsed().as_secs_f64();
+    eprintln!(
+        "connect {connected_in:?}; {} slvMove in {run:.2} s = {:.1} ms per slave cycle; {h:?}",
+        rig.inner().slave_cycles(),
+        run * 1e3 / rig.inner().slave_cycles() as f64
+    );
     rig.shutdown().unwrap();
     let log = server.log();
     assert_in_order(
@@ -172,15 +182,15 @@ fn robot_move_waits_through_keepalives() {
     let mut s = Session::open(
         &c.bcap_addr,
         "localhost",
-        Duration::from_millis(200),
+        Duration::from_millis(300),
         [100.0; 3],
     )
     .unwrap();
     let home = s.hand_pose().unwrap();
-    let target = home.translated_local(0.0, 30.0, 0.0);
-    // 30 mm at 150 mm/s with 1000 mm/s² ramps ≈ 0.35 s: longer than the 200 ms reply timeout.
+    let target = home.translated_local(0.0, 60.0, 0.0);
+    // 60 mm at 150 mm/s with 1000 mm/s² ramps = 0.55 s: longer than the 300 ms reply timeout.
     s.move_linear(&target).unwrap();
-    assert!(s.client.keepalives >= 3, "{}", s.client.keepalives);
+    assert!(s.client.keepalives >= 5, "{}", s.client.keepalives);
     assert!(s.hand_pose().unwrap().distance_mm(&target) < 1e-6);
     assert!(s.teardown().is_none());
     assert_in_order(&server.log(), &["Robot_Move", "Service_Stop"]);
@@ -226,7 +236,7 @@ fn a_stalled_controller_times_out_and_its_watchdog_halts_the_arm() {
     let e = drive_until_error(&mut rig);
     assert_eq!(
         e.to_string(),
-        "robot: Robot_Execute \"slvMove\": no reply within 200 ms"
+        "robot: Robot_Execute \"slvMove\": no reply within 500 ms"
     );
     // The client could not reach the controller to halt it; the controller's WDT did.
     wait_for(&server, "halt: watchdog");
@@ -362,4 +372,31 @@ fn robot_move_pose_strings_round_trip() {
     ] {
         assert_eq!(parse_move(bad), None, "{bad}");
     }
+}
+
+#[test]
+fn a_halt_stops_the_arm_and_the_rig_stays_usable() {
+    let (server, profile) = start(FaultPlan::default());
+    let mut rig = Guarded::new(CobottaRig::connect(&profile).unwrap(), &profile);
+    let home = rig.pose();
+    drive(&mut rig, home.translated_local(3.0, 0.0, 0.0), 20).unwrap();
+    rig.halt().unwrap();
+    wait_for(&server, "halt: Robot_Halt");
+    let back = home.translated_local(0.0, 2.0, 0.0);
+    drive(&mut rig, back, 20).unwrap();
+    let t0 = Instant::now();
+    while rig.pose().distance_mm(&back) >= 0.01 {
+        rig.next_sample().unwrap();
+        assert!(t0.elapsed().as_secs() < 5, "{}", rig.pose());
+    }
+    rig.shutdown().unwrap();
+    assert_in_order(
+        &server.log(),
+        &[
+            "Robot_Halt",
+            "Robot_Execute \"slvChangeMode\"",
+            "Robot_Execute \"slvMove\"",
+            "Service_Stop",
+        ],
+    );
 }
