@@ -4,18 +4,24 @@
 
 use super::event::{AppEvent, CapturedView, DatasetView, PlanRow, TaskLine, TrainView};
 use super::services::{CampaignCtx, Services};
+use super::shared::RunControl;
 use super::worker::SharedRig;
+use crate::campaign::{CampaignControl, RigFactory, Summary, TaskRecord};
 use crate::counting::CountEstimator;
 use crate::dataset::{self, CaptureError, DATASETS_DIR, Dataset, Labels, MANIFEST};
 use crate::estimate::{Model, train};
 use crate::motion::move_linear;
+use crate::pipeline::{Event, TaskEnd, TaskOutcome, run_task};
 use crate::profile::{Profile, RigKind};
+use crate::records::{self, Manifest, Start};
 use crate::rig::{GraspPose, Rig};
 use crate::rng::Rng;
 use crate::trace::Trace;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::Sender;
+use std::time::{Duration, Instant};
 
 #[derive(Debug, Default)]
 pub struct RealServices;
@@ -143,6 +149,60 @@ fn discard_last(ds: &Dataset) -> Result<String, String> {
     Ok(last.file)
 }
 
+fn task_line(rec: &TaskRecord) -> TaskLine {
+    let o: &TaskOutcome = &rec.outcome;
+    let placed = o.placed_true.unwrap_or(u32::from(o.end == TaskEnd::Placed));
+    TaskLine {
+        index: rec.index as u32,
+        success: o.success().unwrap_or(o.end == TaskEnd::Placed),
+        outcome: match &o.end {
+            TaskEnd::Placed => format!("placed {placed}"),
+            TaskEnd::AttemptsExhausted => "out of attempts".to_string(),
+            TaskEnd::BudgetExceeded => "out of time".to_string(),
+            TaskEnd::RigFault(e) => format!("rig fault: {e}"),
+        },
+        placed,
+        time_s: o.time_s,
+        attempts: o.attempts.len() as u32,
+        estimates: o
+            .attempts
+            .iter()
+            .filter_map(|a| a.estimate.map(|e| (e.count, a.true_held)))
+            .collect(),
+    }
+}
+
+/// The record's own statistics, for the Table II row on screen.
+pub fn row_of(s: &Summary) -> super::state::CampaignStats {
+    let mut confusion = [[0u32; 3]; 3];
+    for (r, row) in s.confusion.0.iter().enumerate() {
+        for (c, v) in row.iter().enumerate() {
+            confusion[r][c] = *v as u32;
+        }
+    }
+    let estimates = s.confusion.total() as u32;
+    super::state::CampaignStats {
+        tasks: s.trials as u32,
+        successes: s.successes as u32,
+        placed_one: s.placed.one as u32,
+        placed_zero: s.placed.zero as u32,
+        placed_multiple: s.placed.multiple as u32,
+        time_sum_s: s.mean_task_time_s * s.trials as f64,
+        confusion,
+        estimates,
+        estimates_correct: s.confusion.correct() as u32,
+    }
+}
+
+/// A rig factory that hands out the one shared rig.
+struct OneRig(SharedRig);
+
+impl OneRig {
+    fn factory(&self) -> Result<Box<dyn Rig>, String> {
+        Ok(Box::new(self.0.clone()))
+    }
+}
+
 impl Services for RealServices {
     fn open_rig(&self, profile: &Profile) -> Result<Box<dyn Rig>, String> {
         open_rig(profile)
@@ -245,17 +305,132 @@ impl Services for RealServices {
 
     fn try_pick(
         &self,
-        _rig: &mut dyn Rig,
-        _profile: &Profile,
-        _model: Option<Arc<dyn CountEstimator>>,
-        _seed: u64,
-        _control: &super::shared::RunControl,
-        _events: &Sender<AppEvent>,
+        rig: &mut dyn Rig,
+        profile: &Profile,
+        model: Option<Arc<dyn CountEstimator>>,
+        seed: u64,
+        control: &RunControl,
+        events: &Sender<AppEvent>,
     ) -> Result<TaskLine, String> {
-        Err("the pick pipeline is not built into this ffpick yet".into())
+        let profile = profile
+            .edited(|r| r.campaign.estimation = model.is_some())
+            .map_err(|e| e.to_string())?;
+        let stop = Arc::new(AtomicBool::new(false));
+        {
+            let s = stop.clone();
+            control.set_abort_hook(Some(Box::new(move || s.store(true, Ordering::SeqCst))));
+        }
+        let events = events.clone();
+        let outcome = run_task(rig, &profile, model.as_deref(), seed, &stop, &mut |e| {
+            if let Event::PhaseEntered { attempt, phase, .. } = e {
+                let _ = events.send(AppEvent::Phase(format!(
+                    "pick attempt {attempt}: {}",
+                    phase.name()
+                )));
+            }
+        });
+        control.set_abort_hook(None);
+        let outcome = outcome.map_err(|e| e.to_string())?;
+        Ok(task_line(&TaskRecord { index: 0, outcome }))
     }
 
-    fn campaign(&self, _rig: SharedRig, _ctx: &CampaignCtx) -> Result<(), String> {
-        Err("the campaign runner is not built into this ffpick yet".into())
+    fn campaign(&self, rig: SharedRig, ctx: &CampaignCtx) -> Result<(), String> {
+        // The record holds the profile as it is now; the campaign runs with exactly that.
+        let profile = ctx
+            .profile
+            .get()
+            .edited(|r| {
+                r.campaign.trials = ctx.trials;
+                r.campaign.estimation = ctx.estimation;
+            })
+            .map_err(|e| e.to_string())?;
+        let model = if ctx.estimation {
+            Some(ctx.model.get().ok_or(
+                "estimation needs a model: train one on the Train pane, or press e for 5-DoF only",
+            )?)
+        } else {
+            None
+        };
+        let dir = PathBuf::from("recordings/campaigns").join(records::default_name(&profile));
+        let manifest = Manifest::new(
+            &profile,
+            model.as_ref().map(|m| m.model_hash()),
+            rig.describe(),
+        );
+        let _ = ctx.events.send(AppEvent::CampaignStarted {
+            dir: dir.clone(),
+            trials: ctx.trials,
+            estimation: ctx.estimation,
+        });
+        let control = CampaignControl::new();
+        {
+            // Quit sets the runner's own stop flag before the rig tap refuses samples, so the
+            // task in flight ends as "stopped" (dropped, resumable), not as a rig error.
+            let c = control.clone();
+            ctx.control.set_abort_hook(Some(Box::new(move || c.stop())));
+        }
+        let done = AtomicBool::new(false);
+        let started = Instant::now();
+        let one = OneRig(rig);
+        let factory = |/* one per worker */| one.factory();
+        let factory: &RigFactory<'_> = &factory;
+        let events = ctx.events.clone();
+        let on_event = move |index: u64, e: &Event| {
+            if let Event::PhaseEntered { attempt, phase, .. } = e {
+                let _ = events.send(AppEvent::Phase(format!(
+                    "task {} attempt {attempt}: {}",
+                    index + 1,
+                    phase.name()
+                )));
+            }
+        };
+        let mut outcomes: Vec<TaskOutcome> = Vec::new();
+        let result = std::thread::scope(|s| {
+            // Relay the UI's pause and quit to the runner (stop-after-task is done in on_task).
+            s.spawn(|| {
+                while !done.load(Ordering::SeqCst) {
+                    control.set_paused(ctx.control.is_paused());
+                    if ctx.control.is_aborted() {
+                        control.stop();
+                    }
+                    std::thread::sleep(Duration::from_millis(20));
+                }
+            });
+            let mut on_task = |rec: &TaskRecord| {
+                outcomes.push(rec.outcome.clone());
+                let summary = crate::campaign::summarize(outcomes.iter());
+                let _ = ctx.events.send(AppEvent::CampaignTask {
+                    line: task_line(rec),
+                    wall_s: started.elapsed().as_secs_f64(),
+                    stats: Some(row_of(&summary)),
+                });
+                if ctx.control.is_stopped() {
+                    control.stop();
+                }
+            };
+            let r = records::run_campaign(
+                &dir,
+                Start::New {
+                    profile: &profile,
+                    manifest,
+                },
+                model.as_deref(),
+                factory,
+                1,
+                &control,
+                &mut on_task,
+                &on_event,
+            );
+            done.store(true, Ordering::SeqCst);
+            r
+        });
+        ctx.control.set_abort_hook(None);
+        match result {
+            Ok((_record, stopped)) => {
+                let _ = ctx.events.send(AppEvent::CampaignFinished { dir, stopped });
+                Ok(())
+            }
+            Err(e) => Err(format!("{}: {e}", dir.display())),
+        }
     }
 }
