@@ -131,6 +131,12 @@ fn save_writes_a_profile_that_loads_and_asks_before_overwriting() {
     type_gain(&mut a, "0.03"); // kx
     save_as(&mut a, &path);
     let saved = Profile::load(&path).expect("the saved profile validates");
+    let check = std::process::Command::new(env!("CARGO_BIN_EXE_ffpick"))
+        .args(["check", "-q"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(check.status.success(), "ffpick check: {check:?}");
     assert_eq!(saved.gain(Gain::Kx), 0.03);
     assert!(!a.gains.unsaved);
     assert_eq!(a.profile.source, path);

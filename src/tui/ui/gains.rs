@@ -63,7 +63,10 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
         Row::new(["", "key", "value", "step", "meaning (per 5 ms cycle)"])
             .style(Style::default().add_modifier(Modifier::BOLD)),
     )
-    .block(Block::bordered().title(" Gains — live: each change reaches the controller at once "));
+    .block(
+        Block::bordered()
+            .title(" Gains (validated on entry; the rig worker reads them at every task) "),
+    );
     f.render_widget(table, table_area);
 
     let mut lines = vec![Line::from(format!(
@@ -75,6 +78,18 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
             ""
         }
     ))];
+    if app.campaign.active() {
+        lines.push(Line::from(
+            " a running campaign keeps the gains its record holds (so it replays exactly);",
+        ));
+        lines.push(Line::from(
+            " edits apply to the next campaign, pick (t on Live) and capture",
+        ));
+    } else {
+        lines.push(Line::from(
+            " edits apply from the next pick (t on Live), capture or campaign",
+        ));
+    }
     if let Some(r) = &app.gains.refusal {
         lines.push(Line::from(format!(" REFUSED: {r}")));
     } else if let Some(p) = &app.gains.saved_to {
