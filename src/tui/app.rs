@@ -1,11 +1,8 @@
 //! The UI state machine: keys become [`Action`]s, `update` applies them, `apply_event` applies what
 //! the workers report. Neither draws nor blocks; requests for the workers go to `outbox`.
 
-use super::event::{AppEvent, Job};
 use super::shared::{LiveProfile, RunControl};
-use super::spectrum::amplitude_spectrum;
 use super::state::*;
-use crate::grasp::l2_norm;
 use crate::profile::{Gain, Profile};
 use crate::rig::GraspPose;
 use std::path::{Path, PathBuf};
@@ -249,7 +246,7 @@ impl App {
         }
     }
 
-    fn quit(&mut self) {
+    pub(crate) fn quit(&mut self) {
         self.quitting = true;
         self.control.abort();
         self.outbox.push(Command::Shutdown);
@@ -508,157 +505,4 @@ pub fn update(app: &mut App, action: Action) {
             }
         }
     }
-}
-
-/// Apply one report from a worker.
-pub fn apply_event(app: &mut App, ev: AppEvent) {
-    match ev {
-        AppEvent::Key(_) | AppEvent::Resize => {}
-        AppEvent::Terminate => {
-            tracing::warn!("ui: terminated by a signal; stopping the rig");
-            app.confirm = None;
-            app.input = None;
-            if !app.quitting {
-                app.quit();
-            }
-        }
-        AppEvent::RigReady { describe } => {
-            tracing::info!("ui: rig ready: {describe}");
-            app.notice(format!("rig ready: {describe}"));
-            app.rig = Some(describe);
-        }
-        AppEvent::Samples {
-            samples,
-            pose,
-            health,
-        } => {
-            let keep = (3.0 / app.profile.period_s()).round().max(10.0) as usize;
-            app.live.received += samples.len() as u64;
-            for s in samples {
-                app.live.history.push_back(s);
-            }
-            while app.live.history.len() > keep {
-                app.live.history.pop_front();
-            }
-            app.live.last = app.live.history.back().copied();
-            app.live.pose = Some(pose);
-            app.live.health = health;
-        }
-        AppEvent::Phase(p) => app.live.phase = p,
-        AppEvent::Dataset(d) => {
-            tracing::info!("ui: dataset {} ({} samples)", d.name, d.total);
-            app.capture.dataset = Some(d);
-        }
-        AppEvent::Captured(c) => {
-            tracing::info!("ui: captured {} ({})", c.label, c.id);
-            app.notice(format!("captured {} ({})", c.label, c.id));
-            app.capture.spectra = (0..6)
-                .map(|i| amplitude_spectrum(&c.trace.channel(i), c.trace.period_s))
-                .collect();
-            app.capture.last = Some(c);
-        }
-        AppEvent::Trained(t) => {
-            app.notice(format!(
-                "model trained: test {:.1} %, swapped into the pipeline",
-                t.test_accuracy * 100.0
-            ));
-            app.train.result = Some(t);
-            app.train.runs += 1;
-        }
-        AppEvent::CampaignStarted {
-            dir,
-            trials,
-            estimation,
-        } => {
-            let c = &mut app.campaign;
-            if c.phase == CampaignPhase::Starting {
-                c.phase = CampaignPhase::Running;
-            }
-            c.total = trials;
-            c.estimation = estimation;
-            c.push_log(format!("record: {}", dir.display()));
-            c.dir = Some(dir.clone());
-            app.notice(format!("campaign running; record {}", dir.display()));
-        }
-        AppEvent::CampaignTask {
-            line,
-            wall_s,
-            stats,
-        } => {
-            let c = &mut app.campaign;
-            match stats {
-                Some(s) => c.stats = s,
-                None => c.stats.add(&line),
-            }
-            c.wall_s = wall_s;
-            c.push_log(task_log_line(&line));
-        }
-        AppEvent::CampaignFinished { dir, stopped } => {
-            tracing::info!(
-                "ui: campaign finished (stopped: {stopped}): {}",
-                dir.display()
-            );
-            let c = &mut app.campaign;
-            c.phase = CampaignPhase::Finished { stopped };
-            c.push_log(format!(
-                "{} after {} of {} tasks",
-                if stopped { "stopped" } else { "finished" },
-                c.stats.tasks,
-                c.total
-            ));
-            app.notice(format!("campaign record written to {}", dir.display()));
-        }
-        AppEvent::JobEnded { job, error } => {
-            match job {
-                Job::Capture | Job::Discard => app.capture.busy = false,
-                Job::Try => app.live.trying = false,
-                Job::Train => {
-                    app.train.busy = false;
-                    app.train.error = error.clone();
-                }
-                Job::Campaign => {
-                    if app.campaign.active() {
-                        // Refused before it began (no model, …): back to idle, not "stopped".
-                        app.campaign.phase = if app.campaign.dir.is_none() {
-                            CampaignPhase::Idle
-                        } else {
-                            CampaignPhase::Finished { stopped: true }
-                        };
-                    }
-                }
-                Job::Rig => app.rig = Some("no rig".to_string()),
-            }
-            if let Some(e) = error {
-                tracing::warn!("ui: {} failed: {e}", job.name());
-                app.error(format!("{}: {e}", job.name()));
-            }
-        }
-        AppEvent::Tried(line) => {
-            let text = format!(
-                "{}, {:.1} s, {} att",
-                line.outcome, line.time_s, line.attempts
-            );
-            tracing::info!("ui: tried a pick: {text}");
-            app.notice(format!("pick: {text}"));
-            app.live.last_try = Some(text);
-        }
-        AppEvent::Notice(n) => {
-            tracing::info!("ui: {n}");
-            app.notice(n);
-        }
-        AppEvent::WorkerStopped => {
-            app.capture.busy = false;
-            app.live.trying = false;
-            if app.quitting {
-                app.exit = true;
-            }
-        }
-    }
-}
-
-/// The latest Eq. 6 norm and whether it exceeds the (edited) threshold.
-pub fn live_l2(app: &App) -> Option<(f64, bool)> {
-    let s = app.live.last.as_ref()?;
-    let l2 = l2_norm(s);
-    Some((l2, l2 > app.profile.grasp().l2_threshold))
 }

@@ -6,6 +6,7 @@
 //! ([`run::run_loop`]) is generic over the ratatui backend, so tests drive it on a `TestBackend`.
 
 pub mod app;
+pub mod apply;
 pub mod event;
 pub mod keymap;
 pub mod real;
@@ -17,7 +18,8 @@ pub mod state;
 pub mod ui;
 pub mod worker;
 
-pub use app::{Action, App, Command, Pane, apply_event, update};
+pub use app::{Action, App, Command, Pane, update};
+pub use apply::{apply_event, live_l2};
 pub use event::AppEvent;
 pub use keymap::map_key;
 pub use run::{handle_event, run, run_loop};

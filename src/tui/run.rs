@@ -1,7 +1,8 @@
 //! The event loop (generic over the ratatui backend, so tests drive it on a `TestBackend`) and the
 //! terminal session around it.
 
-use super::app::{App, Command, apply_event, update};
+use super::app::{App, Command, update};
+use super::apply::apply_event;
 use super::event::AppEvent;
 use super::keymap::map_key;
 use super::services::Services;

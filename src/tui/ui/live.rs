@@ -4,7 +4,8 @@
 use super::widgets::bar;
 use crate::grasp::l2_norm;
 use crate::sensor::{CHANNELS, Sample};
-use crate::tui::app::{App, live_l2};
+use crate::tui::app::App;
+use crate::tui::apply::live_l2;
 use crate::tui::state::CHART_CHANNELS;
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
