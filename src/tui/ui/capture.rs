@@ -54,6 +54,11 @@ fn draw_plan(f: &mut Frame, area: Rect, app: &App) {
                     Line::from(line)
                 });
             }
+            if app.profile.rig().kind == crate::profile::RigKind::Cobotta {
+                lines.push(Line::from(
+                    " place the bolts between the open fingers, then Space",
+                ));
+            }
             lines.push(Line::from(format!(
                 " dataset {}: {} samples{}",
                 ds.name,
