@@ -1,0 +1,95 @@
+//! A 3-task campaign through the cobotta profile against the virtual COBOTTA (backed by the
+//! physics simulation): the campaign runner, the pipeline, the safety guard, the b-CAP session and
+//! the TK-01 serial driver, all real, on loopback and pseudo-terminals. Runs in real time.
+
+use ffpick::campaign::{self, CampaignControl, TaskRecord};
+use ffpick::hw::CobottaRig;
+use ffpick::hw::virtual_cobotta::{Options, VirtualCobotta};
+use ffpick::pipeline::TaskEnd;
+use ffpick::profile::Profile;
+use ffpick::rig::Rig;
+use ffpick::safety::Guarded;
+use ffpick::sim::SimRig;
+use std::net::TcpListener;
+use std::time::Instant;
+
+#[test]
+fn three_tasks_through_the_virtual_cobotta() {
+    let base = Profile::load("profiles/m6-cobotta.toml").unwrap();
+    let server = VirtualCobotta::start(
+        TcpListener::bind("127.0.0.1:0").unwrap(),
+        Box::new(SimRig::new(&base).unwrap()),
+        base.period_s(),
+        Options::default(),
+    )
+    .unwrap();
+    let addr = server.addr().to_string();
+    let ports = server.pty_paths().clone();
+    let profile = base
+        .edited(|raw| {
+            let c = raw.rig.cobotta.as_mut().unwrap();
+            c.bcap_addr = addr;
+            c.sensor_ports = [
+                ports[0].display().to_string(),
+                ports[1].display().to_string(),
+            ];
+            // A shared CI machine deschedules threads for tens of ms: see tests/cobotta_virtual.rs.
+            raw.safety.watchdog_ms = 1000.0;
+            raw.campaign.trials = 3;
+            // The 5-DoF-only condition of Table II: no trained model needed in CI.
+            raw.campaign.estimation = false;
+            raw.campaign.max_attempts = 2;
+            raw.campaign.task_budget_s = 40.0;
+        })
+        .unwrap();
+    let factory = {
+        let profile = profile.clone();
+        move || -> Result<Box<dyn Rig>, String> {
+            let rig = CobottaRig::connect(&profile).map_err(|e| e.to_string())?;
+            Ok(Box::new(Guarded::new(rig, &profile)))
+        }
+    };
+    let control = CampaignControl::new();
+    let mut records: Vec<TaskRecord> = Vec::new();
+    let t0 = Instant::now();
+    let end = campaign::run(
+        &profile,
+        None,
+        &factory,
+        campaign::Options::default(),
+        &control,
+        &mut records,
+        &|_, _| {},
+    )
+    .unwrap();
+    let wall = t0.elapsed();
+    assert_eq!((end.next, end.stopped), (3, false));
+    assert_eq!(records.len(), 3);
+    for r in &records {
+        eprintln!("task {}: {:?}", r.index, r.outcome.end);
+        assert!(
+            !matches!(r.outcome.end, TaskEnd::RigFault(_)),
+            "task {}: {:?}",
+            r.index,
+            r.outcome.end
+        );
+    }
+    let log = server.log();
+    eprintln!(
+        "3 tasks in {wall:?} wall, {} world samples ({:.1} s)",
+        server.samples(),
+        server.samples() as f64 * profile.period_s()
+    );
+    // One session, closed in order; the arm was never halted by a fault.
+    assert_eq!(log.iter().filter(|l| *l == "Service_Start").count(), 1);
+    assert_eq!(log.last().map(String::as_str), Some("disconnected"));
+    assert!(log.iter().any(|l| l == "Service_Stop"));
+    assert!(
+        !log.iter()
+            .any(|l| l.starts_with("halt: watchdog") || l.starts_with("fault")),
+        "{:?}",
+        log.iter()
+            .filter(|l| l.starts_with("halt"))
+            .collect::<Vec<_>>()
+    );
+}
