@@ -4,8 +4,13 @@
 //! b-CAP session and sends `slvMove` with the newest set-point every 8 ms (the controller's fixed
 //! slave cycle; the 200 Hz sensor loop only updates the set-point). Gripper commands are queued to
 //! the robot thread. The robot thread halts the arm on its own when a b-CAP call fails, when a
-//! stop is requested (Ctrl-C / SIGHUP), or when the set-point is moving but no sensor sample has
-//! been consumed for `safety.watchdog_ms` — the caller may be stuck, the arm must not keep going.
+//! stop is requested (Ctrl-C / SIGHUP), or when the arm is still far from its set-point but no
+//! sensor sample has been consumed for 5 × `safety.watchdog_ms` (at least 100 ms) — the caller
+//! may be stuck. `halt()` sends Robot_Halt and takes slave mode again, so the rig stays usable.
+//!
+//! To check on the real controller: gripper commands run between two slvMove calls; if a
+//! firmware makes `HandMoveA`/`HandMoveH` block until the jaws stop, the slave stream pauses (the
+//! arm holds) for that long, and a pause over the 400 ms WDT would stop the arm.
 
 use super::HwError;
 use super::bcap::BcapError;
@@ -83,7 +88,18 @@ impl CobottaRig {
             profile.safety().watchdog_ms * 1e-3 * 5.0,
         ));
         let stream = Tk01Stream::open_ports(&cfg.sensor_ports, cfg.baud, &tk, epoch, link_timeout)
-            .map_err(|e| HwError::Sensor(e.to_string()))?;
+            .map_err(|e| {
+                let missing = cfg
+                    .sensor_ports
+                    .iter()
+                    .any(|p| !std::path::Path::new(p).exists());
+                let hint = if missing {
+                    " (are the TK-01s plugged in, or is `ffpick sim-cobotta` running?)"
+                } else {
+                    ""
+                };
+                HwError::Sensor(format!("{e}{hint}"))
+            })?;
         let timeout = Duration::from_millis(cfg.timeout_ms);
         let mut session = Session::open(
             &cfg.bcap_addr,
