@@ -400,3 +400,20 @@ fn a_halt_stops_the_arm_and_the_rig_stays_usable() {
         ],
     );
 }
+
+#[test]
+fn missing_sensor_ports_fail_before_the_arm_is_touched() {
+    let (server, profile) = start(FaultPlan::default());
+    let p = profile
+        .edited(|raw| {
+            raw.rig.cobotta.as_mut().unwrap().sensor_ports =
+                ["/nonexistent/tk01-1".into(), "/nonexistent/tk01-2".into()];
+        })
+        .unwrap();
+    let e = CobottaRig::connect(&p).err().unwrap().to_string();
+    assert!(
+        e.starts_with("sensor: open /nonexistent/tk01-1") && e.contains("ffpick sim-cobotta"),
+        "{e}"
+    );
+    assert!(server.log().is_empty(), "{:?}", server.log());
+}
