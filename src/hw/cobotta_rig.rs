@@ -98,6 +98,10 @@ impl CobottaRig {
                 } else {
                     ""
                 };
+                let e = match e {
+                    RigError::Sensor(s) => s,
+                    other => other.to_string(),
+                };
                 HwError::Sensor(format!("{e}{hint}"))
             })?;
         let timeout = Duration::from_millis(cfg.timeout_ms);
