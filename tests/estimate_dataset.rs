@@ -5,7 +5,7 @@ use ffpick::dataset::{CaptureError, Dataset, Labels, MANIFEST, capture_one};
 use ffpick::estimate::synthetic;
 use ffpick::pose::Pose;
 use ffpick::profile::Profile;
-use ffpick::rig::{Arm, GraspPose, Gripper, Rig, RigError, SensorStream};
+use ffpick::rig::{Arm, GraspPose, Gripper, GroundTruth, Rig, RigError, SensorStream};
 use ffpick::sensor::{FingerReading, Sample};
 use std::path::PathBuf;
 
@@ -116,6 +116,8 @@ struct RingingRig {
     can_stage: bool,
     stopped_at: Option<f64>,
     servo_calls: usize,
+    /// Ground truth: `Some(true)` when staged bolts slip out, `None` for a rig that cannot tell.
+    drops: Option<bool>,
 }
 
 impl RingingRig {
@@ -130,6 +132,7 @@ impl RingingRig {
             can_stage,
             stopped_at: None,
             servo_calls: 0,
+            drops: None,
         }
     }
 }
@@ -204,6 +207,13 @@ impl Rig for RingingRig {
         self.staged = Some((count, pose));
         Ok(())
     }
+    fn ground_truth(&self) -> Option<GroundTruth> {
+        let staged = self.staged.map_or(0, |s| s.0);
+        self.drops.map(|d| GroundTruth {
+            held: if d { 0 } else { staged },
+            ..GroundTruth::default()
+        })
+    }
 }
 
 #[test]
@@ -224,6 +234,14 @@ fn capture_one_stages_then_runs_the_profiles_move_and_stop() {
         capture_one(&mut rig, &p, 3, None),
         Err(CaptureError::BadCount(3))
     ));
+    // A rig that knows it dropped the bolts does not hand over a mislabelled sample.
+    rig.drops = Some(false);
+    capture_one(&mut rig, &p, 2, None).unwrap();
+    rig.drops = Some(true);
+    let e = capture_one(&mut rig, &p, 2, None).unwrap_err();
+    assert_eq!(e, CaptureError::NotHeld { staged: 2, held: 0 });
+    capture_one(&mut rig, &p, 0, None).unwrap();
+
     let mut manual = RingingRig::new(false);
     let e = capture_one(&mut manual, &p, 0, None).unwrap_err();
     assert_eq!(e, CaptureError::NeedsTechnician);

@@ -81,22 +81,9 @@ fn capture_loop(
             eprintln!("the paper's plan is complete ({} samples)", plan.done());
             break;
         };
-        // Seeded by the sample's place in the dataset, so a fresh capture is reproducible.
-        let seed = Rng::derive(base_seed, ds.len() as u64);
-        rig.begin_task(seed)?;
         let what = describe(count, pose);
-        let trace = if staged {
-            // Two-bolt grasps vary their arrangement over the four poses.
-            let stage_pose = pose.or_else(|| {
-                (count == 2).then(|| GraspPose::ALL[(plan.cells[5].done % 4) as usize])
-            });
-            match dataset::capture_one(rig, profile, count, stage_pose) {
-                Ok(t) => (t, stage_pose.filter(|_| count > 0)),
-                Err(CaptureError::NeedsTechnician) => {
-                    anyhow::bail!("this rig cannot stage grasps; use a cobotta profile")
-                }
-                Err(e) => return Err(e.into()),
-            }
+        let (trace, pose, seed) = if staged {
+            staged_sample(rig, profile, &plan, ds.len() as u64, base_seed, count, pose)?
         } else {
             eprintln!(
                 "sample {}/{}: place {what} between the open fingers, then press Enter \
@@ -112,11 +99,11 @@ fn capture_loop(
                 Some(Ok(_)) => {}
                 _ => break,
             }
-            (technician_sample(rig, profile)?, pose)
+            (technician_sample(rig, profile)?, pose, None)
         };
-        let (trace, pose) = trace;
         let mut labels = Labels::new(profile, count, pose, &rig.describe());
-        labels.seed = staged.then_some(seed);
+        labels.seed = seed;
+        labels.held = rig.ground_truth().map(|g| g.held);
         labels.timestamp = dataset::utc_timestamp(
             std::time::SystemTime::now()
                 .duration_since(std::time::UNIX_EPOCH)
@@ -135,6 +122,50 @@ fn capture_loop(
     }
     print_plan(&ds.plan());
     Ok(ExitCode::SUCCESS)
+}
+
+/// Attempts per staged sample before giving up (a grasp that slips out is retried with the next
+/// seed, and for two bolts the next arrangement).
+const STAGE_ATTEMPTS: u64 = 8;
+
+/// One staged sample, seeded by its place in the dataset so a fresh capture is reproducible.
+/// Returns the trace, the pose it was staged in and the seed.
+fn staged_sample(
+    rig: &mut dyn Rig,
+    profile: &Profile,
+    plan: &Plan,
+    index: u64,
+    base_seed: u64,
+    count: u32,
+    pose: Option<GraspPose>,
+) -> anyhow::Result<(ffpick::trace::Trace, Option<GraspPose>, Option<u64>)> {
+    for attempt in 0..STAGE_ATTEMPTS {
+        let seed = Rng::derive(base_seed, index * STAGE_ATTEMPTS + attempt);
+        rig.begin_task(seed)?;
+        // Two-bolt grasps vary their arrangement over the four poses.
+        let stage_pose = pose.or_else(|| {
+            (count == 2)
+                .then(|| GraspPose::ALL[((plan.cells[5].done as u64 + attempt) % 4) as usize])
+        });
+        match dataset::capture_one(rig, profile, count, stage_pose) {
+            Ok(t) => return Ok((t, stage_pose.filter(|_| count > 0), Some(seed))),
+            Err(e @ CaptureError::NotHeld { .. }) => {
+                eprintln!(
+                    "  {} ({}): {e}; retrying",
+                    describe(count, stage_pose),
+                    seed
+                );
+            }
+            Err(CaptureError::NeedsTechnician) => {
+                anyhow::bail!("this rig cannot stage grasps; use a cobotta profile")
+            }
+            Err(e) => return Err(e.into()),
+        }
+    }
+    anyhow::bail!(
+        "{} did not hold in {STAGE_ATTEMPTS} staged attempts",
+        describe(count, pose)
+    )
 }
 
 /// The (count, pose) of the next sample: as asked, or the plan's next cell.

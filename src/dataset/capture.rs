@@ -14,6 +14,10 @@ pub enum CaptureError {
     /// The rig cannot stage grasps: a person has to place the bolts.
     #[error("this rig cannot stage grasps; place the bolts by hand and record the move-and-stop")]
     NeedsTechnician,
+    /// The rig knows what it holds (simulation) and it is not what was staged: the sample
+    /// would be mislabelled, so it is not returned.
+    #[error("staged {staged} bolt(s) but {held} held after the move-and-stop; sample discarded")]
+    NotHeld { staged: u32, held: u32 },
     #[error(transparent)]
     Rig(RigError),
 }
@@ -28,7 +32,8 @@ impl From<RigError> for CaptureError {
 }
 
 /// Stage `count` bolts in `pose` (default pose 1; classes 0 and 2 ignore or vary it as the rig
-/// sees fit) and record the move-and-stop.
+/// sees fit) and record the move-and-stop. A rig with ground truth must still hold `count` bolts
+/// at the end, or the sample is refused ([`CaptureError::NotHeld`]).
 pub fn capture_one(
     rig: &mut dyn Rig,
     profile: &Profile,
@@ -39,7 +44,16 @@ pub fn capture_one(
         return Err(CaptureError::BadCount(count));
     }
     rig.stage_grasp(count, pose.unwrap_or(GraspPose::HeadHorizontal))?;
-    record_move_stop(rig, profile)
+    let trace = record_move_stop(rig, profile)?;
+    if let Some(truth) = rig.ground_truth()
+        && truth.held != count
+    {
+        return Err(CaptureError::NotHeld {
+            staged: count,
+            held: truth.held,
+        });
+    }
+    Ok(trace)
 }
 
 /// The profile's move-and-stop from where the hand is now, via [`move_and_stop`].

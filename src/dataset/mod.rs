@@ -56,6 +56,9 @@ pub struct Labels {
     pub profile_hash: String,
     /// Task seed given to the rig before the sample (simulated rigs), for regeneration.
     pub seed: Option<u64>,
+    /// Bolts the rig reported holding after the move-and-stop (simulated rigs' ground truth).
+    #[serde(default)]
+    pub held: Option<u32>,
 }
 
 impl Labels {
@@ -68,6 +71,7 @@ impl Labels {
             timestamp: String::new(),
             profile_hash: profile.hash(),
             seed: None,
+            held: None,
         }
     }
 }
@@ -318,9 +322,10 @@ fn sample_text(trace: &Trace, l: &Labels) -> String {
         None => "-".into(),
     };
     let seed = l.seed.map_or("-".to_string(), |s| s.to_string());
+    let held = l.held.map_or("-".to_string(), |h| h.to_string());
     format!(
         "# ffpick dataset sample\n# count: {}\n# pose: {pose}\n# object: {}\n# rig: {}\n\
-         # timestamp: {}\n# profile_hash: {}\n# seed: {seed}\n{}",
+         # timestamp: {}\n# profile_hash: {}\n# seed: {seed}\n# held: {held}\n{}",
         l.count,
         l.object,
         l.rig.replace('\n', " "),
