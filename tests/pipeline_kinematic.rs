@@ -1,15 +1,15 @@
 //! The pick state machine on the kinematic test rig: the branches of Fig. 1, the events in order,
 //! the bounds (attempts, time budget, stop, rig faults), and decisions that never read the truth.
 
-mod common;
+mod kinrig;
 
-use common::{FreqEstimator, KinRig, small};
 use ffpick::counting::CountEstimator;
 use ffpick::pipeline::{Event, Phase, PipelineError, RetryReason, TaskEnd, TaskOutcome, run_task};
 use ffpick::pose::Pose;
 use ffpick::profile::Profile;
 use ffpick::rig::{Arm, Gripper, GroundTruth, Rig, RigError, SensorStream};
 use ffpick::sensor::Sample;
+use kinrig::{FreqEstimator, KinRig, small};
 use std::sync::atomic::AtomicBool;
 
 fn run(rig: &mut dyn Rig, p: &Profile, seed: u64) -> (TaskOutcome, Vec<Event>) {
