@@ -1,14 +1,14 @@
 //! Campaign records on the kinematic test rig: reproducible for a seed, the same for any number of
 //! workers, resumable after a kill, and replay catches a tampered record.
 
-mod kinematic;
+mod kinrig;
 
 use ffpick::campaign::{CampaignControl, TaskRecord};
 use ffpick::counting::CountEstimator;
 use ffpick::profile::Profile;
 use ffpick::records::{self, Manifest, Start};
 use ffpick::rig::Rig;
-use kinematic::{FreqEstimator, KinRig, small};
+use kinrig::{FreqEstimator, KinRig, small};
 use std::path::{Path, PathBuf};
 
 fn tmp(name: &str) -> PathBuf {

@@ -7,6 +7,7 @@ use ffpick::counting::CountEstimator;
 use ffpick::pipeline::TaskEnd;
 use ffpick::profile::{Profile, RigKind};
 use ffpick::records::{self, Manifest, Start};
+use ffpick::rig::Rig;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -49,16 +50,29 @@ pub fn load_estimator(profile: &Profile) -> anyhow::Result<Option<Box<dyn CountE
 }
 
 fn estimator_for(profile: &Profile) -> anyhow::Result<Box<dyn CountEstimator>> {
-    let _ = profile;
-    bail!("the count estimator is not built yet")
+    let path = &profile.estimator().model;
+    let model = ffpick::estimate::Model::load(path).with_context(|| {
+        format!(
+            "estimation needs the trained model {path} (train it with `ffpick train --profile {}`, or run with --no-estimation)",
+            profile.source.display()
+        )
+    })?;
+    model.check_compatible(profile)?;
+    Ok(Box::new(model))
 }
 
 /// One rig per worker for the profile's rig kind.
 pub fn rig_factory(profile: &Profile) -> anyhow::Result<Box<RigFactory<'static>>> {
     match profile.rig().kind {
         RigKind::Sim => {
-            let _ = profile;
-            bail!("the simulated rig is not built yet")
+            // Fail early, with the profile named, rather than once per worker.
+            ffpick::sim::SimRig::new(profile)?;
+            let p = profile.clone();
+            Ok(Box::new(move || {
+                ffpick::sim::SimRig::new(&p)
+                    .map(|r| Box::new(r) as Box<dyn Rig>)
+                    .map_err(|e| e.to_string())
+            }))
         }
         RigKind::Cobotta => bail!(
             "{}: rig.kind = \"cobotta\": campaigns on the COBOTTA are not wired yet; use a sim profile",
