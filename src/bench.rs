@@ -173,3 +173,110 @@ pub fn control_step_ns(profile: &crate::profile::Profile, steps: usize) -> f64 {
     std::hint::black_box((pose, grasped));
     elapsed * 1e9 / steps as f64
 }
+
+/// Median µs of feature extraction + one-vs-one prediction over seeded synthetic traces of the
+/// profile's shape (so the figure does not depend on the simulation).
+pub fn estimation_us(
+    model: &crate::estimate::Model,
+    profile: &crate::profile::Profile,
+    calls: usize,
+) -> f64 {
+    let traces: Vec<_> = (0..32)
+        .map(|i| crate::estimate::synthetic::trace(profile, (i % 3) as u32, None, i))
+        .collect();
+    let mut times = Vec::with_capacity(calls);
+    for i in 0..calls.max(1) {
+        let t = &traces[i % traces.len()];
+        let start = Instant::now();
+        let _ = std::hint::black_box(model.predict(std::hint::black_box(t)));
+        times.push(start.elapsed().as_secs_f64() * 1e6);
+    }
+    median(&mut times)
+}
+
+/// Real-time factor of full pipeline tasks on the simulated rig (pile settled beforehand, as in a
+/// campaign): simulated seconds per wall second, median over `tasks` seeds, and the mean task time.
+pub fn task_real_time_factor(
+    profile: &crate::profile::Profile,
+    estimator: Option<&dyn crate::counting::CountEstimator>,
+    tasks: u64,
+) -> Result<(f64, f64), String> {
+    let mut rig = crate::rigs::open(profile).map_err(|e| e.to_string())?;
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let mut rtf = Vec::new();
+    let mut sim_total = 0.0;
+    for i in 0..tasks.max(1) {
+        let seed = crate::campaign::task_seed(profile.campaign().seed, i);
+        let t = Instant::now();
+        let out =
+            crate::pipeline::run_task(rig.as_mut(), profile, estimator, seed, &stop, &mut |_| {})
+                .map_err(|e| e.to_string())?;
+        let wall = t.elapsed().as_secs_f64();
+        sim_total += out.time_s;
+        rtf.push(out.time_s / wall.max(1e-9));
+    }
+    Ok((median(&mut rtf), sim_total / tasks.max(1) as f64))
+}
+
+/// Wall seconds to settle the profile's pile from scratch (no cache), and the simulated seconds.
+pub fn settle_secs(profile: &crate::profile::Profile) -> Result<(f64, f64), String> {
+    let s = crate::sim::speed::time_settle(profile).map_err(|e| e.to_string())?;
+    Ok((s.wall_s, s.sim_s))
+}
+
+/// Campaign throughput in tasks per wall minute with `jobs` workers.
+pub fn campaign_tasks_per_min(
+    profile: &crate::profile::Profile,
+    estimator: Option<&dyn crate::counting::CountEstimator>,
+    tasks: u32,
+    jobs: usize,
+) -> Result<f64, String> {
+    let p = profile
+        .edited(|r| r.campaign.trials = tasks)
+        .map_err(|e| e.to_string())?;
+    let factory = crate::rigs::factory(&p);
+    // Settle (and cache) the pile first so the figure is steady-state throughput.
+    crate::rigs::open(&p).map_err(|e| e.to_string())?;
+    let control = crate::campaign::CampaignControl::new();
+    let mut sink: Vec<crate::campaign::TaskRecord> = Vec::new();
+    let t = Instant::now();
+    crate::campaign::run(
+        &p,
+        estimator,
+        factory.as_ref(),
+        crate::campaign::Options {
+            jobs,
+            ..Default::default()
+        },
+        &control,
+        &mut sink,
+        &|_, _| {},
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(sink.len() as f64 / (t.elapsed().as_secs_f64() / 60.0))
+}
+
+/// The profile with `bolts` bolts, the bin floor scaled to keep the pile about as deep as the
+/// shipped one (60 bolts).
+pub fn with_bolts(
+    profile: &crate::profile::Profile,
+    bolts: u32,
+) -> Result<crate::profile::Profile, String> {
+    let base = profile
+        .rig()
+        .sim
+        .as_ref()
+        .map(|s| s.bolts)
+        .unwrap_or(60)
+        .max(1);
+    let scale = (bolts as f64 / base as f64).sqrt().max(1.0);
+    profile
+        .edited(|r| {
+            if let Some(s) = r.rig.sim.as_mut() {
+                s.bolts = bolts;
+            }
+            r.rig.bin.size_mm[0] *= scale;
+            r.rig.bin.size_mm[1] *= scale;
+        })
+        .map_err(|e| e.to_string())
+}

@@ -21,6 +21,7 @@ pub mod pose;
 pub mod profile;
 pub mod records;
 pub mod rig;
+pub mod rigs;
 pub mod rng;
 pub mod safety;
 pub mod sensor;
