@@ -9,20 +9,20 @@ fn main() -> anyhow::Result<()> {
     let profile = Profile::load(path)?;
     let s = speed::time_settle(&profile)?;
     println!(
-        "settle: {} bolts, {:.2} s simulated in {:.3} s wall (converged {})",
-        s.bolts, s.sim_s, s.wall_s, s.converged
+        "settle: {} bolts, {:.2} s simulated in {:.3} s wall, {:.3} s CPU (converged {})",
+        s.bolts, s.sim_s, s.wall_s, s.cpu_s, s.converged
     );
     let mut rig = SimRig::new(&profile)?;
-    let (mut sim, mut wall) = (0.0, 0.0);
+    let (mut sim, mut cpu) = (0.0, 0.0);
     for task in 1..=tasks {
         let t = speed::time_task(&mut rig, &profile, task)?;
         println!(
-            "task {task}: {:.2} s simulated in {:.3} s wall = {:.1}x real time; descent {} samples (converged {}); {:?}",
-            t.sim_s, t.wall_s, t.real_time_factor, t.descent_samples, t.converged, t.truth
+            "task {task}: {:.2} s simulated in {:.3} s wall, {:.3} s CPU = {:.1}x real time; descent {} samples (converged {}); {:?}",
+            t.sim_s, t.wall_s, t.cpu_s, t.real_time_factor, t.descent_samples, t.converged, t.truth
         );
         sim += t.sim_s;
-        wall += t.wall_s;
+        cpu += t.cpu_s;
     }
-    println!("mean: {:.1}x real time over {tasks} tasks", sim / wall);
+    println!("mean: {:.1}x real time (CPU) over {tasks} tasks", sim / cpu);
     Ok(())
 }

@@ -37,7 +37,11 @@ fn pressed_on_floor(p: &Profile) -> (SimRig, Pose) {
     rig.begin_task(1).unwrap();
     let out = &p.rig().output_bin;
     let start = Pose::at(out.center_mm[0], out.center_mm[1], out.center_mm[2] + 10.0);
-    settle_at(&mut rig, start, 100, 1);
+    // Up out of the source bin, across, down; let it arrive and stop ringing.
+    let here = rig.pose();
+    settle_at(&mut rig, Pose { z: 80.0, ..here }, 100, 1);
+    settle_at(&mut rig, Pose { z: 80.0, ..start }, 150, 1);
+    settle_at(&mut rig, start, 150, 1);
     let mut k = p.control().clone();
     (k.kx, k.ky, k.krx, k.krz) = (0.0, 0.0, 0.0, 0.0);
     let mut conv = Convergence::default();

@@ -10,6 +10,7 @@
 //! depends only on the settled pile and its task seed, so runs are bit-identical.
 
 pub mod bolt;
+pub mod freeze;
 pub mod hand;
 pub mod pile;
 pub mod readout;
@@ -197,6 +198,8 @@ impl SimRig {
 
     /// Step physics for one sensor period without producing a sample (rig-internal actions).
     pub(crate) fn step_period(&mut self) {
+        let margin = freeze::margin_mm(self.object.head_diameter_mm);
+        freeze::update(&mut self.world, &self.hand, &self.pile.bolts, margin);
         for _ in 0..self.steps_per_sample {
             self.step_physics();
         }
@@ -230,6 +233,18 @@ impl SimRig {
                 .get(j)
                 .map_or([0.0; 6], |j| j.impulses)
         })
+    }
+
+    /// Bolts awake (dynamic, not sleeping) and frozen (fixed), for speed reports.
+    pub fn bolt_states(&self) -> (usize, usize) {
+        let b = &self.world.bodies;
+        let awake = self
+            .bolts
+            .iter()
+            .filter(|&&h| b[h].is_dynamic() && !b[h].is_sleeping())
+            .count();
+        let fixed = self.bolts.iter().filter(|&&h| b[h].is_fixed()).count();
+        (awake, fixed)
     }
 
     /// Handles of every bolt in the world (pile, then staged).

@@ -11,11 +11,21 @@ use crate::profile::Profile;
 use crate::rig::{Arm, Gripper, GroundTruth, Rig, RigError, SensorStream};
 use std::time::Instant;
 
+/// CPU time of the calling thread, s (Linux `/proc/thread-self/schedstat`); `None` elsewhere.
+/// On a loaded machine this, not wall time, measures the simulation's own cost.
+pub fn thread_cpu_s() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SettleTiming {
     pub bolts: usize,
     pub sim_s: f64,
     pub wall_s: f64,
+    /// Thread CPU seconds (0 where unavailable).
+    pub cpu_s: f64,
     pub converged: bool,
 }
 
@@ -27,6 +37,7 @@ pub fn time_settle(profile: &Profile) -> Result<SettleTiming, SimError> {
         .clone()
         .ok_or_else(|| SimError::NoSimSection(profile.source.display().to_string()))?;
     let t0 = Instant::now();
+    let c0 = thread_cpu_s();
     let snap = pile::settle(
         profile.object(),
         [&profile.rig().bin, &profile.rig().output_bin],
@@ -36,6 +47,7 @@ pub fn time_settle(profile: &Profile) -> Result<SettleTiming, SimError> {
         bolts: snap.stats.bolts,
         sim_s: snap.stats.settle_s,
         wall_s: t0.elapsed().as_secs_f64(),
+        cpu_s: cpu_since(c0),
         converged: snap.stats.converged,
     })
 }
@@ -45,7 +57,9 @@ pub struct TaskTiming {
     /// Simulated seconds of the task.
     pub sim_s: f64,
     pub wall_s: f64,
-    /// Simulated seconds per wall second.
+    /// Thread CPU seconds (0 where unavailable).
+    pub cpu_s: f64,
+    /// Simulated seconds per CPU second (per wall second where CPU time is unavailable).
     pub real_time_factor: f64,
     /// Samples until the descent converged (or the timeout).
     pub descent_samples: u64,
@@ -61,6 +75,7 @@ pub fn time_task(
     task_seed: u64,
 ) -> Result<TaskTiming, RigError> {
     let t0 = Instant::now();
+    let c0 = thread_cpu_s();
     rig.begin_task(task_seed)?;
     let k = profile.control();
     let g = profile.grasp();
@@ -120,12 +135,22 @@ pub fn time_task(
     dwell(rig, 0.8, period, &mut none)?;
     let sim_s = rig.time_s();
     let wall_s = t0.elapsed().as_secs_f64();
+    let cpu_s = cpu_since(c0);
+    let cost = if cpu_s > 0.0 { cpu_s } else { wall_s };
     Ok(TaskTiming {
         sim_s,
         wall_s,
-        real_time_factor: sim_s / wall_s.max(1e-9),
+        cpu_s,
+        real_time_factor: sim_s / cost.max(1e-9),
         descent_samples: n,
         converged,
         truth: rig.ground_truth().unwrap_or_default(),
     })
+}
+
+fn cpu_since(c0: Option<f64>) -> f64 {
+    match (c0, thread_cpu_s()) {
+        (Some(a), Some(b)) => b - a,
+        _ => 0.0,
+    }
 }

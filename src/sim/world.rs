@@ -19,6 +19,12 @@ pub const LENGTH_UNIT: f64 = 10.0;
 /// Thickness of bin walls, mm (assumption: thin sheet-metal bins).
 pub const WALL_MM: f64 = 3.0;
 
+/// Internal PGS iterations (the default 1 lets a held bolt creep 1.5–4.4 mm). Measured here: a
+/// coarser solve in any phase is not free either — at a 0.625 ms substep, or with 1 PGS
+/// iteration, a fingertip pressed on the floor slides instead of sticking and reads a spurious
+/// t1, so the substep stays ≤ 0.25 ms throughout (`rig.sim.dt_ms` / `rig.sim.substeps`).
+pub const PGS_ITERATIONS: usize = 4;
+
 /// Collision groups: static geometry, bolts, fingertips.
 pub const G_STATIC: Group = Group::GROUP_1;
 pub const G_BOLT: Group = Group::GROUP_2;
@@ -31,7 +37,7 @@ pub fn integration_parameters(dt_s: f64, substeps: u32) -> IntegrationParameters
     IntegrationParameters {
         dt: dt_s as Real,
         num_solver_iterations: substeps.max(1) as usize,
-        num_internal_pgs_iterations: 4,
+        num_internal_pgs_iterations: PGS_ITERATIONS,
         contact_softness: SpringCoefficients::new(1000.0, 1.0),
         static_contact_softness: SpringCoefficients::new(1000.0, 1.0),
         contact_recycling: false,
