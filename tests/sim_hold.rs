@@ -62,3 +62,10 @@ fn one_m3_survives_the_move_and_stop_in_all_four_poses() {
         survives("m3-sim", 1, pose);
     }
 }
+
+#[test]
+fn two_m3_survive_the_move_and_stop() {
+    for pose in GraspPose::ALL {
+        survives("m3-sim", 2, pose);
+    }
+}

@@ -76,13 +76,25 @@ pub fn staging_pose(rig: &SimRig) -> Isometry3<f64> {
 /// Body poses of `count` bolts in the hand frame and the gap they fill along y. Two bolts sit
 /// side by side along the grasp direction; where their heads would collide (shaft grasps) the
 /// second one is turned end for end (horizontal) or the pair is spaced by the heads (vertical).
-pub fn arrangement(shape: &BoltShape, count: u32, pose: GraspPose) -> (Vec<Isometry3<f64>>, f64) {
+/// Small heads held vertically go side by side along x instead, both touching both tips, when
+/// their flats still lie on the tips (`tip_half_x`): two in series along y buckle out of the
+/// squeeze (measured: two M3 heads dropped).
+pub fn arrangement(
+    shape: &BoltShape,
+    count: u32,
+    pose: GraspPose,
+    tip_half_x: f64,
+) -> (Vec<Isometry3<f64>>, f64) {
     let (one, span) = placement(shape, pose);
     let at = |y: f64, x: f64| Isometry3::translation(x, y, 0.0);
     match count {
         0 => (Vec::new(), 0.0),
         1 => (vec![one], span),
         _ => match pose {
+            GraspPose::HeadVertical if 1.5 * shape.head_circumradius() + 0.1 <= tip_half_x => {
+                let d = shape.head_circumradius() + 0.1;
+                (vec![at(0.0, -d) * one, at(0.0, d) * one], span)
+            }
             GraspPose::HeadHorizontal | GraspPose::HeadVertical => {
                 let d = span / 2.0 + 0.1;
                 (vec![at(-d, 0.0) * one, at(d, 0.0) * one], 2.0 * d + span)
@@ -115,7 +127,7 @@ pub fn stage(rig: &mut SimRig, count: u32, pose: GraspPose) -> Result<(), RigErr
         )));
     }
     let shape = BoltShape::new(&rig.object);
-    let (locals, span) = arrangement(&shape, count, pose);
+    let (locals, span) = arrangement(&shape, count, pose, rig.finger.tip_size_mm[0] / 2.0);
     let width = (span + 2.0 * CLEARANCE_MM).min(STROKE_MM);
     let hand_iso = staging_pose(rig);
     let damping = rig.sim.bolt_angular_damping;
