@@ -69,3 +69,31 @@ fn two_m3_survive_the_move_and_stop() {
         survives("m3-sim", 2, pose);
     }
 }
+
+#[test]
+fn held_bolts_released_over_the_output_bin_land_in_it() {
+    use ffpick::motion::{dwell, move_linear};
+    use ffpick::pose::Pose;
+    use ffpick::rig::Gripper;
+    let p = small("m6-sim", 4);
+    let out = &p.rig().output_bin;
+    for pose in GraspPose::ALL {
+        for count in 1..=2 {
+            let mut rig = SimRig::new(&p).expect("rig");
+            rig.begin_task(1).unwrap();
+            rig.stage_grasp(count, pose).unwrap();
+            let a = rig.pose();
+            // Released 45 mm above the rim: a fall fast enough to tunnel if the step were coarse.
+            let over = Pose::at(out.center_mm[0], out.center_mm[1], out.size_mm[2] + 45.0);
+            move_linear(&mut rig, a, over, 240.0, 2400.0, p.period_s(), &mut |_| {}).unwrap();
+            rig.open_to(20.0, 60.0).unwrap();
+            dwell(&mut rig, 1.0, p.period_s(), &mut |_| {}).unwrap();
+            let t = rig.ground_truth().unwrap();
+            assert_eq!(
+                (t.held, t.in_output_bin, t.lost),
+                (0, count, 0),
+                "{pose:?} x{count}"
+            );
+        }
+    }
+}
