@@ -80,3 +80,28 @@ fn more_held_mass_rings_lower_and_m3_differences_are_smaller() {
         );
     }
 }
+
+/// The empty finger is a physical pendulum on a torsion spring: f = √(k/J)/2π, J of the tip
+/// plate about the sheet. The simulated ringing follows the hand calculation when k changes.
+#[test]
+fn empty_ringing_follows_the_torsion_spring_formula() {
+    for scale in [1.0, 0.5] {
+        let p = small("m6-sim", 4)
+            .edited(|r| r.finger.bar.t2_stiffness_nm_per_rad *= scale)
+            .expect("profile");
+        let f = p.finger();
+        let m = f.tip_mass_g * 1e-3;
+        let [w, _, h] = f.tip_size_mm.map(|v| v * 1e-3);
+        let j = m * (w * w + h * h) / 12.0 + m * (f.tip_hang_mm * 1e-3).powi(2);
+        let s = p.sheet();
+        let k = s.t2_stiffness_nm_per_rad;
+        let zeta = s.t2_damping_nms_per_rad / (2.0 * (k * j).sqrt());
+        let expected = (k / j).sqrt() / std::f64::consts::TAU * (1.0 - zeta * zeta).sqrt();
+        let (trace, _) = staged_movestop(&p, 0, GraspPose::HeadHorizontal, 1);
+        let got = dominant_hz(&after_stop(&p, &trace), DT, 0.5, 60.0);
+        assert!(
+            (got - expected).abs() < 0.1 * expected,
+            "k×{scale}: rings at {got:.2} Hz, the formula says {expected:.2} Hz"
+        );
+    }
+}

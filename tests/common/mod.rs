@@ -54,16 +54,16 @@ pub fn t2(trace: &Trace) -> Vec<f64> {
     trace.rows.iter().map(|r| 0.5 * (r[2] + r[3])).collect()
 }
 
-/// Power of `x` (mean removed, Hann window) at frequency `f`, by a direct DFT.
+/// Power of `x` (mean removed, rectangular window: the ringing decays from the window's start,
+/// where a Hann window would weigh it down) at frequency `f`, by a direct DFT.
 pub fn power_at(x: &[f64], dt: f64, f: f64) -> f64 {
     let n = x.len();
     let mean = x.iter().sum::<f64>() / n as f64;
     let (mut re, mut im) = (0.0, 0.0);
     for (k, v) in x.iter().enumerate() {
-        let w = 0.5 - 0.5 * (std::f64::consts::TAU * k as f64 / (n - 1) as f64).cos();
         let a = std::f64::consts::TAU * f * k as f64 * dt;
-        re += w * (v - mean) * a.cos();
-        im -= w * (v - mean) * a.sin();
+        re += (v - mean) * a.cos();
+        im -= (v - mean) * a.sin();
     }
     re * re + im * im
 }
@@ -93,13 +93,16 @@ pub fn band_energy(x: &[f64], dt: f64, lo: f64, hi: f64) -> f64 {
     e
 }
 
-/// The ringing after the stop.
+/// The ringing after the stop: the first [`RINGING_S`] of it.
 pub fn after_stop(p: &Profile, trace: &Trace) -> Vec<f64> {
     let t0 = trace.t[0] + stop_time(p);
     t2(trace)
         .into_iter()
         .zip(&trace.t)
-        .filter(|(_, t)| **t >= t0)
+        .filter(|(_, t)| **t >= t0 && **t < t0 + RINGING_S)
         .map(|(v, _)| v)
         .collect()
 }
+
+/// Length of the analysed ringing, s.
+pub const RINGING_S: f64 = 0.6;
