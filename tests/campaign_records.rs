@@ -3,12 +3,12 @@
 
 mod kinematic;
 
+use kinematic::{FreqEstimator, KinRig, small};
 use ffpick::campaign::{CampaignControl, TaskRecord};
 use ffpick::counting::CountEstimator;
 use ffpick::profile::Profile;
 use ffpick::records::{self, Manifest, Start};
 use ffpick::rig::Rig;
-use kinematic::{FreqEstimator, KinRig, small};
 use std::path::{Path, PathBuf};
 
 fn tmp(name: &str) -> PathBuf {

@@ -3,13 +3,13 @@
 
 mod kinematic;
 
+use kinematic::{FreqEstimator, KinRig, small};
 use ffpick::counting::CountEstimator;
 use ffpick::pipeline::{Event, Phase, PipelineError, RetryReason, TaskEnd, TaskOutcome, run_task};
 use ffpick::pose::Pose;
 use ffpick::profile::Profile;
 use ffpick::rig::{Arm, Gripper, GroundTruth, Rig, RigError, SensorStream};
 use ffpick::sensor::Sample;
-use kinematic::{FreqEstimator, KinRig, small};
 use std::sync::atomic::AtomicBool;
 
 fn run(rig: &mut dyn Rig, p: &Profile, seed: u64) -> (TaskOutcome, Vec<Event>) {
