@@ -157,11 +157,7 @@ fn capture_then_a_three_task_campaign_in_a_pty() {
     let mut first = rec.clone();
     first.tasks.truncate(1);
     first.lines.truncate(1);
-    let fresh = || {
-        ffpick::sim::SimRig::new(&rec.profile)
-            .map(|r| Box::new(r) as Box<dyn ffpick::rig::Rig>)
-            .map_err(|e| e.to_string())
-    };
+    let fresh = || ffpick::rigs::open(&rec.profile).map_err(|e| e.to_string());
     let verdict = records::replay(
         &first,
         Some(&model),

@@ -26,16 +26,9 @@ use std::time::{Duration, Instant};
 #[derive(Debug, Default)]
 pub struct RealServices;
 
-/// The rig the profile names: the rapier simulation or the COBOTTA over b-CAP.
+/// The rig the profile names (simulation or COBOTTA), behind the profile's safety guard.
 pub fn open_rig(profile: &Profile) -> Result<Box<dyn Rig>, String> {
-    match profile.rig().kind {
-        RigKind::Sim => crate::sim::SimRig::new(profile)
-            .map(|r| Box::new(r) as Box<dyn Rig>)
-            .map_err(|e| e.to_string()),
-        RigKind::Cobotta => crate::hw::cobotta_rig::CobottaRig::connect(profile)
-            .map(|r| Box::new(r) as Box<dyn Rig>)
-            .map_err(|e| e.to_string()),
-    }
+    crate::rigs::open(profile).map_err(|e| e.to_string())
 }
 
 fn open_dataset(profile: &Profile) -> Result<Dataset, String> {
