@@ -1,7 +1,7 @@
 //! The event loop (generic over the ratatui backend, so tests drive it on a `TestBackend`) and the
 //! terminal session around it.
 
-use super::app::{App, Command, update};
+use super::app::{App, Command, Pane, update};
 use super::apply::apply_event;
 use super::event::AppEvent;
 use super::keymap::map_key;
@@ -33,6 +33,11 @@ pub fn handle_event(app: &mut App, ev: AppEvent) -> bool {
             None => false,
         },
         AppEvent::Resize => true,
+        // Samples only show on the Live pane: elsewhere they need no redraw (idle stays cheap).
+        ev @ AppEvent::Samples { .. } => {
+            apply_event(app, ev);
+            app.pane == Pane::Live && !app.help
+        }
         other => {
             apply_event(app, other);
             true
