@@ -10,16 +10,9 @@ pub mod replay;
 pub mod report;
 pub mod sim;
 pub mod sim_cobotta;
+pub mod sim_ringing;
 pub mod train;
 pub mod tui;
-
-use std::process::ExitCode;
-
-/// Answer of a subcommand whose issue has not landed yet.
-pub fn not_built(name: &str) -> anyhow::Result<ExitCode> {
-    eprintln!("ffpick {name}: not built yet");
-    Ok(ExitCode::from(2))
-}
 
 /// Load a profile, with the file named in any error.
 pub fn load_profile(path: &std::path::Path) -> anyhow::Result<ffpick::profile::Profile> {

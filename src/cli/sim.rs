@@ -36,6 +36,16 @@ pub enum What {
         #[arg(long)]
         csv: PathBuf,
     },
+    /// The ringing the estimator listens to: dominant t2 frequency, 2–20 Hz energy and peak of a
+    /// staged move-and-stop per sheet, pose and bolt count (a markdown table).
+    Ringing {
+        /// Profiles to tabulate.
+        #[arg(long, default_values = ["profiles/m6-sim.toml", "profiles/m3-sim.toml"])]
+        profile: Vec<PathBuf>,
+        /// Bolts in the (unused) pile; a few keep the table quick.
+        #[arg(long, default_value_t = 4)]
+        bolts: u32,
+    },
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
@@ -46,9 +56,101 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             pose,
             csv,
         } => movestop(&profile, count, pose, &csv),
-        // Wired to the pipeline by the lead (issue 5).
-        What::Pick { .. } => super::not_built("sim pick"),
+        What::Pick { profile, seed, csv } => pick(&profile, seed, &csv),
+        What::Ringing { profile, bolts } => super::sim_ringing::run(&profile, bolts),
     }
+}
+
+/// Forwards every call to the rig and keeps every sample it hands out.
+struct Recording<'a> {
+    rig: &'a mut dyn ffpick::rig::Rig,
+    trace: ffpick::trace::Trace,
+}
+
+impl ffpick::rig::SensorStream for Recording<'_> {
+    fn next_sample(&mut self) -> Result<ffpick::sensor::Sample, ffpick::rig::RigError> {
+        let s = self.rig.next_sample()?;
+        self.trace.push(&s);
+        Ok(s)
+    }
+}
+
+impl ffpick::rig::Arm for Recording<'_> {
+    fn servo(&mut self, target: ffpick::pose::Pose) -> Result<(), ffpick::rig::RigError> {
+        self.rig.servo(target)
+    }
+    fn pose(&self) -> ffpick::pose::Pose {
+        self.rig.pose()
+    }
+    fn halt(&mut self) -> Result<(), ffpick::rig::RigError> {
+        self.rig.halt()
+    }
+}
+
+impl ffpick::rig::Gripper for Recording<'_> {
+    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), ffpick::rig::RigError> {
+        self.rig.open_to(width_mm, speed_mm_s)
+    }
+    fn grip(&mut self, force_n: f64, speed_mm_s: f64) -> Result<(), ffpick::rig::RigError> {
+        self.rig.grip(force_n, speed_mm_s)
+    }
+    fn jaw_width(&self) -> f64 {
+        self.rig.jaw_width()
+    }
+    fn jaws_busy(&self) -> bool {
+        self.rig.jaws_busy()
+    }
+}
+
+impl ffpick::rig::Rig for Recording<'_> {
+    fn describe(&self) -> String {
+        self.rig.describe()
+    }
+    fn begin_task(&mut self, task_seed: u64) -> Result<(), ffpick::rig::RigError> {
+        self.rig.begin_task(task_seed)
+    }
+    fn ground_truth(&self) -> Option<ffpick::rig::GroundTruth> {
+        self.rig.ground_truth()
+    }
+}
+
+/// One blind pick task (with the profile's retries) on the simulated rig, every sample to CSV.
+fn pick(profile: &std::path::Path, seed: u64, csv: &std::path::Path) -> anyhow::Result<ExitCode> {
+    use anyhow::Context;
+    use ffpick::rig::Rig as _;
+    let profile = super::load_profile(profile)?;
+    // A cobotta profile's [rig.sim] world is the one its virtual COBOTTA serves.
+    let profile = profile.edited(|r| r.rig.kind = ffpick::profile::RigKind::Sim)?;
+    let mut rig = ffpick::rigs::open(&profile)?;
+    let estimator = super::campaign::load_estimator(&profile)?;
+    let mut rec = Recording {
+        rig: rig.as_mut(),
+        trace: ffpick::trace::Trace::new(profile.period_s()),
+    };
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let outcome = ffpick::pipeline::run_task(
+        &mut rec,
+        &profile,
+        estimator.as_deref(),
+        seed,
+        &stop,
+        &mut |_| {},
+    )?;
+    std::fs::write(csv, rec.trace.to_csv())
+        .with_context(|| format!("writing {}", csv.display()))?;
+    eprintln!(
+        "{}: task seed {seed}: {:?} after {} attempt(s), {:.1} s of rig time, {} samples -> {}; bolts placed (truth): {}",
+        rec.describe(),
+        outcome.end,
+        outcome.attempts.len(),
+        outcome.time_s,
+        rec.trace.len(),
+        csv.display(),
+        outcome
+            .placed_true
+            .map_or("-".to_string(), |n| n.to_string()),
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 fn movestop(
