@@ -194,28 +194,48 @@ pub fn estimation_us(
     median(&mut times)
 }
 
-/// Real-time factor of full pipeline tasks on the simulated rig (pile settled beforehand, as in a
-/// campaign): simulated seconds per wall second, median over `tasks` seeds, and the mean task time.
-pub fn task_real_time_factor(
+/// Full pipeline tasks on the simulated rig (pile settled beforehand, as in a campaign).
+#[derive(Debug, Clone, Copy)]
+pub struct TaskSpeed {
+    /// Simulated seconds per wall second, median over the tasks.
+    pub rtf_wall: f64,
+    /// Simulated seconds per CPU second of the (single) thread — the cost on one idle core.
+    pub rtf_cpu: f64,
+    /// Mean simulated task time, s.
+    pub mean_task_s: f64,
+}
+
+pub fn task_speed(
     profile: &crate::profile::Profile,
     estimator: Option<&dyn crate::counting::CountEstimator>,
     tasks: u64,
-) -> Result<(f64, f64), String> {
+) -> Result<TaskSpeed, String> {
     let mut rig = crate::rigs::open(profile).map_err(|e| e.to_string())?;
     let stop = std::sync::atomic::AtomicBool::new(false);
-    let mut rtf = Vec::new();
+    let (mut wall_rtf, mut cpu_rtf) = (Vec::new(), Vec::new());
     let mut sim_total = 0.0;
     for i in 0..tasks.max(1) {
         let seed = crate::campaign::task_seed(profile.campaign().seed, i);
         let t = Instant::now();
+        let c0 = crate::sim::speed::thread_cpu_s();
         let out =
             crate::pipeline::run_task(rig.as_mut(), profile, estimator, seed, &stop, &mut |_| {})
                 .map_err(|e| e.to_string())?;
         let wall = t.elapsed().as_secs_f64();
+        let cpu = crate::sim::speed::cpu_since(c0);
         sim_total += out.time_s;
-        rtf.push(out.time_s / wall.max(1e-9));
+        wall_rtf.push(out.time_s / wall.max(1e-9));
+        cpu_rtf.push(if cpu > 0.0 {
+            out.time_s / cpu
+        } else {
+            f64::NAN
+        });
     }
-    Ok((median(&mut rtf), sim_total / tasks.max(1) as f64))
+    Ok(TaskSpeed {
+        rtf_wall: median(&mut wall_rtf),
+        rtf_cpu: median(&mut cpu_rtf),
+        mean_task_s: sim_total / tasks.max(1) as f64,
+    })
 }
 
 /// Wall seconds to settle the profile's pile from scratch (no cache), and the simulated seconds.

@@ -106,8 +106,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         let p = with_bolts(&m6, n).map_err(e)?;
         let (wall, _) = settle_secs(&p).map_err(e)?;
         r.push(&format!("settle {n} bolts (wall)"), wall, "s");
-        let (rtf, _) = task_real_time_factor(&p, Some(&model6), tasks.min(3)).map_err(e)?;
-        r.push(&format!("task real-time factor, {n} bolts"), rtf, "x");
+        let s = task_speed(&p, Some(&model6), tasks.min(3)).map_err(e)?;
+        r.push(
+            &format!("task real-time factor, {n} bolts (CPU)"),
+            s.rtf_cpu,
+            "x",
+        );
     }
 
     if let Some(mib) = peak_rss_mib() {
