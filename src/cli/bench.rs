@@ -71,15 +71,15 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
 
     let tasks = if q { 1 } else { 5 };
     for (name, p, m) in [("M6", &m6, &model6), ("M3", &m3, &model3)] {
-        let (rtf, mean_s) = task_real_time_factor(p, Some(m), tasks).map_err(e)?;
-        r.push_goal(
-            &format!("full task real-time factor, {name}, 60 bolts"),
-            rtf,
-            "x",
-            30.0,
-            false,
+        let s = task_speed(p, Some(m), tasks).map_err(e)?;
+        let label = format!("full task real-time factor, {name}, 60 bolts");
+        r.push_goal(&format!("{label} (CPU)"), s.rtf_cpu, "x", 30.0, false);
+        r.push(&format!("{label} (wall)"), s.rtf_wall, "x");
+        r.push(
+            &format!("mean simulated task time, {name}"),
+            s.mean_task_s,
+            "s",
         );
-        r.push(&format!("mean simulated task time, {name}"), mean_s, "s");
     }
 
     let camp_tasks = if q { 2 } else { 20 };
