@@ -1,7 +1,7 @@
 //! `ffpick campaign`: run (or resume) an N-task campaign into a record folder and print the
 //! paper's Table II row.
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use ffpick::campaign::{CampaignControl, RigFactory, TaskRecord};
 use ffpick::counting::CountEstimator;
 use ffpick::pipeline::TaskEnd;
@@ -61,24 +61,14 @@ fn estimator_for(profile: &Profile) -> anyhow::Result<Box<dyn CountEstimator>> {
     Ok(Box::new(model))
 }
 
-/// One rig per worker for the profile's rig kind.
+/// One rig per worker for the profile's rig kind, each behind the safety guard.
 pub fn rig_factory(profile: &Profile) -> anyhow::Result<Box<RigFactory<'static>>> {
-    match profile.rig().kind {
-        RigKind::Sim => {
-            // Fail early, with the profile named, rather than once per worker.
-            ffpick::sim::SimRig::new(profile)?;
-            let p = profile.clone();
-            Ok(Box::new(move || {
-                ffpick::sim::SimRig::new(&p)
-                    .map(|r| Box::new(r) as Box<dyn Rig>)
-                    .map_err(|e| e.to_string())
-            }))
-        }
-        RigKind::Cobotta => bail!(
-            "{}: rig.kind = \"cobotta\": campaigns on the COBOTTA are not wired yet; use a sim profile",
-            profile.source.display()
-        ),
+    if profile.rig().kind == RigKind::Sim {
+        // Fail early, with the profile named, rather than once per worker (this also settles and
+        // caches the pile the workers share).
+        ffpick::rigs::open(profile)?;
     }
+    Ok(ffpick::rigs::factory(profile))
 }
 
 fn describe(end: &TaskEnd) -> &'static str {
@@ -161,12 +151,18 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             t.outcome.attempts.len(),
         );
     };
+    // The COBOTTA takes one b-CAP connection and there is one arm: tasks run one after another.
+    let jobs = if profile.rig().kind == RigKind::Cobotta {
+        1
+    } else {
+        args.jobs.max(1)
+    };
     let (rec, stopped) = records::run_campaign(
         &dir,
         start,
         estimator.as_deref(),
         factory.as_ref(),
-        args.jobs.max(1),
+        jobs,
         &control,
         &mut on_task,
         &|_, _| {},

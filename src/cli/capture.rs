@@ -53,10 +53,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     );
 
     let staged = profile.rig().kind == RigKind::Sim;
-    let mut rig: Box<dyn Rig> = match profile.rig().kind {
-        RigKind::Sim => Box::new(ffpick::sim::SimRig::new(&profile)?),
-        RigKind::Cobotta => Box::new(ffpick::hw::CobottaRig::connect(&profile)?),
-    };
+    let mut rig: Box<dyn Rig> = ffpick::rigs::open(&profile)?;
     let result = capture_loop(&args, &profile, pose, &mut ds, rig.as_mut(), staged);
     if let Err(e) = rig.shutdown() {
         eprintln!("warning: rig shutdown: {e}");
