@@ -27,6 +27,14 @@ impl GraspChecks {
     pub fn grasped(&self, threshold: f64) -> bool {
         self.after_close > threshold || self.before_move > threshold
     }
+
+    /// The decision under the profile's rule.
+    pub fn decide(&self, rule: crate::profile::GraspRule, threshold: f64) -> bool {
+        match rule {
+            crate::profile::GraspRule::Either => self.grasped(threshold),
+            crate::profile::GraspRule::BeforeMove => self.before_move > threshold,
+        }
+    }
 }
 
 #[cfg(test)]

@@ -397,7 +397,7 @@ impl Runner<'_> {
             before_move: l2_norm(&s),
         };
         self.check(2, checks.before_move);
-        let grasped = checks.grasped(g.l2_threshold);
+        let grasped = checks.decide(g.rule, g.l2_threshold);
         let a = self.current();
         a.checks = Some(checks);
         a.grasped = grasped;

@@ -123,6 +123,9 @@ pub struct ControlSection {
 pub struct GraspSection {
     /// Eq. 6: grasped when √(t11² + d1² + t12² + d2²) exceeds this.
     pub l2_threshold: f64,
+    /// Which of the two Eq. 6 checks must fire (paper §III-D: either).
+    #[serde(default)]
+    pub rule: GraspRule,
     /// Jaw opening during the descent, mm between fingertips.
     pub open_width_mm: f64,
     /// Gripper force limit while closing, N.
@@ -132,6 +135,18 @@ pub struct GraspSection {
     /// Lift after closing, mm.
     pub lift_mm: f64,
     pub lift_speed_mm_s: f64,
+}
+
+/// How the two grasp checks (right after closing, right before the move) combine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GraspRule {
+    /// Grasped if either check fires — the paper's rule.
+    #[default]
+    Either,
+    /// Only the check before the move counts: the fingers are lifted clear of the pile, so
+    /// pile contact cannot pass for a grasp.
+    BeforeMove,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
