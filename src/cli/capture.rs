@@ -1,6 +1,5 @@
 use anyhow::Context;
 use ffpick::dataset::{self, CaptureError, DATASETS_DIR, Dataset, Labels, Plan};
-use ffpick::motion::move_linear;
 use ffpick::profile::{Profile, RigKind};
 use ffpick::rig::{GraspPose, Rig};
 use ffpick::rng::Rng;
@@ -90,13 +89,13 @@ fn capture_loop(
             );
             let open = profile.grasp().open_width_mm;
             rig.open_to(open, profile.grasp().close_speed_mm_s)?;
-            wait_jaws(rig, profile)?;
+            dataset::wait_jaws(rig, profile)?;
             match lines.next() {
                 Some(Ok(l)) if l.trim().eq_ignore_ascii_case("q") => break,
                 Some(Ok(_)) => {}
                 _ => break,
             }
-            (technician_sample(rig, profile)?, pose, None)
+            (dataset::technician_sample(rig, profile)?, pose, None)
         };
         let mut labels = Labels::new(profile, count, pose, &rig.describe());
         labels.seed = seed;
@@ -191,41 +190,6 @@ fn describe(count: u32, pose: Option<GraspPose>) -> String {
         (1, None) => "1 bolt".into(),
         (n, _) => format!("{n} bolts"),
     }
-}
-
-/// Real rig: close on what the technician placed, record, return to the start and open.
-fn technician_sample(rig: &mut dyn Rig, profile: &Profile) -> anyhow::Result<ffpick::trace::Trace> {
-    let g = profile.grasp();
-    rig.grip(g.close_force_n, g.close_speed_mm_s)?;
-    wait_jaws(rig, profile)?;
-    let start = rig.pose();
-    let trace = dataset::record_move_stop(rig, profile)?;
-    let m = profile.move_stop();
-    let here = rig.pose();
-    move_linear(
-        rig,
-        here,
-        start,
-        m.speed_mm_s.min(100.0),
-        m.accel_mm_s2,
-        profile.period_s(),
-        &mut |_| {},
-    )?;
-    rig.open_to(g.open_width_mm, g.close_speed_mm_s)?;
-    wait_jaws(rig, profile)?;
-    Ok(trace)
-}
-
-/// Advance samples until the jaws stop (at most 5 s).
-fn wait_jaws(rig: &mut dyn Rig, profile: &Profile) -> anyhow::Result<()> {
-    let n = (5.0 / profile.period_s()) as u32;
-    for _ in 0..n {
-        if !rig.jaws_busy() {
-            return Ok(());
-        }
-        rig.next_sample()?;
-    }
-    anyhow::bail!("the gripper did not settle within 5 s")
 }
 
 fn print_plan(plan: &Plan) {

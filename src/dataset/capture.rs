@@ -2,6 +2,7 @@
 //! move-and-stop. On the real rig the technician places the bolts; the CLI asks for that and
 //! then calls [`record_move_stop`].
 
+use crate::motion::move_linear;
 use crate::movestop::move_and_stop;
 use crate::profile::Profile;
 use crate::rig::{GraspPose, Rig, RigError};
@@ -18,6 +19,8 @@ pub enum CaptureError {
     /// would be mislabelled, so it is not returned.
     #[error("staged {staged} bolt(s) but {held} held after the move-and-stop; sample discarded")]
     NotHeld { staged: u32, held: u32 },
+    #[error("the gripper did not settle within 5 s")]
+    GripperStuck,
     #[error(transparent)]
     Rig(RigError),
 }
@@ -66,5 +69,40 @@ pub fn record_move_stop(rig: &mut dyn Rig, profile: &Profile) -> Result<Trace, C
         profile.period_s(),
         &mut |_| {},
     )?;
+    Ok(trace)
+}
+
+/// Advance samples until the jaws stop (at most 5 s of rig time).
+pub fn wait_jaws(rig: &mut dyn Rig, profile: &Profile) -> Result<(), CaptureError> {
+    for _ in 0..(5.0 / profile.period_s()) as u32 {
+        if !rig.jaws_busy() {
+            return Ok(());
+        }
+        rig.next_sample()?;
+    }
+    Err(CaptureError::GripperStuck)
+}
+
+/// Real rig: the technician has placed the bolts between the open fingers. Close on them, record
+/// the move-and-stop, come back at ≤ 100 mm/s and open again.
+pub fn technician_sample(rig: &mut dyn Rig, profile: &Profile) -> Result<Trace, CaptureError> {
+    let g = profile.grasp();
+    rig.grip(g.close_force_n, g.close_speed_mm_s)?;
+    wait_jaws(rig, profile)?;
+    let start = rig.pose();
+    let trace = record_move_stop(rig, profile)?;
+    let m = profile.move_stop();
+    let here = rig.pose();
+    move_linear(
+        rig,
+        here,
+        start,
+        m.speed_mm_s.min(100.0),
+        m.accel_mm_s2,
+        profile.period_s(),
+        &mut |_| {},
+    )?;
+    rig.open_to(g.open_width_mm, g.close_speed_mm_s)?;
+    wait_jaws(rig, profile)?;
     Ok(trace)
 }

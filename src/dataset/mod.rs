@@ -11,7 +11,7 @@ mod capture;
 mod plan;
 
 pub use crate::estimate::LabelledTrace;
-pub use capture::{CaptureError, capture_one, record_move_stop};
+pub use capture::{CaptureError, capture_one, record_move_stop, technician_sample, wait_jaws};
 pub use plan::{Plan, PlanCell};
 
 use crate::profile::Profile;

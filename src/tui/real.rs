@@ -10,13 +10,11 @@ use crate::campaign::{CampaignControl, RigFactory, Summary, TaskRecord};
 use crate::counting::CountEstimator;
 use crate::dataset::{self, CaptureError, DATASETS_DIR, Dataset, Labels, MANIFEST};
 use crate::estimate::{Model, train};
-use crate::motion::move_linear;
 use crate::pipeline::{Event, TaskEnd, TaskOutcome, run_task};
 use crate::profile::{Profile, RigKind};
 use crate::records::{self, Manifest, Start};
 use crate::rig::{GraspPose, Rig};
 use crate::rng::Rng;
-use crate::trace::Trace;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -67,44 +65,6 @@ fn unix_now() -> u64 {
     std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_secs())
-}
-
-/// Advance samples until the jaws stop (at most 5 s of rig time).
-fn wait_jaws(rig: &mut dyn Rig, profile: &Profile) -> Result<(), String> {
-    for _ in 0..(5.0 / profile.period_s()) as u32 {
-        if !rig.jaws_busy() {
-            return Ok(());
-        }
-        rig.next_sample().map_err(|e| e.to_string())?;
-    }
-    Err("the gripper did not settle within 5 s".into())
-}
-
-/// Real rig: the technician has placed the bolts between the open fingers; close, record the
-/// move-and-stop, come back and open again (as `ffpick capture` does).
-fn technician_sample(rig: &mut dyn Rig, profile: &Profile) -> Result<Trace, String> {
-    let g = profile.grasp();
-    let err = |e: crate::rig::RigError| e.to_string();
-    rig.grip(g.close_force_n, g.close_speed_mm_s).map_err(err)?;
-    wait_jaws(rig, profile)?;
-    let start = rig.pose();
-    let trace = dataset::record_move_stop(rig, profile).map_err(|e| e.to_string())?;
-    let m = profile.move_stop();
-    let here = rig.pose();
-    move_linear(
-        rig,
-        here,
-        start,
-        m.speed_mm_s.min(100.0),
-        m.accel_mm_s2,
-        profile.period_s(),
-        &mut |_| {},
-    )
-    .map_err(err)?;
-    rig.open_to(g.open_width_mm, g.close_speed_mm_s)
-        .map_err(err)?;
-    wait_jaws(rig, profile)?;
-    Ok(trace)
 }
 
 /// Take the newest sample out of the manifest (rewritten atomically); its file moves to
@@ -232,11 +192,17 @@ impl Services for RealServices {
         let (trace, pose) = if staged {
             match dataset::capture_one(rig, profile, count, stage_pose) {
                 Ok(t) => (t, stage_pose.filter(|_| count > 0)),
-                Err(CaptureError::NeedsTechnician) => (technician_sample(rig, profile)?, pose),
+                Err(CaptureError::NeedsTechnician) => (
+                    dataset::technician_sample(rig, profile).map_err(|e| e.to_string())?,
+                    pose,
+                ),
                 Err(e) => return Err(e.to_string()),
             }
         } else {
-            (technician_sample(rig, profile)?, pose)
+            (
+                dataset::technician_sample(rig, profile).map_err(|e| e.to_string())?,
+                pose,
+            )
         };
         let mut labels = Labels::new(profile, count, pose, &rig.describe());
         labels.seed = staged.then_some(seed);
