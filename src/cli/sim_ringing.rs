@@ -2,6 +2,7 @@
 //! bolt count — dominant t2 frequency over the first 0.6 s after the stop, 2–20 Hz energy and the
 //! t2 peak of a staged move-and-stop.
 
+use ffpick::estimate::ringing::{band_energy, dominant_hz};
 use ffpick::motion::Trapezoid;
 use ffpick::movestop::move_and_stop;
 use ffpick::profile::SheetShape;
@@ -9,19 +10,6 @@ use ffpick::rig::{Arm, GraspPose, Rig};
 use ffpick::sim::SimRig;
 use std::path::PathBuf;
 use std::process::ExitCode;
-
-/// Power of the mean-removed signal at frequency `f` (a single DFT bin at any frequency, so the
-/// peak can be located finer than the FFT's 1/window resolution).
-fn power_at(x: &[f64], dt: f64, f: f64) -> f64 {
-    let mean = x.iter().sum::<f64>() / x.len() as f64;
-    let (mut re, mut im) = (0.0, 0.0);
-    for (k, v) in x.iter().enumerate() {
-        let a = std::f64::consts::TAU * f * k as f64 * dt;
-        re += (v - mean) * a.cos();
-        im -= (v - mean) * a.sin();
-    }
-    re * re + im * im
-}
 
 pub fn run(profiles: &[PathBuf], bolts: u32) -> anyhow::Result<ExitCode> {
     println!("| profile | sheet | pose | 0 bolts | 1 bolt | 2 bolts |\n|---|---|---|---|---|---|");
@@ -55,11 +43,8 @@ pub fn run(profiles: &[PathBuf], bolts: u32) -> anyhow::Result<ExitCode> {
                         .filter(|(_, t)| **t >= t0 && **t < t0 + 0.6)
                         .map(|(r, _)| 0.5 * (r[2] + r[3]))
                         .collect();
-                    let f = (10..=1200)
-                        .map(|i| i as f64 * 0.05)
-                        .max_by(|a, b| power_at(&x, dt, *a).total_cmp(&power_at(&x, dt, *b)))
-                        .unwrap_or(0.0);
-                    let e: f64 = (8..=80).map(|i| power_at(&x, dt, i as f64 * 0.25)).sum();
+                    let f = dominant_hz(&x, dt, 0.5, 60.0);
+                    let e = band_energy(&x, dt, 2.0, 20.0);
                     let peak = tr
                         .rows
                         .iter()

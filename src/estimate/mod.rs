@@ -13,6 +13,8 @@ pub mod features;
 pub mod fisher;
 pub mod ovo;
 pub mod plot;
+pub mod ringing;
+pub mod ringing;
 pub mod scaler;
 pub mod synthetic;
 pub mod train;
