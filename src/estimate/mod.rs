@@ -14,7 +14,6 @@ pub mod fisher;
 pub mod ovo;
 pub mod plot;
 pub mod ringing;
-pub mod ringing;
 pub mod scaler;
 pub mod synthetic;
 pub mod train;

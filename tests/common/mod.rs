@@ -54,6 +54,7 @@ pub fn t2(trace: &Trace) -> Vec<f64> {
     trace.rows.iter().map(|r| 0.5 * (r[2] + r[3])).collect()
 }
 
+#[allow(unused_imports)] // each test binary uses a different subset
 pub use ffpick::estimate::ringing::{band_energy, dominant_hz};
 
 /// The ringing after the stop: the first [`RINGING_S`] of it.
