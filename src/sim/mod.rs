@@ -12,6 +12,7 @@
 pub mod bolt;
 pub mod freeze;
 pub mod hand;
+pub mod inhand;
 pub mod pile;
 pub mod readout;
 pub mod speed;
@@ -63,6 +64,8 @@ pub struct SimRig {
     /// Pile bolts, then staged ones.
     bolts: Vec<RigidBodyHandle>,
     rng: Rng,
+    /// Seed of the current task (staged grasps draw their placement from it).
+    task_seed: u64,
     seq: u64,
     t: f64,
     last: [Deflection; 2],
@@ -119,6 +122,7 @@ impl SimRig {
             world,
             hand,
             rng: Rng::new(0),
+            task_seed: 0,
             seq: 0,
             t: 0.0,
             last: [Deflection::default(); 2],
@@ -172,6 +176,7 @@ impl SimRig {
             self.open_width_mm,
         );
         self.rng = Rng::new(Rng::derive(task_seed, 0x007e_015e));
+        self.task_seed = task_seed;
         self.seq = 0;
         self.t = 0.0;
         self.last = [Deflection::default(); 2];
@@ -203,6 +208,16 @@ impl SimRig {
         for _ in 0..self.steps_per_sample {
             self.step_physics();
         }
+    }
+
+    /// Stage a grasp exactly in the paper's nominal pose, without the seeded placement jitter
+    /// of [`Rig::stage_grasp`] (for physics tests comparing poses and bolt counts).
+    pub fn stage_nominal(&mut self, count: u32, pose: GraspPose) -> Result<(), RigError> {
+        staging::stage_nominal(self, count, pose)
+    }
+
+    pub(crate) fn task_seed(&self) -> u64 {
+        self.task_seed
     }
 
     pub(crate) fn world(&self) -> &PhysicsWorld {

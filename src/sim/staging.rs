@@ -1,12 +1,23 @@
 //! Staged grasps for dataset capture: like a technician placing bolts by hand, 0, 1 or 2 bolts
 //! are put between the open fingers in one of the paper's four poses (Fig. 8) with the hand in
 //! free space, and the gripper closes on them with the profile's force.
+//!
+//! A technician's hand is not a jig, and blind picks do not grip bolts at one height: measured
+//! with `tests/sim_pick_grasps.rs` (M6, blind picks that survived the move-and-stop), the tips
+//! touched held bolts at mean heights of 0.2–9.1 mm above their lower edges (12 picks, median
+//! 2.2 mm: the tips stop on the pile and catch bolts near the edge), up to 4.2 mm off the tip
+//! centre along x and tilted far out of the paper's ideal poses, while the nominal staged poses
+//! touched at 4.9–16.6 mm.
+//! So each staged sample draws, from its task seed, a [`Jitter`]: the arrangement is lowered
+//! until its grasped section sits anywhere from the nominal height down to [`LOW_MM`] above the
+//! edge, shifted along x, and turned a little about z and y around that section.
 
 use super::SimRig;
 use super::bolt::BoltShape;
 use super::hand::STROKE_MM;
 use super::world::to_rapier;
 use crate::rig::{GraspPose, Gripper, RigError};
+use crate::rng::Rng;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use rapier3d::prelude::*;
 
@@ -14,6 +25,16 @@ use rapier3d::prelude::*;
 const CLEARANCE_MM: f64 = 1.5;
 /// Height of the grasped section above the fingertips' lower ends, mm.
 const LIFT_MM: f64 = 1.5;
+/// Lowest staged height of the grasped section above the tips' lower ends, mm (picks held
+/// bolts whose contacts were at 0.2 mm on average; below the edge a squeeze pushes them out).
+pub const LOW_MM: f64 = 0.5;
+/// Largest x shift of a single staged bolt as a fraction of the tip's half width (picks: up to
+/// 3.4 mm of 5 mm); two bolts shift a fifth of that so both stay on the tips.
+const SHIFT_FRACTION: f64 = 0.6;
+/// Largest turn about hand z (yaw) and hand y (tilt), degrees: a hand-placed bolt is not
+/// square to the tips (picks were far more skewed; more than this does not stay in the pose).
+const YAW_DEG: f64 = 10.0;
+const TILT_DEG: f64 = 10.0;
 /// Longest wait for the jaws to reach the grasp force, s.
 const CLOSE_TIMEOUT_S: f64 = 3.0;
 /// The technician lets go gently: gravity on the staged bolts ramps up over this time, s …
@@ -58,6 +79,79 @@ pub fn placement(shape: &BoltShape, pose: GraspPose) -> (Isometry3<f64>, f64) {
             ),
             2.0 * shape.shaft_r,
         ),
+    }
+}
+
+/// Height above the tips' lower ends of the section the tips grip in the nominal placement, mm.
+pub fn section_height(shape: &BoltShape, pose: GraspPose) -> f64 {
+    match pose {
+        GraspPose::HeadHorizontal | GraspPose::ShaftHorizontal => {
+            shape.head_circumradius() + LIFT_MM
+        }
+        GraspPose::HeadVertical => LIFT_MM + shape.head_h / 2.0,
+        // The shaft stands up from below the tips: they grip its upper end.
+        GraspPose::ShaftVertical => shape.shaft_len - LIFT_MM,
+    }
+}
+
+/// How one staged sample departs from the nominal placement.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Jitter {
+    /// Lowered by, mm (0 = nominal height, at most down to [`LOW_MM`]).
+    pub drop_mm: f64,
+    /// Shift along hand x, mm.
+    pub dx_mm: f64,
+    pub yaw_deg: f64,
+    pub tilt_deg: f64,
+}
+
+impl Jitter {
+    pub const NONE: Jitter = Jitter {
+        drop_mm: 0.0,
+        dx_mm: 0.0,
+        yaw_deg: 0.0,
+        tilt_deg: 0.0,
+    };
+
+    /// The seeded draw of one staged sample (uniform over each range).
+    pub fn draw(
+        seed: u64,
+        shape: &BoltShape,
+        count: u32,
+        pose: GraspPose,
+        tip_half_x: f64,
+    ) -> Jitter {
+        let mut r = Rng::new(Rng::derive(seed, 0x57a9_e0ff));
+        // Two bolts are lowered and turned at most a quarter as far: a pair squeezes out of
+        // the tips sooner (seen: two vertical M6 shafts dropped at half the range).
+        let reach = if count > 1 { 0.25 } else { 1.0 };
+        let depth = reach * (section_height(shape, pose) - LOW_MM).max(0.0);
+        let shift = SHIFT_FRACTION * tip_half_x * if count > 1 { 0.2 } else { 1.0 };
+        Jitter {
+            // Uniform over the whole range (a density skewed low like the picks', median 2.2 mm,
+            // was tried: same in-pipeline result, M6 staged test 87 % instead of 93 %).
+            drop_mm: r.range(0.0, depth),
+            dx_mm: r.range(-shift, shift),
+            yaw_deg: reach * r.range(-YAW_DEG, YAW_DEG),
+            tilt_deg: reach * r.range(-TILT_DEG, TILT_DEG),
+        }
+    }
+
+    /// The hand-frame transform applied to the whole arrangement: turn about the grasped
+    /// section, then shift and lower.
+    pub fn transform(&self, shape: &BoltShape, pose: GraspPose) -> Isometry3<f64> {
+        let c = Translation3::new(0.0, 0.0, section_height(shape, pose));
+        let turn = UnitQuaternion::from_euler_angles(
+            0.0,
+            self.tilt_deg.to_radians(),
+            self.yaw_deg.to_radians(),
+        );
+        Translation3::new(self.dx_mm, 0.0, -self.drop_mm) * c * turn * c.inverse()
+    }
+
+    /// Extra jaw opening the yaw needs, mm: a turned bolt spans more of the gap across the tips.
+    pub fn extra_width(&self, tip_half_x: f64) -> f64 {
+        2.0 * tip_half_x * self.yaw_deg.to_radians().sin().abs()
     }
 }
 
@@ -120,15 +214,40 @@ pub fn arrangement(
     }
 }
 
+/// Stage with the seeded [`Jitter`] of the task (what `Rig::stage_grasp` and capture use).
 pub fn stage(rig: &mut SimRig, count: u32, pose: GraspPose) -> Result<(), RigError> {
+    let shape = BoltShape::new(&rig.object);
+    let jitter = Jitter::draw(
+        rig.task_seed(),
+        &shape,
+        count,
+        pose,
+        rig.finger.tip_size_mm[0] / 2.0,
+    );
+    stage_with(rig, count, pose, jitter)
+}
+
+/// Stage exactly in the paper's nominal pose (physics tests that compare poses and bolts).
+pub fn stage_nominal(rig: &mut SimRig, count: u32, pose: GraspPose) -> Result<(), RigError> {
+    stage_with(rig, count, pose, Jitter::NONE)
+}
+
+fn stage_with(
+    rig: &mut SimRig,
+    count: u32,
+    pose: GraspPose,
+    jitter: Jitter,
+) -> Result<(), RigError> {
     if count > 2 {
         return Err(RigError::Refused(format!(
             "staged grasps hold 0, 1 or 2 bolts, not {count}"
         )));
     }
     let shape = BoltShape::new(&rig.object);
-    let (locals, span) = arrangement(&shape, count, pose, rig.finger.tip_size_mm[0] / 2.0);
-    let width = (span + 2.0 * CLEARANCE_MM).min(STROKE_MM);
+    let tip_half_x = rig.finger.tip_size_mm[0] / 2.0;
+    let (locals, span) = arrangement(&shape, count, pose, tip_half_x);
+    let moved = jitter.transform(&shape, pose);
+    let width = (span + jitter.extra_width(tip_half_x) + 2.0 * CLEARANCE_MM).min(STROKE_MM);
     let hand_iso = staging_pose(rig);
     let damping = rig.sim.bolt_angular_damping;
     {
@@ -137,7 +256,7 @@ pub fn stage(rig: &mut SimRig, count: u32, pose: GraspPose) -> Result<(), RigErr
     }
     let mut staged = Vec::new();
     for local in &locals {
-        let iso = hand_iso * local;
+        let iso = hand_iso * moved * local;
         let h = shape.insert(rig.world_mut(), to_rapier(&iso), damping);
         // Held by the technician until the fingers have them.
         if let Some(b) = rig.world_mut().bodies.get_mut(h) {

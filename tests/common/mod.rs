@@ -36,7 +36,7 @@ pub fn staged_movestop(
 ) -> (Trace, GroundTruth) {
     let mut rig = SimRig::new(p).expect("rig");
     rig.begin_task(task).expect("task");
-    rig.stage_grasp(count, pose).expect("stage");
+    rig.stage_nominal(count, pose).expect("stage");
     let start = rig.pose();
     let (trace, _) =
         move_and_stop(&mut rig, p.move_stop(), start, p.period_s(), &mut |_| {}).expect("move");
