@@ -73,6 +73,9 @@ fn three_tasks_through_the_virtual_cobotta() {
             r.index,
             r.outcome.end
         );
+        // The real serial link's counters and loop jitter travel with each recorded task.
+        let link = r.outcome.link.expect("link health recorded");
+        assert!(link.frames_ok > 0 && link.rate_hz > 0.0, "{link:?}");
     }
     let log = server.log();
     eprintln!(

@@ -189,6 +189,7 @@ mod tests {
             seed: 0,
             end: TaskEnd::Placed,
             time_s,
+            link: None,
             phase_times: PhaseTimes::default(),
             attempts: est
                 .iter()

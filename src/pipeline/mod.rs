@@ -222,6 +222,10 @@ pub struct TaskOutcome {
     pub attempts: Vec<Attempt>,
     /// Bolts that landed in the output bin during this task (sim only).
     pub placed_true: Option<u32>,
+    /// Sensor-link counters and 200 Hz loop jitter at the end of the task (real links only; a
+    /// simulated rig has none, so its records stay replayable byte for byte).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub link: Option<crate::rig::LinkHealth>,
 }
 
 impl TaskOutcome {

@@ -91,6 +91,8 @@ pub fn run_task(
         (Some(a), Some(b)) => Some(b.in_output_bin.saturating_sub(a.in_output_bin)),
         _ => None,
     };
+    let health = run.m.inner.link_health();
+    let link = (health.frames_ok > 0).then_some(health);
     (run.m.on_event)(&Event::TaskFinished {
         end: end.clone(),
         time_s,
@@ -102,6 +104,7 @@ pub fn run_task(
         phase_times: run.times,
         attempts: run.attempts,
         placed_true,
+        link,
     })
 }
 
