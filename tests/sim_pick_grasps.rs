@@ -197,7 +197,8 @@ fn staged_grasps_cover_the_contact_heights_of_blind_picks() {
     let tasks: u64 = std::env::var("FFPICK_PICK_TASKS")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(1);
+        // Three tasks: one alone may hold no bolt at all under the shipped grasp rule.
+        .unwrap_or(3);
     let p = profile("m6-sim");
     let picks = pick_grasps(&p, tasks);
     let staged = staged_grasps(&p, 4);
