@@ -1,6 +1,6 @@
 //! `ffpick sim ringing`: the ringing the count estimator listens to, per profile, sheet, pose and
 //! bolt count — dominant t2 frequency over the first 0.6 s after the stop, 2–20 Hz energy and the
-//! t2 peak of a staged move-and-stop.
+//! t2 peak of a move-and-stop staged in the paper's nominal poses (no placement jitter).
 
 use ffpick::estimate::ringing::{band_energy, dominant_hz};
 use ffpick::motion::Trapezoid;
@@ -31,7 +31,7 @@ pub fn run(profiles: &[PathBuf], bolts: u32) -> anyhow::Result<ExitCode> {
                 for count in 0..=2 {
                     let mut rig = SimRig::new(&p)?;
                     rig.begin_task(1)?;
-                    rig.stage_grasp(count, pose)?;
+                    rig.stage_nominal(count, pose)?;
                     let start = rig.pose();
                     let (tr, _) = move_and_stop(&mut rig, m, start, dt, &mut |_| {})?;
                     let held = rig.ground_truth().map_or(0, |t| t.held);
