@@ -6,6 +6,7 @@
 //! Rig traits: [`rig`]. Edges: [`sim`] (rapier3d), [`hw`] (b-CAP COBOTTA, TK-01 serial),
 //! [`dataset`] and [`records`] (files), [`tui`] (ratatui), [`bench`].
 
+pub mod app;
 pub mod bench;
 pub mod campaign;
 pub mod clock;

@@ -114,7 +114,33 @@ fn tmp_dir(name: &str) -> PathBuf {
     d
 }
 
-/// `s`, replace the proposed file name by `path`, Enter.
+/// Do what the file-jobs thread does with the app's save requests, and apply its answers.
+fn run_saves(app: &mut App) {
+    let services = ffpick::tui::real::RealServices::default();
+    let saves: Vec<Command> = app
+        .outbox
+        .iter()
+        .filter(|c| matches!(c, Command::SaveProfile { .. }))
+        .cloned()
+        .collect();
+    app.outbox
+        .retain(|c| !matches!(c, Command::SaveProfile { .. }));
+    for c in saves {
+        let Command::SaveProfile {
+            profile,
+            path,
+            overwrite,
+        } = c
+        else {
+            unreachable!("filtered above")
+        };
+        for ev in ffpick::tui::worker::save_profile_job(&services, &profile, &path, overwrite) {
+            handle_event(app, ev);
+        }
+    }
+}
+
+/// `s`, replace the proposed file name by `path`, Enter; the save runs.
 fn save_as(app: &mut App, path: &std::path::Path) {
     key(app, KeyCode::Char('s'));
     assert!(app.input.as_ref().unwrap().buffer.ends_with("-tuned.toml"));
@@ -123,6 +149,13 @@ fn save_as(app: &mut App, path: &std::path::Path) {
     }
     chars(app, path.to_str().unwrap());
     key(app, KeyCode::Enter);
+    assert!(
+        app.outbox
+            .iter()
+            .any(|c| matches!(c, Command::SaveProfile { .. })),
+        "the UI thread asks for the save instead of writing the file"
+    );
+    run_saves(app);
 }
 
 #[test]
@@ -152,6 +185,7 @@ fn save_writes_a_profile_that_loads_and_asks_before_overwriting() {
     assert_eq!(Profile::load(&path).unwrap().gain(Gain::Kx), 0.03);
     save_as(&mut a, &path);
     key(&mut a, KeyCode::Char('y'));
+    run_saves(&mut a);
     assert_eq!(Profile::load(&path).unwrap().gain(Gain::Kx), 0.035);
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -285,12 +319,12 @@ fn help_overlay_and_pane_keys() {
 
 #[test]
 fn capture_keys_follow_the_plan() {
-    use ffpick::tui::event::{DatasetView, paper_plan};
+    use ffpick::tui::view::{DatasetView, plan_rows};
     let mut a = app();
     key(&mut a, KeyCode::Char('3'));
     key(&mut a, KeyCode::Char(' '));
     assert!(a.outbox.is_empty(), "no dataset yet");
-    let mut rows = paper_plan();
+    let mut rows = plan_rows(&ffpick::dataset::Plan::paper());
     rows[0].have = 20;
     rows[1].have = 2;
     handle_event(

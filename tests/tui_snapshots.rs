@@ -8,7 +8,8 @@ use ffpick::rig::LinkHealth;
 use ffpick::sensor::{FingerReading, Sample};
 use ffpick::trace::Trace;
 use ffpick::tui::app::{Action, Pane};
-use ffpick::tui::event::{AppEvent, CapturedView, DatasetView, TrainView, paper_plan};
+use ffpick::tui::event::AppEvent;
+use ffpick::tui::view::{CapturedView, DatasetView, TrainView, plan_rows};
 use ffpick::tui::{App, apply_event, ui, update};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
@@ -154,7 +155,7 @@ fn gains_pane() {
 }
 
 fn dataset(have: &[u32]) -> DatasetView {
-    let mut rows = paper_plan();
+    let mut rows = plan_rows(&ffpick::dataset::Plan::paper());
     for (r, h) in rows.iter_mut().zip(have) {
         r.have = *h;
     }

@@ -2,6 +2,7 @@
 //! capture, retrain, a 3-task campaign and a safe quit, all through the one event channel.
 
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use ffpick::app::AppError;
 use ffpick::counting::{CountEstimate, CountEstimator};
 use ffpick::pipeline::AttemptOutcome;
 use ffpick::pose::Pose;
@@ -9,11 +10,13 @@ use ffpick::profile::Profile;
 use ffpick::rig::{Arm, GraspPose, Gripper, Rig, RigError, SensorStream};
 use ffpick::sensor::{FingerReading, Sample};
 use ffpick::trace::Trace;
-use ffpick::tui::event::{AppEvent, CapturedView, DatasetView, TrainView, paper_plan};
+use ffpick::tui::event::AppEvent;
+use ffpick::tui::rig_handle::{SharedRig, TappedRig};
 use ffpick::tui::services::{CampaignCtx, Services};
 use ffpick::tui::shared::ModelSlot;
 use ffpick::tui::state::CampaignPhase;
-use ffpick::tui::worker::{Shared, SharedRig, TappedRig, spawn_rig_worker, spawn_trainer};
+use ffpick::tui::view::{CapturedView, DatasetView, TrainView, plan_rows};
+use ffpick::tui::worker::{Shared, spawn_rig_worker, spawn_trainer};
 use ffpick::tui::{App, Command, handle_event, run_loop};
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::sync::mpsc::{self, Receiver, Sender};
@@ -108,7 +111,7 @@ struct Fake {
 impl Fake {
     fn view(&self) -> DatasetView {
         let s = self.samples.lock().unwrap();
-        let mut rows = paper_plan();
+        let mut rows = plan_rows(&ffpick::dataset::Plan::paper());
         for (c, p) in s.iter() {
             if let Some(r) = rows
                 .iter_mut()
@@ -127,14 +130,14 @@ impl Fake {
 }
 
 impl Services for Fake {
-    fn open_rig(&self, _: &Profile) -> Result<Box<dyn Rig>, String> {
+    fn open_rig(&self, _: &Profile) -> Result<Box<dyn Rig>, AppError> {
         Ok(Box::new(FakeRig {
             seq: 0,
             pose: Pose::at(250.0, -60.0, 45.0),
             shut: self.shut.clone(),
         }))
     }
-    fn dataset(&self, _: &Profile) -> Result<DatasetView, String> {
+    fn dataset(&self, _: &Profile) -> Result<DatasetView, AppError> {
         Ok(self.view())
     }
     fn capture(
@@ -143,10 +146,10 @@ impl Services for Fake {
         profile: &Profile,
         count: u32,
         pose: Option<GraspPose>,
-    ) -> Result<(CapturedView, DatasetView), String> {
+    ) -> Result<(CapturedView, DatasetView), AppError> {
         let mut trace = Trace::new(profile.period_s());
         for _ in 0..320 {
-            trace.push(&rig.next_sample().map_err(|e| e.to_string())?);
+            trace.push(&rig.next_sample()?);
         }
         self.samples.lock().unwrap().push((count, pose));
         Ok((
@@ -158,14 +161,14 @@ impl Services for Fake {
             self.view(),
         ))
     }
-    fn discard_last(&self, _: &Profile) -> Result<(String, DatasetView), String> {
+    fn discard_last(&self, _: &Profile) -> Result<(String, DatasetView), AppError> {
         self.samples.lock().unwrap().pop();
         Ok(("s1".into(), self.view()))
     }
-    fn load_model(&self, _: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, String> {
+    fn load_model(&self, _: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, AppError> {
         Ok(None)
     }
-    fn train(&self, _: &Profile) -> Result<(TrainView, Arc<dyn CountEstimator>), String> {
+    fn train(&self, _: &Profile) -> Result<(TrainView, Arc<dyn CountEstimator>), AppError> {
         Ok((
             TrainView {
                 samples: 1,
@@ -180,8 +183,8 @@ impl Services for Fake {
             Arc::new(Always1),
         ))
     }
-    fn campaign(&self, mut rig: SharedRig, ctx: &CampaignCtx) -> Result<(), String> {
-        let model = ctx.model.get().ok_or("no model")?;
+    fn campaign(&self, mut rig: SharedRig, ctx: &CampaignCtx) -> Result<(), AppError> {
+        let model = ctx.model.get().ok_or(AppError::NoModel)?;
         let dir = std::path::PathBuf::from("fake-record");
         let _ = ctx.events.send(AppEvent::CampaignStarted {
             dir: dir.clone(),
@@ -195,9 +198,9 @@ impl Services for Fake {
                 break;
             }
             for _ in 0..50 {
-                rig.next_sample().map_err(|e| e.to_string())?;
+                rig.next_sample()?;
             }
-            let est = model.estimate(&Trace::default())?.count;
+            let est = model.estimate(&Trace::default()).unwrap().count;
             self.tasks_run.fetch_add(1, Ordering::SeqCst);
             let xy = [240.0 + i as f64, -60.0];
             let _ = ctx.events.send(AppEvent::AttemptEnded {
@@ -318,7 +321,7 @@ fn capture_train_campaign_quit() {
     h.key('s');
     h.until("the refusal", |a| !a.campaign.active());
     assert!(
-        matches!(&h.app.status, Some(ffpick::tui::app::Status::Error(e)) if e.contains("no model"))
+        matches!(&h.app.status, Some(ffpick::tui::app::Status::Error(e)) if e.contains("estimation needs a model"))
     );
 
     h.key('4');

@@ -13,6 +13,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     // Refuse a bad profile before the terminal is taken over, so the message stays readable.
     let profile = super::load_profile(&args.profile)?;
     tracing::info!("tui on {}", args.profile.display());
-    ffpick::tui::run(profile, Arc::new(ffpick::tui::real::RealServices))?;
+    ffpick::tui::run(
+        profile,
+        Arc::new(ffpick::tui::real::RealServices::default()),
+    )?;
     Ok(ExitCode::SUCCESS)
 }

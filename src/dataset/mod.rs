@@ -8,11 +8,13 @@
 //! line is skipped and trimmed before the next append; an orphan sample file is ignored).
 
 mod capture;
+mod discard;
 mod plan;
 mod teach;
 
 pub use crate::estimate::{LabelledTrace, Origin};
 pub use capture::{CaptureError, capture_one, record_move_stop, technician_sample, wait_jaws};
+pub use discard::DISCARDED_DIR;
 pub use plan::{PickedPlan, Plan, PlanCell};
 pub use teach::{
     AddReport, PickCapture, PickLabeller, add_from_campaign, campaign_key, capture_from_picks,

@@ -1,5 +1,6 @@
 //! The UI state machine: keys become [`Action`]s, `update` applies them, `apply_event` applies what
-//! the workers report. Neither draws nor blocks; requests for the workers go to `outbox`.
+//! the workers report. Neither draws nor blocks nor touches a file; requests for the workers
+//! (saving the profile included) go to `outbox`.
 
 use super::shared::{LiveProfile, RunControl};
 use super::state::*;
@@ -101,6 +102,13 @@ pub enum Command {
     StartCampaign {
         trials: u32,
         estimation: bool,
+    },
+    /// Write `profile` to `path` (the file-jobs thread); an existing file is only overwritten
+    /// with `overwrite`, otherwise the answer is `ProfileExists` and the UI asks.
+    SaveProfile {
+        profile: Box<Profile>,
+        path: PathBuf,
+        overwrite: bool,
     },
     /// Halt the rig, flush, shut down; the worker answers `WorkerStopped`.
     Shutdown,
@@ -269,25 +277,23 @@ impl App {
         self.notice("stopping the rig…");
     }
 
-    fn save_to(&mut self, path: PathBuf) {
-        let text = format!(
-            "# ffpick profile saved by the TUI (edited from {})\n{}",
-            self.profile.source.display(),
-            self.profile.to_toml()
-        );
-        let result = std::fs::write(&path, text)
-            .map_err(|e| e.to_string())
-            .and_then(|()| Profile::load(&path).map_err(|e| e.to_string()));
-        match result {
-            Ok(_) => {
-                self.profile.source = path.clone();
-                self.live_profile.set(self.profile.clone());
-                self.gains.unsaved = false;
-                self.notice(format!("saved {}", path.display()));
-                self.gains.saved_to = Some(path);
-            }
-            Err(e) => self.error(format!("could not save {}: {e}", path.display())),
-        }
+    fn save_to(&mut self, path: PathBuf, overwrite: bool) {
+        self.notice(format!("saving {}…", path.display()));
+        self.outbox.push(Command::SaveProfile {
+            profile: Box::new(self.profile.clone()),
+            path,
+            overwrite,
+        });
+    }
+
+    /// The profile was written and loads back from its new file.
+    pub(crate) fn saved(&mut self, profile: Profile) {
+        let path = profile.source.clone();
+        self.profile.source = path.clone();
+        self.live_profile.set(self.profile.clone());
+        self.gains.unsaved = self.profile.to_toml() != profile.to_toml();
+        self.notice(format!("saved {}", path.display()));
+        self.gains.saved_to = Some(path);
     }
 
     fn submit_input(&mut self, input: Input) {
@@ -318,12 +324,7 @@ impl App {
                     self.error("save: no file name");
                     return;
                 }
-                let path = PathBuf::from(text);
-                if path.exists() {
-                    self.confirm = Some(Confirm::Overwrite(path));
-                } else {
-                    self.save_to(path);
-                }
+                self.save_to(PathBuf::from(text), false);
             }
             InputTarget::Trials => match text.parse::<u32>() {
                 Ok(n) if (1..=100_000).contains(&n) => {
@@ -343,7 +344,7 @@ pub fn update(app: &mut App, action: Action) {
     if let Some(c) = app.confirm.take() {
         if let Action::Confirm(yes) = action {
             match (c, yes) {
-                (Confirm::Overwrite(p), true) => app.save_to(p),
+                (Confirm::Overwrite(p), true) => app.save_to(p, true),
                 (Confirm::QuitWhileBusy, true) => app.quit(),
                 (_, false) => app.notice("cancelled"),
             }

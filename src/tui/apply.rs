@@ -1,10 +1,11 @@
 //! What the workers report, applied to the [`App`]: samples, datasets, models, campaign tasks,
 //! job ends. The counterpart of `update` for events that do not come from keys.
 
-use super::app::App;
-use super::event::{AppEvent, Job, TaskLine};
+use super::app::{App, Confirm};
+use super::event::{AppEvent, Job};
 use super::spectrum::amplitude_spectrum;
 use super::state::*;
+use super::view::TaskLine;
 use crate::grasp::l2_norm;
 
 /// Apply one report from a worker.
@@ -122,6 +123,7 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
                     }
                 }
                 Job::Rig => app.rig = Some("no rig".to_string()),
+                Job::Save => {}
             }
             if let Some(e) = error {
                 tracing::warn!("ui: {} failed: {e}", job.name());
@@ -137,6 +139,8 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
             app.notice(format!("pick: {text}"));
             app.live.last_try = Some(text);
         }
+        AppEvent::ProfileSaved(p) => app.saved(*p),
+        AppEvent::ProfileExists(path) => app.confirm = Some(Confirm::Overwrite(path)),
         AppEvent::Notice(n) => {
             tracing::info!("ui: {n}");
             app.notice(n);

@@ -12,12 +12,14 @@ pub mod event;
 pub mod keymap;
 pub mod pacing;
 pub mod real;
+pub mod rig_handle;
 pub mod run;
 pub mod services;
 pub mod shared;
 pub mod spectrum;
 pub mod state;
 pub mod ui;
+pub mod view;
 pub mod worker;
 
 pub use app::{Action, App, Command, Pane, update};

@@ -2,51 +2,41 @@
 //! (`dataset`, `estimate`), and campaigns written by `records` exactly as `ffpick campaign`
 //! writes them.
 
-use super::event::{AppEvent, CapturedView, DatasetView, PlanRow, TaskLine, TrainView};
+use super::event::AppEvent;
+use super::rig_handle::SharedRig;
 use super::services::{CampaignCtx, Services};
 use super::shared::RunControl;
-use super::worker::SharedRig;
+use super::view::{CapturedView, DatasetView, PlanRow, TaskLine, TrainView, plan_rows};
+use crate::app::{self, AppError, Workspace, capture, train::Trained};
 use crate::campaign::{CampaignControl, RigFactory, TaskRecord};
 use crate::counting::CountEstimator;
-use crate::dataset::{self, CaptureError, DATASETS_DIR, Dataset, Labels, MANIFEST};
-use crate::estimate::{Model, train};
+use crate::dataset::{self, Dataset};
 use crate::pipeline::{Event, run_task};
-use crate::profile::{Profile, RigKind};
+use crate::profile::Profile;
 use crate::records::{self, Manifest, Start};
 use crate::rig::{GraspPose, Rig};
-use crate::rng::Rng;
-use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::Sender;
 use std::time::{Duration, Instant};
 
+/// The library behind the TUI, on the recordings under one [`Workspace`] (the working
+/// directory when the binary runs).
 #[derive(Debug, Default)]
-pub struct RealServices;
-
-/// The rig the profile names (simulation or COBOTTA), behind the profile's safety guard.
-pub fn open_rig(profile: &Profile) -> Result<Box<dyn Rig>, String> {
-    crate::rigs::open(profile).map_err(|e| e.to_string())
+pub struct RealServices {
+    ws: Workspace,
 }
 
-fn open_dataset(profile: &Profile) -> Result<Dataset, String> {
-    Dataset::create_or_open(DATASETS_DIR, &profile.estimator().dataset).map_err(|e| e.to_string())
+impl RealServices {
+    pub fn at(ws: Workspace) -> RealServices {
+        RealServices { ws }
+    }
 }
 
 fn view(ds: &Dataset) -> DatasetView {
-    let plan = ds.plan();
     DatasetView {
         name: ds.name().to_string(),
-        rows: plan
-            .cells
-            .iter()
-            .map(|c| PlanRow {
-                count: c.count,
-                pose: c.pose,
-                have: c.done,
-                want: c.target,
-            })
-            .collect(),
+        rows: plan_rows(&ds.plan()),
         total: ds.len() as u32,
         picked: Some(dataset::PickedPlan::of(ds.entries())).filter(|p| p.picked != [0; 3]),
     }
@@ -62,39 +52,17 @@ fn label(count: u32, pose: Option<GraspPose>) -> String {
     .label()
 }
 
-/// Take the newest sample out of the manifest (rewritten atomically); its file moves to
-/// `discarded/` so nothing is lost by a slip of the finger.
-fn discard_last(ds: &Dataset) -> Result<String, String> {
-    let last = ds.entries().last().ok_or("the dataset is empty")?.clone();
-    let dir = ds.dir();
-    let manifest = dir.join(MANIFEST);
-    let text = std::fs::read_to_string(&manifest).map_err(|e| format!("{MANIFEST}: {e}"))?;
-    let mut lines: Vec<&str> = text.lines().collect();
-    // Drop everything from the last line that names the file (a torn tail goes with it).
-    let at = lines
-        .iter()
-        .rposition(|l| {
-            serde_json::from_str::<dataset::SampleMeta>(l).is_ok_and(|m| m.file == last.file)
-        })
-        .ok_or("the last sample is not in the manifest")?;
-    lines.truncate(at);
-    let mut out = lines.join("\n");
-    if !out.is_empty() {
-        out.push('\n');
+fn train_view(t: &Trained) -> TrainView {
+    TrainView {
+        samples: t.samples.len(),
+        test_accuracy: t.report.test_accuracy,
+        cv_accuracy: t.report.cv_accuracy,
+        confusion: t.report.confusion,
+        c: t.report.c,
+        gamma: t.report.gamma,
+        model_path: t.path.display().to_string(),
+        model_hash: t.model.model_hash(),
     }
-    let tmp = dir.join(format!(".{MANIFEST}.tmp"));
-    std::fs::write(&tmp, out).map_err(|e| e.to_string())?;
-    std::fs::rename(&tmp, &manifest).map_err(|e| e.to_string())?;
-    let bin = dir.join("discarded");
-    std::fs::create_dir_all(&bin).map_err(|e| e.to_string())?;
-    let mut to = bin.join(&last.file);
-    let mut k = 1;
-    while to.exists() {
-        to = bin.join(format!("{}.{k}", last.file));
-        k += 1;
-    }
-    std::fs::rename(dir.join(&last.file), &to).map_err(|e| e.to_string())?;
-    Ok(last.file)
 }
 
 /// What the UI shows of a pipeline event of campaign task `task` (or of a single pick).
@@ -124,12 +92,12 @@ impl OneRig {
 }
 
 impl Services for RealServices {
-    fn open_rig(&self, profile: &Profile) -> Result<Box<dyn Rig>, String> {
-        open_rig(profile)
+    fn open_rig(&self, profile: &Profile) -> Result<Box<dyn Rig>, AppError> {
+        Ok(crate::rigs::open(profile)?)
     }
 
-    fn dataset(&self, profile: &Profile) -> Result<DatasetView, String> {
-        open_dataset(profile).map(|d| view(&d))
+    fn dataset(&self, profile: &Profile) -> Result<DatasetView, AppError> {
+        self.ws.dataset(profile, None).map(|d| view(&d))
     }
 
     fn capture(
@@ -138,53 +106,20 @@ impl Services for RealServices {
         profile: &Profile,
         count: u32,
         pose: Option<GraspPose>,
-    ) -> Result<(CapturedView, DatasetView), String> {
-        let mut ds = open_dataset(profile)?;
-        let plan = ds.plan();
-        let staged = profile.rig().kind == RigKind::Sim;
-        let base_seed = profile.rig().sim.as_ref().map_or(1, |s| s.seed);
-        let seed = Rng::derive(base_seed, ds.len() as u64);
-        rig.begin_task(seed).map_err(|e| e.to_string())?;
-        // Two-bolt samples cycle the poses, as `ffpick capture` does.
-        let stage_pose = pose.or_else(|| {
-            (count == 2).then(|| {
-                let done = plan
-                    .cells
-                    .iter()
-                    .find(|c| c.count == 2)
-                    .map_or(0, |c| c.done);
-                GraspPose::ALL[(done % 4) as usize]
-            })
-        });
-        let (trace, pose) = if staged {
-            match dataset::capture_one(rig, profile, count, stage_pose) {
-                Ok(t) => (t, stage_pose.filter(|_| count > 0)),
-                Err(CaptureError::NeedsTechnician) => (
-                    dataset::technician_sample(rig, profile).map_err(|e| e.to_string())?,
-                    pose,
-                ),
-                Err(e) => return Err(e.to_string()),
-            }
-        } else {
-            (
-                dataset::technician_sample(rig, profile).map_err(|e| e.to_string())?,
-                pose,
-            )
-        };
-        let origin = if staged {
-            dataset::Origin::Staged
-        } else {
-            dataset::Origin::Placed
-        };
-        let mut labels = Labels::new(profile, count, pose, &rig.describe()).with_origin(origin);
-        labels.seed = staged.then_some(seed);
-        labels.timestamp = dataset::utc_timestamp(crate::clock::unix_now());
-        let meta = ds.append(&trace, &labels).map_err(|e| e.to_string())?;
+    ) -> Result<(CapturedView, DatasetView), AppError> {
+        let mut ds = self.ws.dataset(profile, None)?;
+        let c = capture::capture_sample(rig, profile, &mut ds, count, pose, &mut |r| {
+            tracing::info!(
+                "capture: seed {} did not hold ({}); retrying",
+                r.seed,
+                r.error
+            );
+        })?;
         Ok((
             CapturedView {
-                label: label(count, pose),
-                id: meta.file,
-                trace,
+                label: label(count, c.pose),
+                id: c.meta.file,
+                trace: c.trace,
             },
             view(&ds),
         ))
@@ -193,19 +128,10 @@ impl Services for RealServices {
     fn train_from_last_campaign(
         &self,
         profile: &Profile,
-    ) -> Result<(TrainView, Arc<dyn CountEstimator>, String), String> {
-        let root = Path::new(records::CAMPAIGNS_DIR);
-        let dir = records::latest_estimation(root, &profile.object().name)
-            .map_err(|e| e.to_string())?
-            .ok_or_else(|| {
-                format!(
-                    "no estimation campaign for {} in {}",
-                    profile.object().name,
-                    root.display()
-                )
-            })?;
-        let mut ds = open_dataset(profile)?;
-        let r = dataset::add_from_campaign(&mut ds, &dir).map_err(|e| e.to_string())?;
+    ) -> Result<(TrainView, Arc<dyn CountEstimator>, String), AppError> {
+        let dir = capture::latest_campaign(&self.ws, profile)?;
+        let mut ds = self.ws.dataset(profile, None)?;
+        let r = capture::add_campaign(&mut ds, &dir)?;
         let (view, model) = self.train(profile)?;
         let msg = format!(
             "{}: {} picked samples added ({} already there, {} unlabelled)",
@@ -223,31 +149,16 @@ impl Services for RealServices {
         profile: &Profile,
         samples: u32,
         control: &RunControl,
-    ) -> Result<(String, DatasetView), String> {
-        if rig.ground_truth().is_none() {
-            return Err(
-                "picked samples on the real rig need the technician's count: run `ffpick \
-                 capture --from-picks` at a terminal"
-                    .into(),
-            );
-        }
-        let mut ds = open_dataset(profile)?;
-        let stop = std::sync::atomic::AtomicBool::new(false);
+    ) -> Result<(String, DatasetView), AppError> {
+        let mut ds = self.ws.dataset(profile, None)?;
+        let stop = AtomicBool::new(false);
         let mut on_sample = |_: &dataset::SampleMeta| {
             if control.is_stopped() {
-                stop.store(true, std::sync::atomic::Ordering::SeqCst);
+                stop.store(true, Ordering::SeqCst);
             }
         };
-        let r = dataset::capture_from_picks(
-            rig,
-            profile,
-            &mut ds,
-            samples,
-            None,
-            &stop,
-            &mut on_sample,
-        )
-        .map_err(|e| e.to_string())?;
+        let r =
+            capture::capture_picks(rig, profile, &mut ds, samples, None, &stop, &mut on_sample)?;
         let msg = format!(
             "{} picked samples from {} picks; class 2 needs {} more staged 2-bolt samples",
             r.added,
@@ -257,45 +168,19 @@ impl Services for RealServices {
         Ok((msg, view(&ds)))
     }
 
-    fn discard_last(&self, profile: &Profile) -> Result<(String, DatasetView), String> {
-        let ds = open_dataset(profile)?;
-        let file = discard_last(&ds)?;
-        Ok((file, view(&open_dataset(profile)?)))
+    fn discard_last(&self, profile: &Profile) -> Result<(String, DatasetView), AppError> {
+        let mut ds = self.ws.dataset(profile, None)?;
+        let gone = capture::discard_last(&mut ds)?;
+        Ok((gone.file, view(&ds)))
     }
 
-    fn load_model(&self, profile: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, String> {
-        let path = Path::new(&profile.estimator().model);
-        if !path.exists() {
-            return Ok(None);
-        }
-        let m = Model::load(path).map_err(|e| e.to_string())?;
-        m.check_compatible(profile).map_err(|e| e.to_string())?;
-        Ok(Some(Arc::new(m)))
+    fn load_model(&self, profile: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, AppError> {
+        Ok(app::train::load_model(profile)?.map(|m| Arc::new(m) as Arc<dyn CountEstimator>))
     }
 
-    fn train(&self, profile: &Profile) -> Result<(TrainView, Arc<dyn CountEstimator>), String> {
-        let ds = open_dataset(profile)?;
-        let samples = ds.load_strict().map_err(|e| e.to_string())?;
-        let (model, r) = train(&samples, profile, false).map_err(|e| e.to_string())?;
-        let path = PathBuf::from(&profile.estimator().model);
-        if let Some(dir) = path.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
-        }
-        model.save(&path).map_err(|e| e.to_string())?;
-        let hash = model.model_hash();
-        Ok((
-            TrainView {
-                samples: samples.len(),
-                test_accuracy: r.test_accuracy,
-                cv_accuracy: r.cv_accuracy,
-                confusion: r.confusion,
-                c: r.c,
-                gamma: r.gamma,
-                model_path: path.display().to_string(),
-                model_hash: hash,
-            },
-            Arc::new(model),
-        ))
+    fn train(&self, profile: &Profile) -> Result<(TrainView, Arc<dyn CountEstimator>), AppError> {
+        let t = app::train::train_and_save(&self.ws, profile, None, false, None)?;
+        Ok((train_view(&t), Arc::new(t.model)))
     }
 
     fn try_pick(
@@ -306,10 +191,8 @@ impl Services for RealServices {
         seed: u64,
         control: &RunControl,
         events: &Sender<AppEvent>,
-    ) -> Result<TaskLine, String> {
-        let profile = profile
-            .edited(|r| r.campaign.estimation = model.is_some())
-            .map_err(|e| e.to_string())?;
+    ) -> Result<TaskLine, AppError> {
+        let profile = profile.edited(|r| r.campaign.estimation = model.is_some())?;
         let stop = Arc::new(AtomicBool::new(false));
         {
             let s = stop.clone();
@@ -322,28 +205,21 @@ impl Services for RealServices {
             }
         });
         control.set_abort_hook(None);
-        let outcome = outcome.map_err(|e| e.to_string())?;
-        Ok(TaskLine::of(0, &outcome))
+        Ok(TaskLine::of(0, &outcome?))
     }
 
-    fn campaign(&self, rig: SharedRig, ctx: &CampaignCtx) -> Result<(), String> {
+    fn campaign(&self, rig: SharedRig, ctx: &CampaignCtx) -> Result<(), AppError> {
         // The record holds the profile as it is now; the campaign runs with exactly that.
-        let profile = ctx
-            .profile
-            .get()
-            .edited(|r| {
-                r.campaign.trials = ctx.trials;
-                r.campaign.estimation = ctx.estimation;
-            })
-            .map_err(|e| e.to_string())?;
+        let profile = ctx.profile.get().edited(|r| {
+            r.campaign.trials = ctx.trials;
+            r.campaign.estimation = ctx.estimation;
+        })?;
         let model = if ctx.estimation {
-            Some(ctx.model.get().ok_or(
-                "estimation needs a model: train one on the Train pane, or press e for 5-DoF only",
-            )?)
+            Some(ctx.model.get().ok_or(AppError::NoModel)?)
         } else {
             None
         };
-        let dir = PathBuf::from("recordings/campaigns").join(records::default_name(&profile));
+        let dir = self.ws.campaigns().join(records::default_name(&profile));
         let manifest = Manifest::new(
             &profile,
             model.as_ref().map(|m| m.model_hash()),
@@ -415,7 +291,7 @@ impl Services for RealServices {
                 let _ = ctx.events.send(AppEvent::CampaignFinished { dir, stopped });
                 Ok(())
             }
-            Err(e) => Err(format!("{}: {e}", dir.display())),
+            Err(e) => Err(e.into()),
         }
     }
 }

@@ -193,10 +193,9 @@ pub fn run(profile: Profile, services: Arc<dyn Services>) -> std::io::Result<()>
     spawn_input(tx.clone(), stop_input.clone())?;
     drop(tx);
     let mut dispatch = |cmd: Command| {
-        let sent = match cmd {
-            Command::Train => train_tx.send(TrainRequest::Dataset).is_ok(),
-            Command::TrainFromCampaign => train_tx.send(TrainRequest::LastCampaign).is_ok(),
-            other => cmd_tx.send(other).is_ok(),
+        let sent = match TrainRequest::of(cmd) {
+            Ok(req) => train_tx.send(req).is_ok(),
+            Err(other) => cmd_tx.send(other).is_ok(),
         };
         if !sent {
             tracing::warn!("a worker has gone; command dropped");

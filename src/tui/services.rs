@@ -1,13 +1,17 @@
 //! The seam between the UI workers and the rest of ffpick: opening a rig, capture and datasets,
-//! training, campaigns. [`real::RealServices`](super::real::RealServices) wires the library;
+//! training, campaigns. `RealServices` (in `tui::real`) wires the library;
 //! tests plug in doubles, so the UI is tested without physics.
 
-use super::event::{AppEvent, CapturedView, DatasetView, TaskLine, TrainView};
+use super::event::AppEvent;
+use super::rig_handle::SharedRig;
 use super::shared::{LiveProfile, ModelSlot, RunControl};
-use super::worker::SharedRig;
+use super::view::{CapturedView, DatasetView, TaskLine, TrainView};
+use crate::app::AppError;
+use crate::app::profile::Saved;
 use crate::counting::CountEstimator;
 use crate::profile::Profile;
 use crate::rig::{GraspPose, Rig};
+use std::path::Path;
 use std::sync::Arc;
 use std::sync::mpsc::Sender;
 
@@ -25,10 +29,10 @@ pub struct CampaignCtx {
 }
 
 pub trait Services: Send + Sync + 'static {
-    fn open_rig(&self, profile: &Profile) -> Result<Box<dyn Rig>, String>;
+    fn open_rig(&self, profile: &Profile) -> Result<Box<dyn Rig>, AppError>;
 
     /// The dataset named by the profile, as plan progress (an absent dataset is empty).
-    fn dataset(&self, profile: &Profile) -> Result<DatasetView, String>;
+    fn dataset(&self, profile: &Profile) -> Result<DatasetView, AppError>;
 
     /// Take one labelled move-and-stop sample and append it to the dataset.
     fn capture(
@@ -37,24 +41,24 @@ pub trait Services: Send + Sync + 'static {
         profile: &Profile,
         count: u32,
         pose: Option<GraspPose>,
-    ) -> Result<(CapturedView, DatasetView), String>;
+    ) -> Result<(CapturedView, DatasetView), AppError>;
 
     /// Remove the newest sample; returns its id and the dataset after.
-    fn discard_last(&self, profile: &Profile) -> Result<(String, DatasetView), String>;
+    fn discard_last(&self, profile: &Profile) -> Result<(String, DatasetView), AppError>;
 
     /// The model file the profile names, if there is one.
-    fn load_model(&self, profile: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, String>;
+    fn load_model(&self, profile: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, AppError>;
 
     /// Retrain on the profile's dataset, write the model file, return it.
-    fn train(&self, profile: &Profile) -> Result<(TrainView, Arc<dyn CountEstimator>), String>;
+    fn train(&self, profile: &Profile) -> Result<(TrainView, Arc<dyn CountEstimator>), AppError>;
 
     /// Add the newest estimation campaign's labelled traces to the dataset (once), then
     /// [`Services::train`]; the message says what was added.
     fn train_from_last_campaign(
         &self,
         _profile: &Profile,
-    ) -> Result<(TrainView, Arc<dyn CountEstimator>, String), String> {
-        Err("training from campaigns is not available here".into())
+    ) -> Result<(TrainView, Arc<dyn CountEstimator>, String), AppError> {
+        Err(AppError::Unavailable("training from campaigns"))
     }
 
     /// Capture `samples` picked samples (blind picks, labelled by the rig's ground truth).
@@ -64,8 +68,8 @@ pub trait Services: Send + Sync + 'static {
         _profile: &Profile,
         _samples: u32,
         _control: &RunControl,
-    ) -> Result<(String, DatasetView), String> {
-        Err("capture from picks is not available here".into())
+    ) -> Result<(String, DatasetView), AppError> {
+        Err(AppError::Unavailable("capture from picks"))
     }
 
     /// One unrecorded pick (the pipeline's task) with `profile` as it is now; `seed` varies the
@@ -78,11 +82,22 @@ pub trait Services: Send + Sync + 'static {
         _seed: u64,
         _control: &RunControl,
         _events: &Sender<AppEvent>,
-    ) -> Result<TaskLine, String> {
-        Err("single picks are not available here".into())
+    ) -> Result<TaskLine, AppError> {
+        Err(AppError::Unavailable("single picks"))
     }
 
     /// Run a campaign to its end, a stop, or an abort, writing its record.
     /// `rig` is a cloneable handle on the one rig, for the campaign runner's rig factory.
-    fn campaign(&self, rig: SharedRig, ctx: &CampaignCtx) -> Result<(), String>;
+    fn campaign(&self, rig: SharedRig, ctx: &CampaignCtx) -> Result<(), AppError>;
+
+    /// Write the edited profile to `path` (asking first if it exists: [`Saved::Exists`]).
+    /// The library's save unless a test replaces it.
+    fn save_profile(
+        &self,
+        profile: &Profile,
+        path: &Path,
+        overwrite: bool,
+    ) -> Result<Saved, AppError> {
+        crate::app::profile::save(profile, path, overwrite)
+    }
 }

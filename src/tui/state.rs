@@ -1,7 +1,7 @@
 //! Per-pane state. Drawing reads these; only `update` and `apply_event` write them.
 
 use super::binmap::BinMap;
-use super::event::{CapturedView, DatasetView, TaskLine, TrainView};
+use super::view::{CapturedView, DatasetView, TaskLine, TrainView};
 use crate::campaign::Tally;
 use crate::pose::Pose;
 use crate::rig::{GraspPose, LinkHealth};

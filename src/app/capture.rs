@@ -1,0 +1,191 @@
+//! One labelled sample, the same from every front-end: staged on a simulated rig, placed by the
+//! technician on the COBOTTA, or taken from blind picks. One seed scheme, one retry rule and one
+//! `held` record, so the CLI and the TUI write the same bytes for the same dataset index.
+
+use super::{AppError, Workspace, timestamp};
+use crate::dataset::{
+    self, AddReport, CaptureError, Dataset, Labels, Origin, PickCapture, PickLabeller, Plan,
+    SampleMeta,
+};
+use crate::profile::{Profile, RigKind};
+use crate::records;
+use crate::rig::{GraspPose, Rig};
+use crate::rng::Rng;
+use crate::trace::Trace;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+/// Staged attempts per sample before giving up: a grasp that slips out is retried with the next
+/// seed (and, for two bolts, the next arrangement).
+pub const STAGE_ATTEMPTS: u64 = 8;
+
+/// How the profile's rig gets bolts between the fingers: a simulated rig stages them, on the
+/// COBOTTA the technician places them.
+pub fn origin_for(profile: &Profile) -> Origin {
+    match profile.rig().kind {
+        RigKind::Sim => Origin::Staged,
+        RigKind::Cobotta => Origin::Placed,
+    }
+}
+
+/// The seed of staged attempt `attempt` of the sample at dataset index `index`: fixed by the
+/// sample's place in the dataset, so a fresh capture is reproducible.
+pub fn stage_seed(profile: &Profile, index: u64, attempt: u64) -> u64 {
+    let base = profile.rig().sim.as_ref().map_or(1, |s| s.seed);
+    Rng::derive(base, index * STAGE_ATTEMPTS + attempt)
+}
+
+/// The (count, pose) of the next sample: as asked, or the plan's next cell (`None` once the
+/// plan is complete). A one-bolt sample without a pose takes the emptiest pose.
+pub fn next_request(
+    plan: &Plan,
+    count: Option<u32>,
+    pose: Option<GraspPose>,
+) -> Option<(u32, Option<GraspPose>)> {
+    match count {
+        Some(1) => Some((1, pose.or(plan.next_pose_for(1)))),
+        Some(c) => Some((c, pose)),
+        None => plan.next(),
+    }
+}
+
+/// "1 bolt in pose 2 (head vertical)", for prompts and messages.
+pub fn describe(count: u32, pose: Option<GraspPose>) -> String {
+    match (count, pose) {
+        (0, _) => "no bolt".into(),
+        (1, Some(p)) => format!("1 bolt in pose {} ({})", p.number(), p.describe()),
+        (1, None) => "1 bolt".into(),
+        (n, _) => format!("{n} bolts"),
+    }
+}
+
+/// A staged attempt that did not hold (it is retried).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Retry {
+    pub seed: u64,
+    pub pose: Option<GraspPose>,
+    pub error: CaptureError,
+}
+
+/// A sample written to the dataset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Captured {
+    pub meta: SampleMeta,
+    pub trace: Trace,
+    /// The pose recorded (staged two-bolt samples record the arrangement they were staged in).
+    pub pose: Option<GraspPose>,
+}
+
+/// Take one `count`-bolt sample and append it to `ds`. On a simulated rig the grasp is staged
+/// (seeded by [`stage_seed`], retried up to [`STAGE_ATTEMPTS`] times when it does not hold;
+/// `on_retry` sees each retry); on the COBOTTA the technician has placed the bolts between the
+/// open fingers ([`open_for_placing`]). The rig's ground truth, if it has one, is recorded as
+/// `held`.
+pub fn capture_sample(
+    rig: &mut dyn Rig,
+    profile: &Profile,
+    ds: &mut Dataset,
+    count: u32,
+    pose: Option<GraspPose>,
+    on_retry: &mut dyn FnMut(&Retry),
+) -> Result<Captured, AppError> {
+    if count > 2 {
+        return Err(CaptureError::BadCount(count).into());
+    }
+    let origin = origin_for(profile);
+    let (trace, pose, seed) = match origin {
+        Origin::Staged => staged(rig, profile, ds, count, pose, on_retry)?,
+        _ => (dataset::technician_sample(rig, profile)?, pose, None),
+    };
+    let mut labels = Labels::new(profile, count, pose, &rig.describe()).with_origin(origin);
+    labels.seed = seed;
+    labels.held = rig.ground_truth().map(|g| g.held);
+    labels.timestamp = timestamp();
+    let meta = ds.append(&trace, &labels)?;
+    Ok(Captured { meta, trace, pose })
+}
+
+fn staged(
+    rig: &mut dyn Rig,
+    profile: &Profile,
+    ds: &Dataset,
+    count: u32,
+    pose: Option<GraspPose>,
+    on_retry: &mut dyn FnMut(&Retry),
+) -> Result<(Trace, Option<GraspPose>, Option<u64>), AppError> {
+    let index = ds.len() as u64;
+    // Two-bolt samples cycle their arrangement over the four poses.
+    let two_done = ds
+        .plan()
+        .cells
+        .iter()
+        .find(|c| c.count == 2)
+        .map_or(0, |c| u64::from(c.done));
+    for attempt in 0..STAGE_ATTEMPTS {
+        let seed = stage_seed(profile, index, attempt);
+        rig.begin_task(seed)?;
+        let stage_pose = pose
+            .or_else(|| (count == 2).then(|| GraspPose::ALL[((two_done + attempt) % 4) as usize]));
+        match dataset::capture_one(rig, profile, count, stage_pose) {
+            Ok(t) => return Ok((t, stage_pose.filter(|_| count > 0), Some(seed))),
+            Err(error @ CaptureError::NotHeld { .. }) => on_retry(&Retry {
+                seed,
+                pose: stage_pose,
+                error,
+            }),
+            Err(e) => return Err(e.into()),
+        }
+    }
+    Err(AppError::NeverHeld {
+        what: describe(count, pose),
+        attempts: STAGE_ATTEMPTS,
+    })
+}
+
+/// COBOTTA: open the fingers for the technician to place the next sample's bolts.
+pub fn open_for_placing(rig: &mut dyn Rig, profile: &Profile) -> Result<(), AppError> {
+    let g = profile.grasp();
+    rig.open_to(g.open_width_mm, g.close_speed_mm_s)?;
+    dataset::wait_jaws(rig, profile)?;
+    Ok(())
+}
+
+/// Take the newest sample out of `ds` (its file is kept under `discarded/`).
+pub fn discard_last(ds: &mut Dataset) -> Result<SampleMeta, AppError> {
+    ds.discard_last()?
+        .ok_or_else(|| AppError::EmptyDataset(ds.name().to_string()))
+}
+
+/// Picked samples from blind picks ([`dataset::capture_from_picks`]). Without ground truth each
+/// sample needs `labeller` (the technician's count).
+pub fn capture_picks(
+    rig: &mut dyn Rig,
+    profile: &Profile,
+    ds: &mut Dataset,
+    samples: u32,
+    labeller: Option<&mut PickLabeller<'_>>,
+    stop: &AtomicBool,
+    on_sample: &mut (dyn FnMut(&SampleMeta) + Send),
+) -> Result<PickCapture, AppError> {
+    if rig.ground_truth().is_none() && labeller.is_none() {
+        return Err(AppError::NeedsCount);
+    }
+    Ok(dataset::capture_from_picks(
+        rig, profile, ds, samples, labeller, stop, on_sample,
+    )?)
+}
+
+/// Add the labelled move-and-stops of the campaign record `record` to `ds`.
+pub fn add_campaign(ds: &mut Dataset, record: &Path) -> Result<AddReport, AppError> {
+    Ok(dataset::add_from_campaign(ds, record)?)
+}
+
+/// The newest estimation campaign of the profile's object in the workspace.
+pub fn latest_campaign(ws: &Workspace, profile: &Profile) -> Result<PathBuf, AppError> {
+    let root = ws.campaigns();
+    let object = &profile.object().name;
+    records::latest_estimation(&root, object)?.ok_or_else(|| AppError::NoCampaign {
+        object: object.clone(),
+        root: root.display().to_string(),
+    })
+}

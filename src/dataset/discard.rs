@@ -1,0 +1,45 @@
+//! Taking the newest sample back out: a slip of the finger at capture costs nothing.
+
+use super::{Dataset, DatasetError, MANIFEST, SampleMeta, io_err};
+
+/// Where discarded sample files go, inside the dataset folder.
+pub const DISCARDED_DIR: &str = "discarded";
+
+impl Dataset {
+    /// Remove the newest sample from the manifest (rewritten through a temporary file and a
+    /// rename, so a crash leaves the old or the new manifest) and move its file to
+    /// `discarded/` (never overwriting an earlier discard). `None` if the dataset is empty.
+    pub fn discard_last(&mut self) -> Result<Option<SampleMeta>, DatasetError> {
+        let Some(last) = self.entries.last().cloned() else {
+            return Ok(None);
+        };
+        let manifest = self.dir.join(MANIFEST);
+        let text = std::fs::read_to_string(&manifest).map_err(io_err(&manifest))?;
+        let mut lines: Vec<&str> = text.lines().collect();
+        // Drop everything from the last line that names the file (a torn tail goes with it).
+        let at = lines
+            .iter()
+            .rposition(|l| serde_json::from_str::<SampleMeta>(l).is_ok_and(|m| m.file == last.file))
+            .ok_or_else(|| DatasetError::Invalid(format!("{} is not in {MANIFEST}", last.file)))?;
+        lines.truncate(at);
+        let mut out = lines.join("\n");
+        if !out.is_empty() {
+            out.push('\n');
+        }
+        let tmp = self.dir.join(format!(".{MANIFEST}.tmp"));
+        std::fs::write(&tmp, out).map_err(io_err(&tmp))?;
+        std::fs::rename(&tmp, &manifest).map_err(io_err(&manifest))?;
+        let bin = self.dir.join(DISCARDED_DIR);
+        std::fs::create_dir_all(&bin).map_err(io_err(&bin))?;
+        let mut to = bin.join(&last.file);
+        let mut k = 1;
+        while to.exists() {
+            to = bin.join(format!("{}.{k}", last.file));
+            k += 1;
+        }
+        let from = self.dir.join(&last.file);
+        std::fs::rename(&from, &to).map_err(io_err(&from))?;
+        *self = Dataset::read(&self.name, self.dir.clone())?;
+        Ok(Some(last))
+    }
+}
