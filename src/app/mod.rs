@@ -99,7 +99,11 @@ impl Workspace {
 
     /// The dataset `name` (the profile's when `None`), created empty if it does not exist.
     pub fn dataset(&self, profile: &Profile, name: Option<&str>) -> Result<Dataset, AppError> {
-        let name = name.unwrap_or(&profile.estimator().dataset);
+        self.dataset_named(name.unwrap_or(&profile.estimator().dataset))
+    }
+
+    /// The dataset `name`, created empty if it does not exist.
+    pub fn dataset_named(&self, name: &str) -> Result<Dataset, AppError> {
         Ok(Dataset::create_or_open(self.datasets(), name)?)
     }
 

@@ -1,12 +1,12 @@
 use anyhow::Context;
-use ffpick::dataset::{self, CaptureError, DATASETS_DIR, Dataset, Labels, Plan};
-use ffpick::profile::{Profile, RigKind};
+use ffpick::app::{Workspace, capture};
+use ffpick::dataset::{self, Dataset, Plan};
+use ffpick::estimate::Origin;
+use ffpick::profile::Profile;
 use ffpick::rig::{GraspPose, Rig};
-use ffpick::rng::Rng;
 use std::io::BufRead;
 use std::path::PathBuf;
 use std::process::ExitCode;
-
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Profile file (TOML).
@@ -42,11 +42,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         ),
         None => None,
     };
-    let name = args
-        .dataset
-        .clone()
-        .unwrap_or_else(|| profile.estimator().dataset.clone());
-    let mut ds = Dataset::create_or_open(DATASETS_DIR, &name)?;
+    let mut ds = Workspace::default().dataset(&profile, args.dataset.as_deref())?;
     eprintln!(
         "dataset {} ({} samples; paper plan {}/{})",
         ds.dir().display(),
@@ -55,12 +51,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         ds.plan().target()
     );
 
-    let staged = profile.rig().kind == RigKind::Sim;
     let mut rig: Box<dyn Rig> = ffpick::rigs::open(&profile)?;
     let result = if args.from_picks {
         capture_picks(&args, &profile, &mut ds, rig.as_mut())
     } else {
-        capture_loop(&args, &profile, pose, &mut ds, rig.as_mut(), staged)
+        capture_loop(&args, &profile, pose, &mut ds, rig.as_mut())
     };
     if let Err(e) = rig.shutdown() {
         eprintln!("warning: rig shutdown: {e}");
@@ -74,57 +69,44 @@ fn capture_loop(
     pose: Option<GraspPose>,
     ds: &mut Dataset,
     rig: &mut dyn Rig,
-    staged: bool,
 ) -> anyhow::Result<ExitCode> {
-    let base_seed = profile.rig().sim.as_ref().map_or(1, |s| s.seed);
+    let placed = capture::origin_for(profile) == Origin::Placed;
     let stdin = std::io::stdin();
     let mut lines = stdin.lock().lines();
     for i in 0..args.samples {
-        let plan = ds.plan();
-        let Some((count, pose)) = next_sample(&plan, args.count, pose) else {
-            eprintln!("the paper's plan is complete ({} samples)", plan.done());
+        let Some((count, pose)) = capture::next_request(&ds.plan(), args.count, pose) else {
+            eprintln!("the paper's plan is complete ({} samples)", ds.plan().done());
             break;
         };
-        let what = describe(count, pose);
-        let (trace, pose, seed) = if staged {
-            staged_sample(rig, profile, &plan, ds.len() as u64, base_seed, count, pose)?
-        } else {
+        let what = capture::describe(count, pose);
+        if placed {
             eprintln!(
                 "sample {}/{}: place {what} between the open fingers, then press Enter \
                  (q + Enter stops)",
                 i + 1,
                 args.samples
             );
-            let open = profile.grasp().open_width_mm;
-            rig.open_to(open, profile.grasp().close_speed_mm_s)?;
-            dataset::wait_jaws(rig, profile)?;
+            capture::open_for_placing(rig, profile)?;
             match lines.next() {
                 Some(Ok(l)) if l.trim().eq_ignore_ascii_case("q") => break,
                 Some(Ok(_)) => {}
                 _ => break,
             }
-            (dataset::technician_sample(rig, profile)?, pose, None)
-        };
-        let origin = if staged {
-            dataset::Origin::Staged
-        } else {
-            dataset::Origin::Placed
-        };
-        let mut labels = Labels::new(profile, count, pose, &rig.describe()).with_origin(origin);
-        labels.seed = seed;
-        labels.held = rig.ground_truth().map(|g| g.held);
-        labels.timestamp = dataset::utc_timestamp(
-            std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .map_or(0, |d| d.as_secs()),
-        );
-        let meta = ds.append(&trace, &labels)?;
+        }
+        let c = capture::capture_sample(rig, profile, ds, count, pose, &mut |r| {
+            eprintln!(
+                "  {} ({}): {}; retrying",
+                capture::describe(count, r.pose),
+                r.seed,
+                r.error
+            );
+        })?;
         let plan = ds.plan();
         eprintln!(
             "[{}/{}] {what} -> {}   plan {}/{}",
             i + 1,
             args.samples,
-            meta.file,
+            c.meta.file,
             plan.done(),
             plan.target()
         );
@@ -166,7 +148,7 @@ fn capture_picks(
         );
     };
     let labeller: Option<&mut dataset::PickLabeller<'_>> = Some(&mut ask);
-    let r = dataset::capture_from_picks(rig, profile, ds, total, labeller, &stop, &mut on_sample)?;
+    let r = capture::capture_picks(rig, profile, ds, total, labeller, &stop, &mut on_sample)?;
     eprintln!(
         "{} picked samples from {} pick tasks ({} not labelled)",
         r.added, r.tasks, r.unlabelled
@@ -190,78 +172,6 @@ fn print_picked_plan(p: &dataset::PickedPlan) {
         "class 2: {} more staged 2-bolt samples fill it (`ffpick capture --count 2`)",
         p.staged_two_needed()
     );
-}
-
-/// Attempts per staged sample before giving up (a grasp that slips out is retried with the next
-/// seed, and for two bolts the next arrangement).
-const STAGE_ATTEMPTS: u64 = 8;
-
-/// One staged sample, seeded by its place in the dataset so a fresh capture is reproducible.
-/// Returns the trace, the pose it was staged in and the seed.
-fn staged_sample(
-    rig: &mut dyn Rig,
-    profile: &Profile,
-    plan: &Plan,
-    index: u64,
-    base_seed: u64,
-    count: u32,
-    pose: Option<GraspPose>,
-) -> anyhow::Result<(ffpick::trace::Trace, Option<GraspPose>, Option<u64>)> {
-    for attempt in 0..STAGE_ATTEMPTS {
-        let seed = Rng::derive(base_seed, index * STAGE_ATTEMPTS + attempt);
-        rig.begin_task(seed)?;
-        // Two-bolt grasps vary their arrangement over the four poses.
-        let stage_pose = pose.or_else(|| {
-            (count == 2)
-                .then(|| GraspPose::ALL[((plan.cells[5].done as u64 + attempt) % 4) as usize])
-        });
-        match dataset::capture_one(rig, profile, count, stage_pose) {
-            Ok(t) => return Ok((t, stage_pose.filter(|_| count > 0), Some(seed))),
-            Err(e @ CaptureError::NotHeld { .. }) => {
-                eprintln!(
-                    "  {} ({}): {e}; retrying",
-                    describe(count, stage_pose),
-                    seed
-                );
-            }
-            Err(CaptureError::NeedsTechnician) => {
-                anyhow::bail!("this rig cannot stage grasps; use a cobotta profile")
-            }
-            Err(e) => return Err(e.into()),
-        }
-    }
-    anyhow::bail!(
-        "{} did not hold in {STAGE_ATTEMPTS} staged attempts",
-        describe(count, pose)
-    )
-}
-
-/// The (count, pose) of the next sample: as asked, or the plan's next cell.
-fn next_sample(
-    plan: &Plan,
-    count: Option<u32>,
-    pose: Option<GraspPose>,
-) -> Option<(u32, Option<GraspPose>)> {
-    match count {
-        Some(c) => Some((
-            c,
-            if c == 1 {
-                pose.or(plan.next_pose_for(1))
-            } else {
-                pose
-            },
-        )),
-        None => plan.next(),
-    }
-}
-
-fn describe(count: u32, pose: Option<GraspPose>) -> String {
-    match (count, pose) {
-        (0, _) => "no bolt".into(),
-        (1, Some(p)) => format!("1 bolt in pose {} ({})", p.number(), p.describe()),
-        (1, None) => "1 bolt".into(),
-        (n, _) => format!("{n} bolts"),
-    }
 }
 
 fn print_plan(plan: &Plan) {

@@ -1,4 +1,4 @@
-use ffpick::dataset::{self, DATASETS_DIR, Dataset};
+use ffpick::app::{Workspace, capture};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -38,8 +38,8 @@ fn add(args: AddArgs) -> anyhow::Result<ExitCode> {
             rec.profile.estimator().dataset.clone()
         }
     };
-    let mut ds = Dataset::create_or_open(DATASETS_DIR, &name)?;
-    let r = dataset::add_from_campaign(&mut ds, &args.from_campaign)?;
+    let mut ds = Workspace::default().dataset_named(&name)?;
+    let r = capture::add_campaign(&mut ds, &args.from_campaign)?;
     println!(
         "dataset {}: added {} picked samples from {} ({} already there, {} unlabelled, {} \
          without a kept trace); {} samples now",

@@ -1,5 +1,5 @@
 use anyhow::Context;
-use ffpick::dataset::{DATASETS_DIR, Dataset};
+use ffpick::app::{Workspace, train::train_and_save};
 use ffpick::estimate::{self, TrainReport};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -32,23 +32,23 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         .dataset
         .clone()
         .unwrap_or_else(|| profile.estimator().dataset.clone());
-    let ds = Dataset::open(DATASETS_DIR, &name)?;
-    let samples = ds.load_strict()?;
-    let (model, report) = estimate::train(&samples, &profile, args.search)
-        .with_context(|| format!("training on dataset {name}"))?;
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(&profile.estimator().model));
-    model.save(&out)?;
+    let t = train_and_save(
+        &Workspace::default(),
+        &profile,
+        Some(&name),
+        args.search,
+        args.out.as_deref(),
+    )
+    .with_context(|| format!("training on dataset {name}"))?;
+    let (samples, report, model, out) = (&t.samples, &t.report, &t.model, &t.path);
     if let Some(plot) = &args.plot {
-        let svg = estimate::plot::spectra_svg(&samples, &profile, Some(report.suggested_band_hz))?;
+        let svg = estimate::plot::spectra_svg(samples, &profile, Some(report.suggested_band_hz))?;
         std::fs::write(plot, svg).with_context(|| format!("writing {}", plot.display()))?;
     }
     if args.json {
-        println!("{}", serde_json::to_string(&report)?);
+        println!("{}", serde_json::to_string(report)?);
     } else {
-        print_report(&name, &profile, &report);
+        print_report(&name, &profile, report);
         println!("model -> {} (hash {})", out.display(), model.content_hash());
         if let Some(plot) = &args.plot {
             println!("spectra -> {}", plot.display());
