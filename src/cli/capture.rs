@@ -75,7 +75,10 @@ fn capture_loop(
     let mut lines = stdin.lock().lines();
     for i in 0..args.samples {
         let Some((count, pose)) = capture::next_request(&ds.plan(), args.count, pose) else {
-            eprintln!("the paper's plan is complete ({} samples)", ds.plan().done());
+            eprintln!(
+                "the paper's plan is complete ({} samples)",
+                ds.plan().done()
+            );
             break;
         };
         let what = capture::describe(count, pose);
