@@ -1,10 +1,20 @@
 //! ffpick — vision-sensorless bin picking with compliant F-Fingers (Ohara, Koyama, Harada).
 //!
-//! Pure core (no terminal, serial or network): [`profile`], [`sensor`], [`control`], [`grasp`],
-//! [`pose`], [`motion`], [`movestop`], [`trace`], [`estimate`], [`pipeline`], [`campaign`],
-//! [`tune`] (gain search on simulated campaigns).
-//! Rig traits: [`rig`]. Edges: [`sim`] (rapier3d), [`hw`] (b-CAP COBOTTA, TK-01 serial),
-//! [`dataset`] and [`records`] (files), [`tui`] (ratatui), [`bench`].
+//! The layers, innermost first (each uses only the ones above it in this list):
+//!
+//! - **Pure core** — no terminal, serial, network or physics: [`pose`], [`rng`], [`hashing`],
+//!   [`sensor`], [`profile`] (also reads its TOML file), [`control`], [`grasp`], [`motion`],
+//!   [`movestop`], [`trace`], [`counting`], [`estimate`] (also reads and writes its model file),
+//!   [`pipeline`], [`campaign`] (runner and Table II statistics), [`safety`].
+//! - **Rig traits**: [`rig`]; [`rigs`] opens the profile's rig behind [`safety::Guarded`].
+//! - **Edges**: [`sim`] (rapier3d), [`hw`] (b-CAP COBOTTA, TK-01 serial, virtual COBOTTA),
+//!   [`dataset`] and [`records`] (the dataset and campaign-record files), [`clock`] (wall time
+//!   for labels and names).
+//! - **Application layer**: [`app`] — capture in every mode, discard, add a campaign's picks,
+//!   train and save, save a profile — the work the CLI and the TUI share; [`tune`] (gain search
+//!   on simulated campaigns) and [`bench`](mod@bench) (speed measurements), run by the CLI.
+//! - **Front-ends**: [`tui`] (ratatui) and the binary (`src/main.rs`, `src/cli/`): arguments or
+//!   keys in, [`app`] calls, their own rendering out.
 
 pub mod app;
 pub mod bench;

@@ -157,7 +157,8 @@ pub fn discard_last(ds: &mut Dataset) -> Result<SampleMeta, AppError> {
 }
 
 /// Picked samples from blind picks ([`dataset::capture_from_picks`]). Without ground truth each
-/// sample needs `labeller` (the technician's count).
+/// sample needs `labeller` (the technician's count), or the capture is refused
+/// ([`CaptureError::NeedsCount`]).
 pub fn capture_picks(
     rig: &mut dyn Rig,
     profile: &Profile,
@@ -167,9 +168,6 @@ pub fn capture_picks(
     stop: &AtomicBool,
     on_sample: &mut (dyn FnMut(&SampleMeta) + Send),
 ) -> Result<PickCapture, AppError> {
-    if rig.ground_truth().is_none() && labeller.is_none() {
-        return Err(AppError::NeedsCount);
-    }
     Ok(dataset::capture_from_picks(
         rig, profile, ds, samples, labeller, stop, on_sample,
     )?)

@@ -49,9 +49,6 @@ pub enum AppError {
          5-DoF only"
     )]
     NoModel,
-    /// Picked capture on a rig without ground truth needs someone to count the held bolts.
-    #[error("picked samples on the real rig need the technician's count at each pick")]
-    NeedsCount,
     #[error("{path}: {reason}")]
     Io { path: String, reason: String },
     /// The front-end offers no such job (a test double, or a rig that cannot do it).

@@ -15,6 +15,11 @@ pub enum CaptureError {
     /// The rig cannot stage grasps: a person has to place the bolts.
     #[error("this rig cannot stage grasps; place the bolts by hand and record the move-and-stop")]
     NeedsTechnician,
+    /// A picked sample on a rig without ground truth, and no one asked to count the bolts.
+    #[error(
+        "picked samples on a rig without ground truth need the technician's count at each pick"
+    )]
+    NeedsCount,
     /// The rig knows what it holds (simulation) and it is not what was staged: the sample
     /// would be mislabelled, so it is not returned.
     #[error("staged {staged} bolt(s) but {held} held after the move-and-stop; sample discarded")]

@@ -79,7 +79,7 @@ pub fn capture_from_picks(
 ) -> Result<PickCapture, CaptureError> {
     let has_truth = rig.ground_truth().is_some();
     if !has_truth && labeller.is_none() {
-        return Err(CaptureError::NeedsTechnician);
+        return Err(CaptureError::NeedsCount);
     }
     let profile = profile
         .edited(|raw| raw.campaign.estimation = true)
