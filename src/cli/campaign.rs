@@ -50,14 +50,16 @@ pub fn load_estimator(profile: &Profile) -> anyhow::Result<Option<Box<dyn CountE
 }
 
 fn estimator_for(profile: &Profile) -> anyhow::Result<Box<dyn CountEstimator>> {
-    let path = &profile.estimator().model;
-    let model = ffpick::estimate::Model::load(path).with_context(|| {
+    let missing = || {
         format!(
-            "estimation needs the trained model {path} (train it with `ffpick train --profile {}`, or run with --no-estimation)",
+            "estimation needs the trained model {} (train it with `ffpick train --profile {}`, or run with --no-estimation)",
+            profile.estimator().model,
             profile.source.display()
         )
-    })?;
-    model.check_compatible(profile)?;
+    };
+    let model = ffpick::app::train::load_model(profile)
+        .with_context(missing)?
+        .with_context(missing)?;
     Ok(Box::new(model))
 }
 
