@@ -104,14 +104,8 @@ fn campaign_traces_become_picked_samples_once() {
     assert_eq!(again.len(), want.len());
 }
 
-#[test]
-fn real_rig_records_add_only_technician_labelled_attempts() {
-    let p = small("m6-sim", 3, true);
-    let dir = tmp("record-real");
-    let rec = campaign(&dir, &p);
-    let want = measured(&rec);
-    assert!(!want.is_empty());
-    // A real rig has no ground truth: strip it from the task lines.
+/// A real rig has no ground truth: strip it from the record's task lines.
+fn strip_truth(dir: &Path) {
     let text = std::fs::read_to_string(dir.join(records::TASKS_FILE)).unwrap();
     let mut out = String::new();
     for line in text.lines() {
@@ -122,6 +116,92 @@ fn real_rig_records_add_only_technician_labelled_attempts() {
         out.push_str(&format!("{v}\n"));
     }
     std::fs::write(dir.join(records::TASKS_FILE), out).unwrap();
+}
+
+#[test]
+fn real_rig_attempts_are_labelled_by_the_cli_and_listed_until_they_are() {
+    use ffpick::app::{AppError, capture};
+    let p = small("m6-sim", 3, true);
+    let dir = tmp("record-label");
+    let rec = campaign(&dir, &p);
+    let want = measured(&rec);
+    assert!(want.len() >= 2, "{want:?}");
+    strip_truth(&dir);
+    let todo = capture::unlabelled_attempts(&dir).unwrap();
+    let listed: Vec<(u64, u32)> = todo.iter().map(|m| (m.task, m.attempt)).collect();
+    let measured: Vec<(u64, u32)> = want.iter().map(|w| (w.0, w.1)).collect();
+    assert_eq!(listed, measured);
+
+    let (task, attempt, _) = want[1];
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ffpick"))
+        .args(["dataset", "label", "--from-campaign"])
+        .arg(&dir)
+        .args([
+            "--task",
+            &task.to_string(),
+            "--attempt",
+            &attempt.to_string(),
+        ])
+        .args(["--count", "1"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        traces::read_labels(&dir)
+            .unwrap()
+            .into_iter()
+            .collect::<Vec<_>>(),
+        vec![((task, attempt), 1)]
+    );
+    let left: Vec<(u64, u32)> = capture::unlabelled_attempts(&dir)
+        .unwrap()
+        .iter()
+        .map(|m| (m.task, m.attempt))
+        .collect();
+    assert_eq!(left.len(), measured.len() - 1);
+    assert!(!left.contains(&(task, attempt)));
+
+    // Attempts that did not run a move-and-stop, and counts that are not a class, are refused.
+    let e = capture::label_attempt(&dir, 99, 1, 1).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            AppError::NoSuchAttempt {
+                task: 99,
+                attempt: 1,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let e = capture::label_attempt(&dir, task, attempt, 3).unwrap_err();
+    assert!(
+        matches!(e, AppError::Capture(dataset::CaptureError::BadCount(3))),
+        "{e:?}"
+    );
+
+    let root = tmp("ds-label");
+    let mut ds = Dataset::create_or_open(&root, "real").unwrap();
+    let r = dataset::add_from_campaign(&mut ds, &dir).unwrap();
+    assert_eq!(
+        (r.added as usize, r.unlabelled as usize),
+        (1, want.len() - 1)
+    );
+    assert_eq!(ds.entries()[0].labels.count, 1);
+}
+
+#[test]
+fn real_rig_records_add_only_technician_labelled_attempts() {
+    let p = small("m6-sim", 3, true);
+    let dir = tmp("record-real");
+    let rec = campaign(&dir, &p);
+    let want = measured(&rec);
+    assert!(!want.is_empty());
+    strip_truth(&dir);
     let (task, attempt, _) = want[0];
     traces::append_label(
         &dir,

@@ -389,3 +389,80 @@ fn a_real_rig_refuses_the_pace_toggle() {
     assert!(matches!(a.status, Some(Status::Error(_))));
     assert_eq!(ffpick::tui::pacing::label(&a), None);
 }
+
+#[test]
+fn the_technician_labels_a_real_rig_move_and_stop_from_the_campaign_pane() {
+    use ffpick::tui::app::CountPrompt;
+    let mut a = app();
+    key(&mut a, KeyCode::Char('5'));
+    key(&mut a, KeyCode::Char('l'));
+    assert!(a.count_prompt.is_none(), "nothing to label yet");
+    let dir = PathBuf::from("recordings/campaigns/real");
+    handle_event(
+        &mut a,
+        AppEvent::CampaignStarted {
+            dir: dir.clone(),
+            trials: 3,
+            estimation: true,
+        },
+    );
+    // Task 2 (index 1): the first attempt was measured on a real rig (no ground truth), the
+    // second did not reach the move-and-stop.
+    let mut measured = tui_common::attempt([250.0, -60.0], AttemptOutcome::Held, Some((1, 1)));
+    measured.true_held = None;
+    let missed = tui_common::attempt([251.0, -60.0], AttemptOutcome::NoContact, None);
+    handle_event(
+        &mut a,
+        AppEvent::CampaignTask {
+            index: 1,
+            outcome: Box::new(tui_common::task(12.0, 1, vec![measured, missed])),
+            wall_s: 1.0,
+        },
+    );
+    key(&mut a, KeyCode::Char('l'));
+    assert_eq!(
+        a.count_prompt,
+        Some(CountPrompt::Attempt {
+            record: dir.clone(),
+            task: 1,
+            attempt: 1,
+        })
+    );
+    assert!(
+        a.count_prompt
+            .as_ref()
+            .unwrap()
+            .question()
+            .starts_with("Task 2 attempt 1: how many bolts")
+    );
+    // 3 is not an answer (nor a pane switch while the question is open); 2 is.
+    key(&mut a, KeyCode::Char('3'));
+    assert_eq!(a.pane, Pane::Campaign);
+    key(&mut a, KeyCode::Char('2'));
+    assert!(a.count_prompt.is_none());
+    assert_eq!(
+        a.outbox.pop(),
+        Some(Command::LabelAttempt {
+            record: dir,
+            task: 1,
+            attempt: 1,
+            count: 2,
+        })
+    );
+    // Labelled: pressing l again does not ask for the same attempt.
+    key(&mut a, KeyCode::Char('l'));
+    assert!(a.count_prompt.is_none());
+}
+
+#[test]
+fn a_picked_capture_question_takes_the_count_keys() {
+    let mut a = app();
+    key(&mut a, KeyCode::Char('3'));
+    handle_event(&mut a, AppEvent::AskCount);
+    key(&mut a, KeyCode::Char('2'));
+    assert_eq!(a.outbox.pop(), Some(Command::PickCount(Some(2))));
+    handle_event(&mut a, AppEvent::AskCount);
+    key(&mut a, KeyCode::Esc);
+    assert_eq!(a.outbox.pop(), Some(Command::PickCount(None)));
+    assert_eq!(a.pane, Pane::Capture);
+}

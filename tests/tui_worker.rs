@@ -104,6 +104,8 @@ impl CountEstimator for Always1 {
 #[derive(Default)]
 struct Fake {
     samples: Mutex<Vec<(u32, Option<GraspPose>)>>,
+    /// The technician's answers a picked capture got.
+    answers: Mutex<Vec<Option<u32>>>,
     shut: Arc<AtomicBool>,
     tasks_run: AtomicU32,
 }
@@ -160,6 +162,22 @@ impl Services for Fake {
             },
             self.view(),
         ))
+    }
+    /// Two picks on a rig without ground truth: each asks for the count.
+    fn capture_picks(
+        &self,
+        rig: &mut dyn Rig,
+        _: &Profile,
+        _: u32,
+        _: &ffpick::tui::shared::RunControl,
+        ask: &mut ffpick::dataset::PickLabeller<'_>,
+    ) -> Result<(String, DatasetView), AppError> {
+        for _ in 0..2 {
+            rig.next_sample()?;
+            let answer = ask();
+            self.answers.lock().unwrap().push(answer);
+        }
+        Ok(("2 picks".into(), self.view()))
     }
     fn discard_last(&self, _: &Profile) -> Result<(String, DatasetView), AppError> {
         self.samples.lock().unwrap().pop();
@@ -262,10 +280,10 @@ impl Harness {
     }
 
     fn key(&mut self, c: char) {
-        let code = if c == '\n' {
-            KeyCode::Enter
-        } else {
-            KeyCode::Char(c)
+        let code = match c {
+            '\n' => KeyCode::Enter,
+            '\x1b' => KeyCode::Esc,
+            c => KeyCode::Char(c),
         };
         handle_event(
             &mut self.app,
@@ -356,6 +374,33 @@ fn capture_train_campaign_quit() {
     h.key('q');
     h.until("the shutdown", |a| a.exit);
     assert!(h.fake.shut.load(Ordering::SeqCst), "q shuts the rig down");
+}
+
+#[test]
+fn a_picked_capture_asks_the_technician_and_waits_for_the_keys() {
+    let mut h = Harness::new();
+    h.until("the rig", |a| {
+        a.rig.is_some() && a.capture.dataset.is_some()
+    });
+    h.key('3');
+    h.key('p');
+    h.until("the first question", |a| a.count_prompt.is_some());
+    let q = h.app.count_prompt.as_ref().unwrap().question();
+    assert!(
+        q.starts_with("How many bolts are in the gripper? 0 / 1 / 2+"),
+        "{q}"
+    );
+    // While the question is open, digits answer it instead of switching panes.
+    h.key('1');
+    assert_eq!(h.app.pane, ffpick::tui::Pane::Capture);
+    assert!(h.app.count_prompt.is_none());
+    h.until("the second question", |a| a.count_prompt.is_some());
+    h.key('\x1b');
+    h.until("the capture", |a| !a.capture.busy);
+    assert_eq!(*h.fake.answers.lock().unwrap(), vec![Some(1), None]);
+    assert!(h.app.count_prompt.is_none());
+    h.key('q');
+    h.until("the shutdown", |a| a.exit);
 }
 
 #[test]

@@ -187,3 +187,70 @@ pub fn latest_campaign(ws: &Workspace, profile: &Profile) -> Result<PathBuf, App
         root: root.display().to_string(),
     })
 }
+
+/// A move-and-stop of a campaign record that a technician can label.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Measured {
+    pub task: u64,
+    /// 1-based, as in the record's trace file names.
+    pub attempt: u32,
+    /// The count the pipeline estimated.
+    pub estimated: u32,
+}
+
+/// The move-and-stops of the record at `record` that have a kept trace and neither ground truth
+/// nor a technician's label yet (a real-rig campaign's attempts still to label).
+pub fn unlabelled_attempts(record: &Path) -> Result<Vec<Measured>, AppError> {
+    let rec = records::open(record)?;
+    let labels = records::traces::read_labels(record)?;
+    let mut out = Vec::new();
+    for t in &rec.tasks {
+        for (i, a) in t.outcome.attempts.iter().enumerate() {
+            let attempt = i as u32 + 1;
+            let Some(e) = a.estimate else { continue };
+            if a.true_held.is_some() || labels.contains_key(&(t.index, attempt)) {
+                continue;
+            }
+            if records::traces::read_trace(record, t.index, attempt, false)?.is_some() {
+                out.push(Measured {
+                    task: t.index,
+                    attempt,
+                    estimated: e.count,
+                });
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Record the technician's count (0, 1 or 2 = two or more) for attempt `attempt` of task `task`
+/// of the record at `record`, in its `traces/labels.jsonl`; `dataset add --from-campaign` adds
+/// the attempt's trace with it. The attempt must exist and have run a move-and-stop.
+pub fn label_attempt(record: &Path, task: u64, attempt: u32, count: u32) -> Result<(), AppError> {
+    if count > 2 {
+        return Err(CaptureError::BadCount(count).into());
+    }
+    let rec = records::open(record)?;
+    let measured = rec
+        .tasks
+        .iter()
+        .find(|t| t.index == task)
+        .and_then(|t| t.outcome.attempts.get((attempt as usize).checked_sub(1)?))
+        .is_some_and(|a| a.estimate.is_some());
+    if !measured {
+        return Err(AppError::NoSuchAttempt {
+            record: record.display().to_string(),
+            task,
+            attempt,
+        });
+    }
+    records::traces::append_label(
+        record,
+        records::traces::TechnicianLabel {
+            task,
+            attempt,
+            count,
+        },
+    )?;
+    Ok(())
+}

@@ -49,6 +49,12 @@ pub enum AppError {
          5-DoF only"
     )]
     NoModel,
+    #[error("{record}: task {task} has no attempt {attempt} with a move-and-stop")]
+    NoSuchAttempt {
+        record: String,
+        task: u64,
+        attempt: u32,
+    },
     #[error("{path}: {reason}")]
     Io { path: String, reason: String },
     /// The front-end offers no such job (a test double, or a rig that cannot do it).

@@ -124,22 +124,15 @@ fn capture_picks(
     ds: &mut Dataset,
     rig: &mut dyn Rig,
 ) -> anyhow::Result<ExitCode> {
-    let mut ask = || loop {
-        eprint!("how many bolts are in the gripper? 0 / 1 / 2+ (Enter skips, q stops): ");
-        let mut line = String::new();
-        match std::io::stdin().lock().read_line(&mut line) {
-            Ok(0) | Err(_) => return None,
-            Ok(_) => {}
-        }
-        match line.trim().trim_end_matches('+') {
-            "" | "q" => return None,
-            n => match n.parse::<u32>() {
-                Ok(n) => return Some(n.min(2)),
-                Err(_) => eprintln!("  {:?} is not a count", line.trim()),
-            },
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let mut ask = || match super::ask_count("how many bolts are in the gripper?") {
+        super::Count::Is(n) => Some(n),
+        super::Count::Skip => None,
+        super::Count::Stop => {
+            stop.store(true, std::sync::atomic::Ordering::SeqCst);
+            None
         }
     };
-    let stop = std::sync::atomic::AtomicBool::new(false);
     let total = args.samples;
     let mut n = 0u32;
     let mut on_sample = |m: &dataset::SampleMeta| {

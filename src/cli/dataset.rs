@@ -12,6 +12,26 @@ pub struct Args {
 pub enum Command {
     /// Append an estimation campaign's move-and-stop traces, labelled, as picked samples.
     Add(AddArgs),
+    /// Label a real-rig campaign's move-and-stops with the technician's counts (written to the
+    /// record's traces/labels.jsonl, which `dataset add --from-campaign` reads).
+    Label(LabelArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct LabelArgs {
+    /// Campaign record folder (recordings/campaigns/NAME).
+    #[arg(long)]
+    pub from_campaign: PathBuf,
+    /// Task index as in the record (tasks.jsonl, traces/tNNNNN-…); with --attempt and --count
+    /// it labels that one attempt, without them every unlabelled attempt is asked in turn.
+    #[arg(long, requires_all = ["attempt", "count"])]
+    pub task: Option<u64>,
+    /// Attempt number (1-based) within the task.
+    #[arg(long, requires_all = ["task", "count"])]
+    pub attempt: Option<u32>,
+    /// Bolts that were in the gripper at the move-and-stop: 0, 1 or 2 (two or more).
+    #[arg(long, requires_all = ["task", "attempt"])]
+    pub count: Option<u32>,
 }
 
 #[derive(Debug, clap::Args)]
@@ -27,7 +47,44 @@ pub struct AddArgs {
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     match args.command {
         Command::Add(a) => add(a),
+        Command::Label(a) => label(a),
     }
+}
+
+fn label(args: LabelArgs) -> anyhow::Result<ExitCode> {
+    let record = &args.from_campaign;
+    if let (Some(task), Some(attempt), Some(count)) = (args.task, args.attempt, args.count) {
+        capture::label_attempt(record, task, attempt, count)?;
+        println!("task {task} attempt {attempt}: {count} bolt(s)");
+        return Ok(ExitCode::SUCCESS);
+    }
+    let todo = capture::unlabelled_attempts(record)?;
+    eprintln!(
+        "{}: {} move-and-stops without a label",
+        record.display(),
+        todo.len()
+    );
+    let mut labelled = 0;
+    for m in &todo {
+        let q = format!(
+            "task {} attempt {} (estimated {}): how many bolts were in the gripper?",
+            m.task, m.attempt, m.estimated
+        );
+        match super::ask_count(&q) {
+            super::Count::Is(n) => {
+                capture::label_attempt(record, m.task, m.attempt, n)?;
+                labelled += 1;
+            }
+            super::Count::Skip => {}
+            super::Count::Stop => break,
+        }
+    }
+    println!(
+        "{labelled} of {} attempts labelled; `ffpick dataset add --from-campaign {}` adds them",
+        todo.len(),
+        record.display()
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 fn add(args: AddArgs) -> anyhow::Result<ExitCode> {

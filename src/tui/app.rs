@@ -78,6 +78,10 @@ pub enum Action {
     CampaignStop,
     /// Simulated rig: 1× real time / as fast as possible.
     TogglePace,
+    /// The technician's answer to the open count question (`None`: skip).
+    Count(Option<u32>),
+    /// Ask for the count of the newest unlabelled move-and-stop of the campaign.
+    LabelAttempt,
 }
 
 /// Picked samples per press of the Capture pane's pick key.
@@ -109,6 +113,16 @@ pub enum Command {
         profile: Box<Profile>,
         path: PathBuf,
         overwrite: bool,
+    },
+    /// The technician's count for the picked capture waiting on it (the rig worker).
+    PickCount(Option<u32>),
+    /// Write the technician's count of a campaign's move-and-stop into its record (the
+    /// file-jobs thread).
+    LabelAttempt {
+        record: PathBuf,
+        task: u64,
+        attempt: u32,
+        count: u32,
     },
     /// Halt the rig, flush, shut down; the worker answers `WorkerStopped`.
     Shutdown,
@@ -144,6 +158,35 @@ impl Confirm {
     }
 }
 
+/// How many bolts are in the gripper? Answered with 0, 1 or 2 (two or more); Esc skips.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CountPrompt {
+    /// A picked capture on a rig without ground truth: the hand holds still after the
+    /// move-and-stop until the answer comes.
+    Pick,
+    /// A move-and-stop of a campaign, labelled afterwards for `dataset add --from-campaign`.
+    Attempt {
+        record: PathBuf,
+        task: u64,
+        attempt: u32,
+    },
+}
+
+impl CountPrompt {
+    pub fn question(&self) -> String {
+        match self {
+            CountPrompt::Pick => {
+                "How many bolts are in the gripper? 0 / 1 / 2+ (Esc skips)".to_string()
+            }
+            CountPrompt::Attempt { task, attempt, .. } => format!(
+                "Task {} attempt {attempt}: how many bolts were in the gripper? 0 / 1 / 2+ \
+                 (Esc skips)",
+                task + 1
+            ),
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub enum Status {
     Notice(String),
@@ -160,6 +203,8 @@ pub struct App {
     pub help: bool,
     pub input: Option<Input>,
     pub confirm: Option<Confirm>,
+    /// The count question open, if any (it takes the keys 0, 1, 2 and Esc).
+    pub count_prompt: Option<CountPrompt>,
     pub status: Option<Status>,
     /// The rig's description once the worker has opened it.
     pub rig: Option<String>,
@@ -217,6 +262,7 @@ impl App {
             help: false,
             input: None,
             confirm: None,
+            count_prompt: None,
             status: None,
             rig: None,
             live: LiveState::default(),
@@ -271,6 +317,8 @@ impl App {
     }
 
     pub(crate) fn quit(&mut self) {
+        // The abort below ends a picked capture that waits for a count.
+        self.count_prompt = None;
         self.quitting = true;
         self.control.abort();
         self.outbox.push(Command::Shutdown);
@@ -513,6 +561,7 @@ pub fn update(app: &mut App, action: Action) {
                 c.log.clear();
                 c.wall_s = 0.0;
                 c.dir = None;
+                c.unlabelled = None;
                 app.control.reset();
                 app.outbox.push(Command::StartCampaign {
                     trials: c.trials,
@@ -533,6 +582,36 @@ pub fn update(app: &mut App, action: Action) {
                 app.notice("resumed");
             }
             _ => app.notice("no campaign is running"),
+        },
+        Action::Count(answer) => match app.count_prompt.take() {
+            Some(CountPrompt::Pick) => app.outbox.push(Command::PickCount(answer)),
+            Some(CountPrompt::Attempt {
+                record,
+                task,
+                attempt,
+            }) => match answer {
+                Some(count) => {
+                    app.campaign.unlabelled = None;
+                    app.outbox.push(Command::LabelAttempt {
+                        record,
+                        task,
+                        attempt,
+                        count,
+                    });
+                }
+                None => app.notice("not labelled"),
+            },
+            None => {}
+        },
+        Action::LabelAttempt => match (&app.campaign.dir, app.campaign.unlabelled) {
+            (Some(dir), Some((task, attempt))) => {
+                app.count_prompt = Some(CountPrompt::Attempt {
+                    record: dir.clone(),
+                    task,
+                    attempt,
+                });
+            }
+            _ => app.notice("no move-and-stop to label (the rig's ground truth labels them)"),
         },
         Action::CampaignStop => {
             if app.campaign.active() {

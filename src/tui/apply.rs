@@ -1,7 +1,7 @@
 //! What the workers report, applied to the [`App`]: samples, datasets, models, campaign tasks,
 //! job ends. The counterpart of `update` for events that do not come from keys.
 
-use super::app::{App, Confirm};
+use super::app::{App, Confirm, CountPrompt};
 use super::event::{AppEvent, Job};
 use super::spectrum::amplitude_spectrum;
 use super::state::*;
@@ -86,6 +86,13 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
         } => {
             let c = &mut app.campaign;
             c.tally.add(&outcome);
+            let newest = outcome
+                .attempts
+                .iter()
+                .rposition(|a| a.estimate.is_some() && a.true_held.is_none());
+            if let Some(i) = newest {
+                c.unlabelled = Some((u64::from(index), i as u32 + 1));
+            }
             c.wall_s = wall_s;
             c.push_log(task_log_line(&TaskLine::of(index, &outcome)));
         }
@@ -106,7 +113,12 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
         }
         AppEvent::JobEnded { job, error } => {
             match job {
-                Job::Capture | Job::Discard => app.capture.busy = false,
+                Job::Capture | Job::Discard => {
+                    app.capture.busy = false;
+                    if app.count_prompt == Some(CountPrompt::Pick) {
+                        app.count_prompt = None;
+                    }
+                }
                 Job::Try => app.live.trying = false,
                 Job::Train => {
                     app.train.busy = false;
@@ -123,7 +135,7 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
                     }
                 }
                 Job::Rig => app.rig = Some("no rig".to_string()),
-                Job::Save => {}
+                Job::Save | Job::Label => {}
             }
             if let Some(e) = error {
                 tracing::warn!("ui: {} failed: {e}", job.name());
@@ -140,6 +152,7 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
             app.live.last_try = Some(text);
         }
         AppEvent::ProfileSaved(p) => app.saved(*p),
+        AppEvent::AskCount => app.count_prompt = Some(CountPrompt::Pick),
         AppEvent::ProfileExists(path) => app.confirm = Some(Confirm::Overwrite(path)),
         AppEvent::Notice(n) => {
             tracing::info!("ui: {n}");

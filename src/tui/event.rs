@@ -21,6 +21,8 @@ pub enum Job {
     Campaign,
     /// Writing the edited profile.
     Save,
+    /// Writing a technician's count into a campaign record.
+    Label,
 }
 
 impl Job {
@@ -33,6 +35,7 @@ impl Job {
             Job::Train => "training",
             Job::Campaign => "campaign",
             Job::Save => "save",
+            Job::Label => "label",
         }
     }
 }
@@ -87,6 +90,8 @@ pub enum AppEvent {
         error: Option<String>,
     },
     Notice(String),
+    /// A picked capture waits for the technician's count (answered with `Command::PickCount`).
+    AskCount,
     /// The edited profile was written and loads back as this (its `source` is the new file).
     ProfileSaved(Box<Profile>),
     /// The file to save to exists: ask before overwriting it.

@@ -36,6 +36,12 @@ pub const HELP: &[(&str, &str, &str)] = &[
     ("Campaign", "s / Enter", "start"),
     ("Campaign", "p / Space", "pause / resume"),
     ("Campaign", "x", "stop after the task in flight"),
+    ("Campaign", "l", "real rig: label the newest move-and-stop"),
+    (
+        "count",
+        "0 1 2 / Esc",
+        "bolts held (2 = two or more) / skip",
+    ),
     ("question", "y / n", "answer (Esc = no)"),
 ];
 
@@ -55,6 +61,14 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
         return match key.code {
             KeyCode::Char('y') | KeyCode::Char('Y') => Some(Action::Confirm(true)),
             KeyCode::Char('n') | KeyCode::Char('N') | KeyCode::Esc => Some(Action::Confirm(false)),
+            _ => None,
+        };
+    }
+    if app.count_prompt.is_some() {
+        return match key.code {
+            KeyCode::Char(c @ '0'..='2') => Some(Action::Count(Some(u32::from(c as u8 - b'0')))),
+            KeyCode::Esc | KeyCode::Enter => Some(Action::Count(None)),
+            KeyCode::Char('q') => Some(Action::Quit),
             _ => None,
         };
     }
@@ -120,6 +134,7 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
             KeyCode::Char('s') | KeyCode::Enter => Some(Action::CampaignStart),
             KeyCode::Char('p') | KeyCode::Char(' ') => Some(Action::CampaignPause),
             KeyCode::Char('x') => Some(Action::CampaignStop),
+            KeyCode::Char('l') => Some(Action::LabelAttempt),
             _ => None,
         },
     }

@@ -149,6 +149,7 @@ impl Services for RealServices {
         profile: &Profile,
         samples: u32,
         control: &RunControl,
+        ask: &mut dataset::PickLabeller<'_>,
     ) -> Result<(String, DatasetView), AppError> {
         let mut ds = self.ws.dataset(profile, None)?;
         let stop = AtomicBool::new(false);
@@ -157,8 +158,15 @@ impl Services for RealServices {
                 stop.store(true, Ordering::SeqCst);
             }
         };
-        let r =
-            capture::capture_picks(rig, profile, &mut ds, samples, None, &stop, &mut on_sample)?;
+        let r = capture::capture_picks(
+            rig,
+            profile,
+            &mut ds,
+            samples,
+            Some(ask),
+            &stop,
+            &mut on_sample,
+        )?;
         let msg = format!(
             "{} picked samples from {} picks; class 2 needs {} more staged 2-bolt samples",
             r.added,

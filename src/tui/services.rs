@@ -9,6 +9,7 @@ use super::view::{CapturedView, DatasetView, TaskLine, TrainView};
 use crate::app::AppError;
 use crate::app::profile::Saved;
 use crate::counting::CountEstimator;
+use crate::dataset::PickLabeller;
 use crate::profile::Profile;
 use crate::rig::{GraspPose, Rig};
 use std::path::Path;
@@ -61,13 +62,15 @@ pub trait Services: Send + Sync + 'static {
         Err(AppError::Unavailable("training from campaigns"))
     }
 
-    /// Capture `samples` picked samples (blind picks, labelled by the rig's ground truth).
+    /// Capture `samples` picked samples from blind picks, each labelled by the rig's ground
+    /// truth or, on a rig without it, by `ask` (the technician's count; `None` skips it).
     fn capture_picks(
         &self,
         _rig: &mut dyn Rig,
         _profile: &Profile,
         _samples: u32,
         _control: &RunControl,
+        _ask: &mut PickLabeller<'_>,
     ) -> Result<(String, DatasetView), AppError> {
         Err(AppError::Unavailable("capture from picks"))
     }
@@ -89,6 +92,18 @@ pub trait Services: Send + Sync + 'static {
     /// Run a campaign to its end, a stop, or an abort, writing its record.
     /// `rig` is a cloneable handle on the one rig, for the campaign runner's rig factory.
     fn campaign(&self, rig: SharedRig, ctx: &CampaignCtx) -> Result<(), AppError>;
+
+    /// Record the technician's count of a campaign's move-and-stop (the library's unless a test
+    /// replaces it).
+    fn label_attempt(
+        &self,
+        record: &Path,
+        task: u64,
+        attempt: u32,
+        count: u32,
+    ) -> Result<(), AppError> {
+        crate::app::capture::label_attempt(record, task, attempt, count)
+    }
 
     /// Write the edited profile to `path` (asking first if it exists: [`Saved::Exists`]).
     /// The library's save unless a test replaces it.

@@ -112,6 +112,9 @@ pub struct CampaignState {
     /// Newest last.
     pub log: VecDeque<String>,
     pub wall_s: f64,
+    /// (task, attempt) of the newest move-and-stop without ground truth (a real rig's), for the
+    /// technician to label.
+    pub unlabelled: Option<(u64, u32)>,
 }
 
 impl CampaignState {
@@ -125,6 +128,7 @@ impl CampaignState {
             tally: Tally::default(),
             log: VecDeque::new(),
             wall_s: 0.0,
+            unlabelled: None,
         }
     }
 

@@ -12,8 +12,8 @@ use crate::profile::Profile;
 use crate::rig::{Arm, Rig, RigError, SensorStream};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender};
+use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
@@ -94,6 +94,8 @@ pub fn spawn_rig_worker(
 }
 
 fn rig_worker(sh: Shared, commands: Receiver<Command>) {
+    // Shared with the count question of a picked capture, which waits on it for the answer.
+    let commands = Mutex::new(commands);
     let profile = sh.profile.get();
     let send = |ev: AppEvent| {
         let _ = sh.events.send(ev);
@@ -149,7 +151,11 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
         } else {
             IDLE_POLL
         };
-        let cmd = match commands.recv_timeout(timeout) {
+        let next = commands
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .recv_timeout(timeout);
+        let cmd = match next {
             Ok(c) => c,
             Err(RecvTimeoutError::Timeout) => {
                 if let Some(r) = rig.as_ref() {
@@ -162,15 +168,24 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
         match cmd {
             Command::Shutdown => break,
             // The file-jobs thread's; never routed here.
-            Command::Train | Command::TrainFromCampaign | Command::SaveProfile { .. } => {}
+            Command::Train
+            | Command::TrainFromCampaign
+            | Command::SaveProfile { .. }
+            | Command::LabelAttempt { .. } => {}
+            // An answer after its capture ended (the capture waits for it while it runs).
+            Command::PickCount(_) => {}
             Command::CapturePicks { samples } => {
                 let p = sh.profile.get();
+                let mut ask = || ask_count(&sh, &commands);
                 rig_job(
                     &sh,
                     rig.as_ref(),
                     Job::Capture,
                     Some("capture: blind picks".into()),
-                    |h| sh.services.capture_picks(h, &p, samples, &sh.control),
+                    |h| {
+                        sh.services
+                            .capture_picks(h, &p, samples, &sh.control, &mut ask)
+                    },
                     |(msg, d)| {
                         send(AppEvent::Notice(msg));
                         send(AppEvent::Dataset(d));
@@ -260,6 +275,23 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
     send(AppEvent::WorkerStopped);
 }
 
+/// Ask the UI for the technician's count and wait for the answer on the rig worker's own
+/// command channel (the capture holds the worker; the UI sends no other rig command while it
+/// runs). A quit answers "skip" so the capture ends at its next sample.
+fn ask_count(sh: &Shared, commands: &Mutex<Receiver<Command>>) -> Option<u32> {
+    let _ = sh.events.send(AppEvent::AskCount);
+    let commands = commands.lock().unwrap_or_else(|p| p.into_inner());
+    loop {
+        match commands.recv_timeout(IDLE_POLL) {
+            Ok(Command::PickCount(n)) => return n.map(|n| n.min(2)),
+            Ok(Command::Shutdown) | Err(RecvTimeoutError::Disconnected) => return None,
+            Ok(other) => tracing::warn!("rig busy with a picked capture; dropped {other:?}"),
+            Err(RecvTimeoutError::Timeout) if sh.control.is_aborted() => return None,
+            Err(RecvTimeoutError::Timeout) => {}
+        }
+    }
+}
+
 fn idle_sample(r: &mut TappedRig, sh: &Shared) {
     match r.next_sample() {
         Ok(_) => {
@@ -292,6 +324,13 @@ pub enum TrainRequest {
         path: PathBuf,
         overwrite: bool,
     },
+    /// Write a technician's count into a campaign record.
+    LabelAttempt {
+        record: PathBuf,
+        task: u64,
+        attempt: u32,
+        count: u32,
+    },
 }
 
 impl From<()> for TrainRequest {
@@ -314,6 +353,17 @@ impl TrainRequest {
                 profile,
                 path,
                 overwrite,
+            }),
+            Command::LabelAttempt {
+                record,
+                task,
+                attempt,
+                count,
+            } => Ok(TrainRequest::LabelAttempt {
+                record,
+                task,
+                attempt,
+                count,
             }),
             other => Err(other),
         }
@@ -368,6 +418,28 @@ pub fn spawn_trainer<T: Into<TrainRequest> + Send + 'static>(
                         for ev in save_profile_job(&*sh.services, &profile, &path, overwrite) {
                             let _ = sh.events.send(ev);
                         }
+                        continue;
+                    }
+                    TrainRequest::LabelAttempt {
+                        record,
+                        task,
+                        attempt,
+                        count,
+                    } => {
+                        let r = guarded("labelling", || {
+                            sh.services.label_attempt(&record, task, attempt, count)
+                        });
+                        if r.is_ok() {
+                            let _ = sh.events.send(AppEvent::Notice(format!(
+                                "task {} attempt {attempt}: {count} bolt(s), in {}",
+                                task + 1,
+                                record.display()
+                            )));
+                        }
+                        let _ = sh.events.send(AppEvent::JobEnded {
+                            job: Job::Label,
+                            error: shown(r).err(),
+                        });
                         continue;
                     }
                     TrainRequest::Dataset => guarded("training", || sh.services.train(&p)),

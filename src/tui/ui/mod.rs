@@ -37,20 +37,27 @@ pub fn draw(f: &mut Frame, app: &App) {
     if app.help {
         help::draw(f, f.area());
     }
-    if let Some(c) = &app.confirm {
-        let q = c.question();
-        let w = (q.chars().count() as u16 + 4).min(f.area().width);
-        let area = f
-            .area()
-            .centered(Constraint::Length(w), Constraint::Length(3));
-        f.render_widget(Clear, area);
-        f.render_widget(
-            Paragraph::new(q)
-                .wrap(Wrap { trim: true })
-                .block(Block::bordered().title(" Confirm ")),
-            area,
-        );
+    if let Some(p) = &app.count_prompt {
+        draw_question(f, p.question(), " Count ");
     }
+    if let Some(c) = &app.confirm {
+        draw_question(f, c.question(), " Confirm ");
+    }
+}
+
+/// A question in a box in the middle of the screen.
+fn draw_question(f: &mut Frame, q: String, title: &str) {
+    let w = (q.chars().count() as u16 + 4).min(f.area().width);
+    let area = f
+        .area()
+        .centered(Constraint::Length(w), Constraint::Length(3));
+    f.render_widget(Clear, area);
+    f.render_widget(
+        Paragraph::new(q)
+            .wrap(Wrap { trim: true })
+            .block(Block::bordered().title(title)),
+        area,
+    );
 }
 
 fn draw_tabs(f: &mut Frame, area: Rect, app: &App) {
