@@ -5,6 +5,7 @@
 //! [`services::Services`] seam and report through one [`event::AppEvent`] channel; the run loop
 //! ([`run::run_loop`]) is generic over the ratatui backend, so tests drive it on a `TestBackend`.
 
+pub mod action;
 pub mod app;
 pub mod apply;
 pub mod binmap;

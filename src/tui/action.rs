@@ -1,0 +1,192 @@
+//! The vocabulary between keys, the UI state machine and the workers: panes, [`Action`]s (what a
+//! key means), [`Command`]s (what the workers are asked), and the questions and inputs the UI
+//! can have open.
+
+use crate::profile::{Gain, Profile};
+use crate::rig::GraspPose;
+use std::path::PathBuf;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Pane {
+    Live,
+    Gains,
+    Capture,
+    Train,
+    Campaign,
+}
+
+impl Pane {
+    pub const ALL: [Pane; 5] = [
+        Pane::Live,
+        Pane::Gains,
+        Pane::Capture,
+        Pane::Train,
+        Pane::Campaign,
+    ];
+
+    pub fn title(self) -> &'static str {
+        match self {
+            Pane::Live => "Live",
+            Pane::Gains => "Gains",
+            Pane::Capture => "Capture",
+            Pane::Train => "Train",
+            Pane::Campaign => "Campaign",
+        }
+    }
+
+    pub fn index(self) -> usize {
+        Pane::ALL.iter().position(|p| *p == self).unwrap_or(0)
+    }
+}
+
+/// What a key means, independent of the terminal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Action {
+    Quit,
+    /// Answer to the open yes/no question.
+    Confirm(bool),
+    NextPane,
+    PrevPane,
+    Goto(Pane),
+    ToggleHelp,
+    Up,
+    Down,
+    /// Start typing a value for the selected gain.
+    Edit,
+    /// Text input: a typed character, backspace, Enter, Esc.
+    Char(char),
+    Backspace,
+    Submit,
+    Cancel,
+    /// Nudge the selected gain one step up (+1) or down (−1).
+    Nudge(i8),
+    SaveProfile,
+    CycleChannel,
+    CaptureNext,
+    CapturePicks,
+    RetrainFromCampaign,
+    CaptureDiscard,
+    Retrain,
+    /// One unrecorded pick with the gains as they are now (teach: tune, try, watch).
+    TryPick,
+    CampaignSetTrials,
+    CampaignToggleEstimation,
+    CampaignStart,
+    CampaignPause,
+    CampaignStop,
+    /// Simulated rig: 1× real time / as fast as possible.
+    TogglePace,
+    /// The technician's answer to the open count question (`None`: skip).
+    Count(Option<u32>),
+    /// Ask for the count of the newest unlabelled move-and-stop of the campaign.
+    LabelAttempt,
+}
+
+/// Picked samples per press of the Capture pane's pick key.
+pub const PICK_CAPTURE_SAMPLES: u32 = 10;
+
+/// A request for the rig worker or the training thread.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    Capture {
+        count: u32,
+        pose: Option<GraspPose>,
+    },
+    DiscardLast,
+    Train,
+    /// Add the newest estimation campaign to the dataset, then train (the training thread).
+    TrainFromCampaign,
+    /// Capture picked samples from blind picks (the rig worker).
+    CapturePicks {
+        samples: u32,
+    },
+    TryPick,
+    StartCampaign {
+        trials: u32,
+        estimation: bool,
+    },
+    /// Write `profile` to `path` (the file-jobs thread); an existing file is only overwritten
+    /// with `overwrite`, otherwise the answer is `ProfileExists` and the UI asks.
+    SaveProfile {
+        profile: Box<Profile>,
+        path: PathBuf,
+        overwrite: bool,
+    },
+    /// The technician's count for the picked capture waiting on it (the rig worker).
+    PickCount(Option<u32>),
+    /// Write the technician's count of a campaign's move-and-stop into its record (the
+    /// file-jobs thread).
+    LabelAttempt {
+        record: PathBuf,
+        task: u64,
+        attempt: u32,
+        count: u32,
+    },
+    /// Halt the rig, flush, shut down; the worker answers `WorkerStopped`.
+    Shutdown,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum InputTarget {
+    Gain(Gain),
+    SavePath,
+    Trials,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Input {
+    pub target: InputTarget,
+    pub buffer: String,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Confirm {
+    Overwrite(PathBuf),
+    QuitWhileBusy,
+}
+
+impl Confirm {
+    pub fn question(&self) -> String {
+        match self {
+            Confirm::Overwrite(p) => format!("{} exists. Overwrite it? (y/n)", p.display()),
+            Confirm::QuitWhileBusy => {
+                "A job is running. Abandon the task in flight and quit? (y/n)".to_string()
+            }
+        }
+    }
+}
+
+/// How many bolts are in the gripper? Answered with 0, 1 or 2 (two or more); Esc skips.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CountPrompt {
+    /// A picked capture on a rig without ground truth: the hand holds still after the
+    /// move-and-stop until the answer comes.
+    Pick,
+    /// A move-and-stop of a campaign, labelled afterwards for `dataset add --from-campaign`.
+    Attempt {
+        record: PathBuf,
+        task: u64,
+        attempt: u32,
+    },
+}
+
+impl CountPrompt {
+    pub fn question(&self) -> String {
+        match self {
+            CountPrompt::Pick => {
+                "How many bolts are in the gripper? 0 / 1 / 2+ (Esc skips)".to_string()
+            }
+            CountPrompt::Attempt { task, attempt, .. } => format!(
+                "Task {} attempt {attempt}: how many bolts were in the gripper? 0 / 1 / 2+ \
+                 (Esc skips)",
+                task + 1
+            ),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Status {
+    Notice(String),
+    Error(String),
+}
