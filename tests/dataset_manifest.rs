@@ -94,3 +94,51 @@ fn manifest_entries_outside_the_folder_are_refused_and_never_read() {
         "precious"
     );
 }
+
+#[test]
+fn discarding_moves_the_newest_sample_aside_and_keeps_the_rest() {
+    use ffpick::app::{AppError, capture};
+    use ffpick::dataset::{DISCARDED_DIR, Labels};
+    use ffpick::estimate::synthetic;
+    let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("dataset-discard");
+    let _ = std::fs::remove_dir_all(&root);
+    let p = ffpick::profile::Profile::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/profiles/m6-sim.toml"
+    ))
+    .unwrap();
+    let mut ds = Dataset::create_or_open(&root, "ds").unwrap();
+    for count in [0, 2] {
+        let tr = synthetic::trace(&p, count, None, u64::from(count));
+        ds.append(&tr, &Labels::new(&p, count, None, "test"))
+            .unwrap();
+    }
+    let kept = std::fs::read(ds.dir().join("0002-c2.csv")).unwrap();
+    let first_line = std::fs::read_to_string(ds.dir().join(MANIFEST))
+        .unwrap()
+        .lines()
+        .next()
+        .unwrap()
+        .to_string();
+
+    let gone = capture::discard_last(&mut ds).unwrap();
+    assert_eq!((gone.file.as_str(), gone.labels.count), ("0002-c2.csv", 2));
+    assert_eq!(ds.len(), 1);
+    assert_eq!(
+        std::fs::read_to_string(ds.dir().join(MANIFEST)).unwrap(),
+        format!("{first_line}\n")
+    );
+    assert!(!ds.dir().join("0002-c2.csv").exists());
+    assert_eq!(
+        std::fs::read(ds.dir().join(DISCARDED_DIR).join("0002-c2.csv")).unwrap(),
+        kept
+    );
+    // The dataset on disk says the same, and a second discard empties it.
+    assert_eq!(Dataset::open(&root, "ds").unwrap().len(), 1);
+    assert_eq!(capture::discard_last(&mut ds).unwrap().file, "0001-c0.csv");
+    let e = capture::discard_last(&mut ds).unwrap_err();
+    assert!(
+        matches!(&e, AppError::EmptyDataset(n) if n == "ds"),
+        "{e:?}"
+    );
+}

@@ -58,8 +58,11 @@ fn nudging_moves_by_one_step() {
     key(&mut a, KeyCode::Char('+'));
     key(&mut a, KeyCode::Char('+'));
     key(&mut a, KeyCode::Char('-'));
-    assert_eq!(a.profile.gain(Gain::Kx), kx + 0.005);
-    assert_eq!(a.live_profile.get().gain(Gain::Kx), 0.025);
+    // One step up, whatever the shipped value is; the workers see the same value.
+    let step = ffpick::tui::app::nudge_step(Gain::Kx);
+    let now = a.profile.gain(Gain::Kx);
+    assert!((now - (kx + step)).abs() < 1e-12, "{kx} + {step} -> {now}");
+    assert_eq!(a.live_profile.get().gain(Gain::Kx), now);
 }
 
 #[test]
