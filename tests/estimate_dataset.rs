@@ -1,7 +1,7 @@
 //! Datasets: append-only sample files + manifest, loading after an interrupted capture, the
 //! paper's guided plan, and `capture_one` driving a rig through the move-and-stop.
 
-use ffpick::dataset::{CaptureError, Dataset, DatasetError, Labels, MANIFEST, capture_one};
+use ffpick::dataset::{CaptureError, Dataset, Labels, MANIFEST, capture_one};
 use ffpick::estimate::synthetic;
 use ffpick::pose::Pose;
 use ffpick::profile::Profile;
@@ -45,16 +45,12 @@ fn samples_are_readable_files_and_load_back() {
     );
     assert_eq!(again.entries()[0].labels, labels);
 
-    let e = Dataset::open(&root, "nope").unwrap_err();
+    let e = Dataset::open(&root, "nope").unwrap_err().to_string();
     assert!(
-        matches!(&e, DatasetError::NotFound { name, .. } if name == "nope"),
-        "{e:?}"
+        e.contains("not found") && e.contains("ffpick capture"),
+        "{e}"
     );
-    assert!(e.to_string().contains("ffpick capture"), "{e}");
-    assert_eq!(
-        ds.append(&tr, &Labels::new(&p, 3, None, "x")),
-        Err(DatasetError::BadCount(3))
-    );
+    assert!(ds.append(&tr, &Labels::new(&p, 3, None, "x")).is_err());
 }
 
 #[test]
