@@ -21,26 +21,35 @@ fn tmp(name: &str) -> PathBuf {
 }
 
 fn campaign(dir: &Path, p: &Profile) -> records::Record {
-    let est = FreqEstimator::new(p);
+    let (rec, stopped) = run_campaign(dir, p, &FreqEstimator::new(p), 2);
+    assert!(!stopped);
+    rec
+}
+
+/// A new campaign record at `dir` on the kinematic rig, `jobs` tasks at a time.
+fn run_campaign(
+    dir: &Path,
+    p: &Profile,
+    est: &dyn CountEstimator,
+    jobs: usize,
+) -> (records::Record, bool) {
     let control = CampaignControl::new();
     let manifest = Manifest::new(p, Some(est.model_hash()), "kinematic".into());
     let factory = || Ok(Box::new(KinRig::new(p)) as Box<dyn Rig>);
-    let (rec, stopped) = records::run_campaign(
+    records::run_campaign(
         dir,
         Start::New {
             profile: p,
             manifest,
         },
-        Some(&est as &dyn CountEstimator),
+        Some(est),
         &factory,
-        2,
+        jobs,
         &control,
         &mut |_: &TaskRecord| {},
         &|_, _| {},
     )
-    .unwrap();
-    assert!(!stopped);
-    rec
+    .unwrap()
 }
 
 /// (task, attempt, true count) of every attempt that ran a move-and-stop.
@@ -382,23 +391,7 @@ fn unsure_estimates_are_measured_twice_and_both_are_kept() {
     assert_eq!(p.estimator().remeasure_margin(), Some(0.25));
     let dir = tmp("record-remeasure");
     let est = Unsure(FreqEstimator::new(&p));
-    let control = CampaignControl::new();
-    let manifest = Manifest::new(&p, Some(est.model_hash()), "kinematic".into());
-    let factory = || Ok(Box::new(KinRig::new(&p)) as Box<dyn Rig>);
-    let (rec, _) = records::run_campaign(
-        &dir,
-        Start::New {
-            profile: &p,
-            manifest,
-        },
-        Some(&est as &dyn CountEstimator),
-        &factory,
-        1,
-        &control,
-        &mut |_: &TaskRecord| {},
-        &|_, _| {},
-    )
-    .unwrap();
+    let (rec, _) = run_campaign(&dir, &p, &est, 1);
     let measured: Vec<_> = rec
         .tasks
         .iter()

@@ -3,17 +3,13 @@
 //! `held` record, so the CLI and the TUI write the same bytes for the same dataset index.
 
 use super::{AppError, Workspace, timestamp};
-use crate::dataset::{
-    self, AddReport, CaptureError, Dataset, Labels, Origin, PickCapture, PickLabeller, Plan,
-    SampleMeta,
-};
+use crate::dataset::{self, CaptureError, Dataset, Labels, Origin, Plan, SampleMeta};
 use crate::profile::{Profile, RigKind};
 use crate::records;
 use crate::rig::{GraspPose, Rig};
 use crate::rng::Rng;
 use crate::trace::Trace;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::AtomicBool;
 
 /// Staged attempts per sample before giving up: a grasp that slips out is retried with the next
 /// seed (and, for two bolts, the next arrangement).
@@ -156,27 +152,12 @@ pub fn discard_last(ds: &mut Dataset) -> Result<SampleMeta, AppError> {
         .ok_or_else(|| AppError::EmptyDataset(ds.name().to_string()))
 }
 
-/// Picked samples from blind picks ([`dataset::capture_from_picks`]). Without ground truth each
-/// sample needs `labeller` (the technician's count), or the capture is refused
-/// ([`CaptureError::NeedsCount`]).
-pub fn capture_picks(
-    rig: &mut dyn Rig,
-    profile: &Profile,
-    ds: &mut Dataset,
-    samples: u32,
-    labeller: Option<&mut PickLabeller<'_>>,
-    stop: &AtomicBool,
-    on_sample: &mut (dyn FnMut(&SampleMeta) + Send),
-) -> Result<PickCapture, AppError> {
-    Ok(dataset::capture_from_picks(
-        rig, profile, ds, samples, labeller, stop, on_sample,
-    )?)
-}
+/// Picked samples from blind picks; without ground truth each sample needs the labeller (the
+/// technician's count), or the capture is refused ([`CaptureError::NeedsCount`]).
+pub use crate::dataset::capture_from_picks as capture_picks;
 
-/// Add the labelled move-and-stops of the campaign record `record` to `ds`.
-pub fn add_campaign(ds: &mut Dataset, record: &Path) -> Result<AddReport, AppError> {
-    Ok(dataset::add_from_campaign(ds, record)?)
-}
+/// Add the labelled move-and-stops of a campaign record to a dataset, each once.
+pub use crate::dataset::add_from_campaign as add_campaign;
 
 /// The newest estimation campaign of the profile's object in the workspace.
 pub fn latest_campaign(ws: &Workspace, profile: &Profile) -> Result<PathBuf, AppError> {
