@@ -1,10 +1,11 @@
 //! The application layer: the work both front-ends (the `ffpick` subcommands in `src/cli/` and
 //! the TUI in `src/tui/`) do, written once. Capture a labelled sample in every mode
 //! ([`capture`]), discard the newest one, add a campaign's picks, train and save a model
-//! ([`train`]), save an edited profile ([`profile`]). Each call takes the rig, the profile and
+//! ([`train`]), save an edited profile ([`profile`]), start a campaign record ([`campaign`]). Each call takes the rig, the profile and
 //! the [`Workspace`] and returns typed results and [`AppError`]s; the front-ends only turn
 //! arguments or keys into these calls and render what comes back.
 
+pub mod campaign;
 pub mod capture;
 pub mod profile;
 pub mod train;

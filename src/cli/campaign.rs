@@ -2,11 +2,11 @@
 //! paper's Table II row.
 
 use anyhow::Context;
+use ffpick::app::Workspace;
 use ffpick::campaign::{CampaignControl, RigFactory, TaskRecord};
 use ffpick::counting::CountEstimator;
-use ffpick::pipeline::TaskEnd;
 use ffpick::profile::{Profile, RigKind};
-use ffpick::records::{self, Manifest, Start};
+use ffpick::records::{self, Start};
 use ffpick::rig::Rig;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -73,17 +73,8 @@ pub fn rig_factory(profile: &Profile) -> anyhow::Result<Box<RigFactory<'static>>
     Ok(ffpick::rigs::factory(profile))
 }
 
-fn describe(end: &TaskEnd) -> &'static str {
-    match end {
-        TaskEnd::Placed => "placed",
-        TaskEnd::AttemptsExhausted => "out of attempts",
-        TaskEnd::BudgetExceeded => "out of time",
-        TaskEnd::RigFault(_) => "rig fault",
-    }
-}
-
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    let (dir, profile, resume) = match &args.resume {
+    let profile = match &args.resume {
         Some(dir) => {
             if args.trials.is_some()
                 || args.seed.is_some()
@@ -95,7 +86,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                 );
             }
             let rec = records::open(dir).with_context(|| format!("open {}", dir.display()))?;
-            (dir.clone(), rec.profile, true)
+            rec.profile
         }
         None => {
             let p = super::load_profile(&args.profile)?;
@@ -110,26 +101,22 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                     r.campaign.estimation = false;
                 }
             })?;
-            let dir = args.out.clone().unwrap_or_else(|| {
-                PathBuf::from("recordings/campaigns").join(records::default_name(&p))
-            });
-            (dir, p, false)
+            p
         }
     };
     let estimator = load_estimator(&profile)?;
     let factory = rig_factory(&profile)?;
-    let start = if resume {
-        Start::Resume
-    } else {
-        let rig = factory().map_err(anyhow::Error::msg)?;
-        let manifest = Manifest::new(
-            &profile,
-            estimator.as_ref().map(|e| e.model_hash()),
-            rig.describe(),
-        );
-        Start::New {
-            profile: &profile,
-            manifest,
+    let (dir, start) = match &args.resume {
+        Some(dir) => (dir.clone(), Start::Resume),
+        None => {
+            let rig = factory().map_err(anyhow::Error::msg)?;
+            ffpick::app::campaign::new_record(
+                &Workspace::default(),
+                &profile,
+                estimator.as_deref(),
+                rig.describe(),
+                args.out.clone(),
+            )
         }
     };
 
@@ -148,7 +135,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         eprintln!(
             "task {:>4}/{trials}: {:<15} placed {placed}  {:>5.1} s  {} attempt(s)",
             t.index + 1,
-            describe(&t.outcome.end),
+            ffpick::app::campaign::end_name(&t.outcome.end),
             t.outcome.time_s,
             t.outcome.attempts.len(),
         );

@@ -13,7 +13,7 @@ use crate::counting::CountEstimator;
 use crate::dataset::{self, Dataset};
 use crate::pipeline::{Event, run_task};
 use crate::profile::Profile;
-use crate::records::{self, Manifest, Start};
+use crate::records;
 use crate::rig::{GraspPose, Rig};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -227,12 +227,8 @@ impl Services for RealServices {
         } else {
             None
         };
-        let dir = self.ws.campaigns().join(records::default_name(&profile));
-        let manifest = Manifest::new(
-            &profile,
-            model.as_ref().map(|m| m.model_hash()),
-            rig.describe(),
-        );
+        let (dir, start) =
+            app::campaign::new_record(&self.ws, &profile, model.as_deref(), rig.describe(), None);
         let _ = ctx.events.send(AppEvent::CampaignStarted {
             dir: dir.clone(),
             trials: ctx.trials,
@@ -279,10 +275,7 @@ impl Services for RealServices {
             };
             let r = records::run_campaign(
                 &dir,
-                Start::New {
-                    profile: &profile,
-                    manifest,
-                },
+                start,
                 model.as_deref(),
                 factory,
                 1,

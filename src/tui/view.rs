@@ -2,6 +2,7 @@
 //! result, a finished task. Plain data, built by the workers from library results and read by
 //! the pane state and the drawing code; it depends on nothing else in the TUI.
 
+use crate::app::campaign::end_name;
 use crate::dataset::Plan;
 use crate::pipeline::{TaskEnd, TaskOutcome};
 use crate::rig::GraspPose;
@@ -121,9 +122,8 @@ impl TaskLine {
             success: o.success().unwrap_or(o.end == TaskEnd::Placed),
             outcome: match &o.end {
                 TaskEnd::Placed => format!("placed {placed}"),
-                TaskEnd::AttemptsExhausted => "out of attempts".to_string(),
-                TaskEnd::BudgetExceeded => "out of time".to_string(),
                 TaskEnd::RigFault(e) => format!("rig fault: {e}"),
+                end => end_name(end).to_string(),
             },
             placed,
             time_s: o.time_s,
