@@ -90,7 +90,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         }
         None => {
             let p = super::load_profile(&args.profile)?;
-            let p = p.edited(|r| {
+            p.edited(|r| {
                 if let Some(t) = args.trials {
                     r.campaign.trials = t;
                 }
@@ -100,8 +100,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                 if args.no_estimation {
                     r.campaign.estimation = false;
                 }
-            })?;
-            p
+            })?
         }
     };
     let estimator = load_estimator(&profile)?;
