@@ -1,9 +1,12 @@
 //! The teach-and-run terminal UI (ratatui): Live, Gains, Capture, Train and Campaign panes.
 //!
-//! Shape: keys become [`app::Action`]s ([`keymap::map_key`]); [`app::update`] changes the state;
-//! [`ui::draw`] reads it. The rig and the long jobs run on worker threads ([`worker`]) behind the
-//! [`services::Services`] seam and report through one [`event::AppEvent`] channel; the run loop
-//! ([`run::run_loop`]) is generic over the ratatui backend, so tests drive it on a `TestBackend`.
+//! Shape: keys become [`action::Action`]s ([`keymap::map_key`]); [`app::update`] changes the
+//! state; [`ui::draw`] reads it. The rig (behind [`rig_handle::SharedRig`]) and the long jobs run
+//! on worker threads ([`worker`]) behind the [`services::Services`] seam, whose real side
+//! ([`real`]) calls the application layer (`crate::app`) as the CLI does, and report through one
+//! [`event::AppEvent`] channel with plain [`view`] data; the run loop ([`run::run_loop`]) is
+//! generic over the ratatui backend, so tests drive it on a `TestBackend`. Files are read and
+//! written by the application layer and the library, never by TUI code itself.
 
 pub mod action;
 pub mod app;
