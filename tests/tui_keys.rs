@@ -145,6 +145,7 @@ fn run_saves(app: &mut App) {
 
 /// `s`, replace the proposed file name by `path`, Enter; the save runs.
 fn save_as(app: &mut App, path: &std::path::Path) {
+    let before = std::fs::read(path).ok();
     key(app, KeyCode::Char('s'));
     assert!(app.input.as_ref().unwrap().buffer.ends_with("-tuned.toml"));
     for _ in 0..300 {
@@ -156,7 +157,12 @@ fn save_as(app: &mut App, path: &std::path::Path) {
         app.outbox
             .iter()
             .any(|c| matches!(c, Command::SaveProfile { .. })),
-        "the UI thread asks for the save instead of writing the file"
+        "the UI thread asks for the save"
+    );
+    assert_eq!(
+        std::fs::read(path).ok(),
+        before,
+        "the UI thread wrote the file itself"
     );
     run_saves(app);
 }
