@@ -58,8 +58,11 @@ fn nudging_moves_by_one_step() {
     key(&mut a, KeyCode::Char('+'));
     key(&mut a, KeyCode::Char('+'));
     key(&mut a, KeyCode::Char('-'));
-    assert_eq!(a.profile.gain(Gain::Kx), kx + 0.005);
-    assert_eq!(a.live_profile.get().gain(Gain::Kx), 0.025);
+    // One step up, whatever the shipped value is; the workers see the same value.
+    let step = ffpick::tui::app::nudge_step(Gain::Kx);
+    let now = a.profile.gain(Gain::Kx);
+    assert!((now - (kx + step)).abs() < 1e-12, "{kx} + {step} -> {now}");
+    assert_eq!(a.live_profile.get().gain(Gain::Kx), now);
 }
 
 #[test]
@@ -114,8 +117,35 @@ fn tmp_dir(name: &str) -> PathBuf {
     d
 }
 
-/// `s`, replace the proposed file name by `path`, Enter.
+/// Do what the file-jobs thread does with the app's save requests, and apply its answers.
+fn run_saves(app: &mut App) {
+    let services = ffpick::tui::real::RealServices::default();
+    let saves: Vec<Command> = app
+        .outbox
+        .iter()
+        .filter(|c| matches!(c, Command::SaveProfile { .. }))
+        .cloned()
+        .collect();
+    app.outbox
+        .retain(|c| !matches!(c, Command::SaveProfile { .. }));
+    for c in saves {
+        let Command::SaveProfile {
+            profile,
+            path,
+            overwrite,
+        } = c
+        else {
+            unreachable!("filtered above")
+        };
+        for ev in ffpick::tui::worker::save_profile_job(&services, &profile, &path, overwrite) {
+            handle_event(app, ev);
+        }
+    }
+}
+
+/// `s`, replace the proposed file name by `path`, Enter; the save runs.
 fn save_as(app: &mut App, path: &std::path::Path) {
+    let before = std::fs::read(path).ok();
     key(app, KeyCode::Char('s'));
     assert!(app.input.as_ref().unwrap().buffer.ends_with("-tuned.toml"));
     for _ in 0..300 {
@@ -123,6 +153,18 @@ fn save_as(app: &mut App, path: &std::path::Path) {
     }
     chars(app, path.to_str().unwrap());
     key(app, KeyCode::Enter);
+    assert!(
+        app.outbox
+            .iter()
+            .any(|c| matches!(c, Command::SaveProfile { .. })),
+        "the UI thread asks for the save"
+    );
+    assert_eq!(
+        std::fs::read(path).ok(),
+        before,
+        "the UI thread wrote the file itself"
+    );
+    run_saves(app);
 }
 
 #[test]
@@ -152,6 +194,7 @@ fn save_writes_a_profile_that_loads_and_asks_before_overwriting() {
     assert_eq!(Profile::load(&path).unwrap().gain(Gain::Kx), 0.03);
     save_as(&mut a, &path);
     key(&mut a, KeyCode::Char('y'));
+    run_saves(&mut a);
     assert_eq!(Profile::load(&path).unwrap().gain(Gain::Kx), 0.035);
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -285,12 +328,12 @@ fn help_overlay_and_pane_keys() {
 
 #[test]
 fn capture_keys_follow_the_plan() {
-    use ffpick::tui::event::{DatasetView, paper_plan};
+    use ffpick::tui::view::{DatasetView, plan_rows};
     let mut a = app();
     key(&mut a, KeyCode::Char('3'));
     key(&mut a, KeyCode::Char(' '));
     assert!(a.outbox.is_empty(), "no dataset yet");
-    let mut rows = paper_plan();
+    let mut rows = plan_rows(&ffpick::dataset::Plan::paper());
     rows[0].have = 20;
     rows[1].have = 2;
     handle_event(
@@ -354,4 +397,81 @@ fn a_real_rig_refuses_the_pace_toggle() {
     assert!(!a.realtime && !a.control.is_realtime());
     assert!(matches!(a.status, Some(Status::Error(_))));
     assert_eq!(ffpick::tui::pacing::label(&a), None);
+}
+
+#[test]
+fn the_technician_labels_a_real_rig_move_and_stop_from_the_campaign_pane() {
+    use ffpick::tui::app::CountPrompt;
+    let mut a = app();
+    key(&mut a, KeyCode::Char('5'));
+    key(&mut a, KeyCode::Char('l'));
+    assert!(a.count_prompt.is_none(), "nothing to label yet");
+    let dir = PathBuf::from("recordings/campaigns/real");
+    handle_event(
+        &mut a,
+        AppEvent::CampaignStarted {
+            dir: dir.clone(),
+            trials: 3,
+            estimation: true,
+        },
+    );
+    // Task 2 (index 1): the first attempt was measured on a real rig (no ground truth), the
+    // second did not reach the move-and-stop.
+    let mut measured = tui_common::attempt([250.0, -60.0], AttemptOutcome::Held, Some((1, 1)));
+    measured.true_held = None;
+    let missed = tui_common::attempt([251.0, -60.0], AttemptOutcome::NoContact, None);
+    handle_event(
+        &mut a,
+        AppEvent::CampaignTask {
+            index: 1,
+            outcome: Box::new(tui_common::task(12.0, 1, vec![measured, missed])),
+            wall_s: 1.0,
+        },
+    );
+    key(&mut a, KeyCode::Char('l'));
+    assert_eq!(
+        a.count_prompt,
+        Some(CountPrompt::Attempt {
+            record: dir.clone(),
+            task: 1,
+            attempt: 1,
+        })
+    );
+    assert!(
+        a.count_prompt
+            .as_ref()
+            .unwrap()
+            .question()
+            .starts_with("Task 2 attempt 1: how many bolts")
+    );
+    // 3 is not an answer (nor a pane switch while the question is open); 2 is.
+    key(&mut a, KeyCode::Char('3'));
+    assert_eq!(a.pane, Pane::Campaign);
+    key(&mut a, KeyCode::Char('2'));
+    assert!(a.count_prompt.is_none());
+    assert_eq!(
+        a.outbox.pop(),
+        Some(Command::LabelAttempt {
+            record: dir,
+            task: 1,
+            attempt: 1,
+            count: 2,
+        })
+    );
+    // Labelled: pressing l again does not ask for the same attempt.
+    key(&mut a, KeyCode::Char('l'));
+    assert!(a.count_prompt.is_none());
+}
+
+#[test]
+fn a_picked_capture_question_takes_the_count_keys() {
+    let mut a = app();
+    key(&mut a, KeyCode::Char('3'));
+    handle_event(&mut a, AppEvent::AskCount);
+    key(&mut a, KeyCode::Char('2'));
+    assert_eq!(a.outbox.pop(), Some(Command::PickCount(Some(2))));
+    handle_event(&mut a, AppEvent::AskCount);
+    key(&mut a, KeyCode::Esc);
+    assert_eq!(a.outbox.pop(), Some(Command::PickCount(None)));
+    assert_eq!(a.pane, Pane::Capture);
 }

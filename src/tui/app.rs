@@ -1,146 +1,12 @@
 //! The UI state machine: keys become [`Action`]s, `update` applies them, `apply_event` applies what
-//! the workers report. Neither draws nor blocks; requests for the workers go to `outbox`.
+//! the workers report. Neither draws nor blocks nor touches a file; requests for the workers
+//! (saving the profile included) go to `outbox`.
 
+pub use super::action::*;
 use super::shared::{LiveProfile, RunControl};
 use super::state::*;
 use crate::profile::{Gain, Profile};
-use crate::rig::GraspPose;
 use std::path::{Path, PathBuf};
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Pane {
-    Live,
-    Gains,
-    Capture,
-    Train,
-    Campaign,
-}
-
-impl Pane {
-    pub const ALL: [Pane; 5] = [
-        Pane::Live,
-        Pane::Gains,
-        Pane::Capture,
-        Pane::Train,
-        Pane::Campaign,
-    ];
-
-    pub fn title(self) -> &'static str {
-        match self {
-            Pane::Live => "Live",
-            Pane::Gains => "Gains",
-            Pane::Capture => "Capture",
-            Pane::Train => "Train",
-            Pane::Campaign => "Campaign",
-        }
-    }
-
-    pub fn index(self) -> usize {
-        Pane::ALL.iter().position(|p| *p == self).unwrap_or(0)
-    }
-}
-
-/// What a key means, independent of the terminal.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Action {
-    Quit,
-    /// Answer to the open yes/no question.
-    Confirm(bool),
-    NextPane,
-    PrevPane,
-    Goto(Pane),
-    ToggleHelp,
-    Up,
-    Down,
-    /// Start typing a value for the selected gain.
-    Edit,
-    /// Text input: a typed character, backspace, Enter, Esc.
-    Char(char),
-    Backspace,
-    Submit,
-    Cancel,
-    /// Nudge the selected gain one step up (+1) or down (−1).
-    Nudge(i8),
-    SaveProfile,
-    CycleChannel,
-    CaptureNext,
-    CapturePicks,
-    RetrainFromCampaign,
-    CaptureDiscard,
-    Retrain,
-    /// One unrecorded pick with the gains as they are now (teach: tune, try, watch).
-    TryPick,
-    CampaignSetTrials,
-    CampaignToggleEstimation,
-    CampaignStart,
-    CampaignPause,
-    CampaignStop,
-    /// Simulated rig: 1× real time / as fast as possible.
-    TogglePace,
-}
-
-/// Picked samples per press of the Capture pane's pick key.
-pub const PICK_CAPTURE_SAMPLES: u32 = 10;
-
-/// A request for the rig worker or the training thread.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Command {
-    Capture {
-        count: u32,
-        pose: Option<GraspPose>,
-    },
-    DiscardLast,
-    Train,
-    /// Add the newest estimation campaign to the dataset, then train (the training thread).
-    TrainFromCampaign,
-    /// Capture picked samples from blind picks (the rig worker).
-    CapturePicks {
-        samples: u32,
-    },
-    TryPick,
-    StartCampaign {
-        trials: u32,
-        estimation: bool,
-    },
-    /// Halt the rig, flush, shut down; the worker answers `WorkerStopped`.
-    Shutdown,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub enum InputTarget {
-    Gain(Gain),
-    SavePath,
-    Trials,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub struct Input {
-    pub target: InputTarget,
-    pub buffer: String,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub enum Confirm {
-    Overwrite(PathBuf),
-    QuitWhileBusy,
-}
-
-impl Confirm {
-    pub fn question(&self) -> String {
-        match self {
-            Confirm::Overwrite(p) => format!("{} exists. Overwrite it? (y/n)", p.display()),
-            Confirm::QuitWhileBusy => {
-                "A job is running. Abandon the task in flight and quit? (y/n)".to_string()
-            }
-        }
-    }
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub enum Status {
-    Notice(String),
-    Error(String),
-}
 
 pub struct App {
     /// The profile as edited (validated after every change).
@@ -152,6 +18,8 @@ pub struct App {
     pub help: bool,
     pub input: Option<Input>,
     pub confirm: Option<Confirm>,
+    /// The count question open, if any (it takes the keys 0, 1, 2 and Esc).
+    pub count_prompt: Option<CountPrompt>,
     pub status: Option<Status>,
     /// The rig's description once the worker has opened it.
     pub rig: Option<String>,
@@ -209,6 +77,7 @@ impl App {
             help: false,
             input: None,
             confirm: None,
+            count_prompt: None,
             status: None,
             rig: None,
             live: LiveState::default(),
@@ -263,31 +132,31 @@ impl App {
     }
 
     pub(crate) fn quit(&mut self) {
+        // The abort below ends a picked capture that waits for a count.
+        self.count_prompt = None;
         self.quitting = true;
         self.control.abort();
         self.outbox.push(Command::Shutdown);
         self.notice("stopping the rig…");
     }
 
-    fn save_to(&mut self, path: PathBuf) {
-        let text = format!(
-            "# ffpick profile saved by the TUI (edited from {})\n{}",
-            self.profile.source.display(),
-            self.profile.to_toml()
-        );
-        let result = std::fs::write(&path, text)
-            .map_err(|e| e.to_string())
-            .and_then(|()| Profile::load(&path).map_err(|e| e.to_string()));
-        match result {
-            Ok(_) => {
-                self.profile.source = path.clone();
-                self.live_profile.set(self.profile.clone());
-                self.gains.unsaved = false;
-                self.notice(format!("saved {}", path.display()));
-                self.gains.saved_to = Some(path);
-            }
-            Err(e) => self.error(format!("could not save {}: {e}", path.display())),
-        }
+    fn save_to(&mut self, path: PathBuf, overwrite: bool) {
+        self.notice(format!("saving {}…", path.display()));
+        self.outbox.push(Command::SaveProfile {
+            profile: Box::new(self.profile.clone()),
+            path,
+            overwrite,
+        });
+    }
+
+    /// The profile was written and loads back from its new file.
+    pub(crate) fn saved(&mut self, profile: Profile) {
+        let path = profile.source.clone();
+        self.profile.source = path.clone();
+        self.live_profile.set(self.profile.clone());
+        self.gains.unsaved = self.profile.to_toml() != profile.to_toml();
+        self.notice(format!("saved {}", path.display()));
+        self.gains.saved_to = Some(path);
     }
 
     fn submit_input(&mut self, input: Input) {
@@ -318,12 +187,7 @@ impl App {
                     self.error("save: no file name");
                     return;
                 }
-                let path = PathBuf::from(text);
-                if path.exists() {
-                    self.confirm = Some(Confirm::Overwrite(path));
-                } else {
-                    self.save_to(path);
-                }
+                self.save_to(PathBuf::from(text), false);
             }
             InputTarget::Trials => match text.parse::<u32>() {
                 Ok(n) if (1..=100_000).contains(&n) => {
@@ -343,7 +207,7 @@ pub fn update(app: &mut App, action: Action) {
     if let Some(c) = app.confirm.take() {
         if let Action::Confirm(yes) = action {
             match (c, yes) {
-                (Confirm::Overwrite(p), true) => app.save_to(p),
+                (Confirm::Overwrite(p), true) => app.save_to(p, true),
                 (Confirm::QuitWhileBusy, true) => app.quit(),
                 (_, false) => app.notice("cancelled"),
             }
@@ -512,6 +376,7 @@ pub fn update(app: &mut App, action: Action) {
                 c.log.clear();
                 c.wall_s = 0.0;
                 c.dir = None;
+                c.unlabelled = None;
                 app.control.reset();
                 app.outbox.push(Command::StartCampaign {
                     trials: c.trials,
@@ -532,6 +397,36 @@ pub fn update(app: &mut App, action: Action) {
                 app.notice("resumed");
             }
             _ => app.notice("no campaign is running"),
+        },
+        Action::Count(answer) => match app.count_prompt.take() {
+            Some(CountPrompt::Pick) => app.outbox.push(Command::PickCount(answer)),
+            Some(CountPrompt::Attempt {
+                record,
+                task,
+                attempt,
+            }) => match answer {
+                Some(count) => {
+                    app.campaign.unlabelled = None;
+                    app.outbox.push(Command::LabelAttempt {
+                        record,
+                        task,
+                        attempt,
+                        count,
+                    });
+                }
+                None => app.notice("not labelled"),
+            },
+            None => {}
+        },
+        Action::LabelAttempt => match (&app.campaign.dir, app.campaign.unlabelled) {
+            (Some(dir), Some((task, attempt))) => {
+                app.count_prompt = Some(CountPrompt::Attempt {
+                    record: dir.clone(),
+                    task,
+                    attempt,
+                });
+            }
+            _ => app.notice("no move-and-stop to label (the rig's ground truth labels them)"),
         },
         Action::CampaignStop => {
             if app.campaign.active() {

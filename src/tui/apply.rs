@@ -1,10 +1,11 @@
 //! What the workers report, applied to the [`App`]: samples, datasets, models, campaign tasks,
 //! job ends. The counterpart of `update` for events that do not come from keys.
 
-use super::app::App;
-use super::event::{AppEvent, Job, TaskLine};
+use super::app::{App, Confirm, CountPrompt};
+use super::event::{AppEvent, Job};
 use super::spectrum::amplitude_spectrum;
 use super::state::*;
+use super::view::TaskLine;
 use crate::grasp::l2_norm;
 
 /// Apply one report from a worker.
@@ -85,6 +86,13 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
         } => {
             let c = &mut app.campaign;
             c.tally.add(&outcome);
+            let newest = outcome
+                .attempts
+                .iter()
+                .rposition(|a| a.estimate.is_some() && a.true_held.is_none());
+            if let Some(i) = newest {
+                c.unlabelled = Some((u64::from(index), i as u32 + 1));
+            }
             c.wall_s = wall_s;
             c.push_log(task_log_line(&TaskLine::of(index, &outcome)));
         }
@@ -105,7 +113,12 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
         }
         AppEvent::JobEnded { job, error } => {
             match job {
-                Job::Capture | Job::Discard => app.capture.busy = false,
+                Job::Capture | Job::Discard => {
+                    app.capture.busy = false;
+                    if app.count_prompt == Some(CountPrompt::Pick) {
+                        app.count_prompt = None;
+                    }
+                }
                 Job::Try => app.live.trying = false,
                 Job::Train => {
                     app.train.busy = false;
@@ -122,6 +135,7 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
                     }
                 }
                 Job::Rig => app.rig = Some("no rig".to_string()),
+                Job::Save | Job::Label => {}
             }
             if let Some(e) = error {
                 tracing::warn!("ui: {} failed: {e}", job.name());
@@ -137,6 +151,9 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
             app.notice(format!("pick: {text}"));
             app.live.last_try = Some(text);
         }
+        AppEvent::ProfileSaved(p) => app.saved(*p),
+        AppEvent::AskCount => app.count_prompt = Some(CountPrompt::Pick),
+        AppEvent::ProfileExists(path) => app.confirm = Some(Confirm::Overwrite(path)),
         AppEvent::Notice(n) => {
             tracing::info!("ui: {n}");
             app.notice(n);
