@@ -149,3 +149,221 @@ pub trait Rig: SensorStream + Arm + Gripper + Send {
         self.halt()
     }
 }
+
+// `Box<dyn Rig>` is a rig too, so `Guarded<Box<dyn Rig>>` works for any rig chosen at run time.
+crate::forward_rig!(impl[T: Rig + ?Sized] Box<T> => **self);
+
+/// Writes the forwarding methods of a rig wrapper — the one place rig delegation is spelled out.
+///
+/// A wrapper (a guard, a meter, a recorder, a shared handle) changes a few rig calls and passes
+/// the rest to the rig it wraps. Write the calls it changes by hand and let this macro write the
+/// rest. The first argument names the inner rig as `self.field`, `self.method()` (anything that
+/// derefs to a rig, e.g. a `MutexGuard`) or `**self` (a `Box`); after `=>` come the methods to
+/// forward, or a trait name for all of that trait's own methods:
+///
+/// | name           | forwards                                                        |
+/// |----------------|-----------------------------------------------------------------|
+/// | `SensorStream` | `next_sample`, `link_health`                                    |
+/// | `Arm`          | `servo`, `pose`, `halt`                                         |
+/// | `Gripper`      | `open_to`, `grip`, `jaw_width`, `jaws_busy`                     |
+/// | `Rig`          | `describe`, `begin_task`, `stage_grasp`, `ground_truth`, `shutdown` |
+///
+/// Inside an impl block it writes methods of that impl:
+///
+/// ```
+/// use ffpick::rig::{Arm, Gripper, Rig, RigError, SensorStream};
+/// use ffpick::sensor::Sample;
+///
+/// /// Counts the samples its rig hands out.
+/// struct Counting<R: Rig> {
+///     inner: R,
+///     samples: u64,
+/// }
+///
+/// impl<R: Rig> SensorStream for Counting<R> {
+///     fn next_sample(&mut self) -> Result<Sample, RigError> {
+///         self.samples += 1;
+///         self.inner.next_sample()
+///     }
+///     ffpick::forward_rig!(self.inner => link_health);
+/// }
+/// impl<R: Rig> Arm for Counting<R> {
+///     ffpick::forward_rig!(self.inner => Arm);
+/// }
+/// impl<R: Rig> Gripper for Counting<R> {
+///     ffpick::forward_rig!(self.inner => Gripper);
+/// }
+/// impl<R: Rig> Rig for Counting<R> {
+///     ffpick::forward_rig!(self.inner => Rig);
+/// }
+/// ```
+///
+/// A wrapper that changes nothing gets all four impls in one line; generics go in brackets:
+/// `forward_rig!(impl[T: Rig + ?Sized] Box<T> => **self);`,
+/// `forward_rig!(impl[] SharedRig => self.lock());`.
+///
+/// A method that is neither written nor forwarded falls back to the trait's default (e.g.
+/// `shutdown` becomes `halt`), which is how a wrapper silently loses a call: forward by trait name
+/// unless the wrapper really changes a method.
+#[macro_export]
+macro_rules! forward_rig {
+    // All four traits, everything forwarded.
+    (impl [$($g:tt)*] $ty:ty => $($inner:tt)+) => {
+        impl<$($g)*> $crate::rig::SensorStream for $ty {
+            $crate::forward_rig!($($inner)+ => SensorStream);
+        }
+        impl<$($g)*> $crate::rig::Arm for $ty {
+            $crate::forward_rig!($($inner)+ => Arm);
+        }
+        impl<$($g)*> $crate::rig::Gripper for $ty {
+            $crate::forward_rig!($($inner)+ => Gripper);
+        }
+        impl<$($g)*> $crate::rig::Rig for $ty {
+            $crate::forward_rig!($($inner)+ => Rig);
+        }
+    };
+    // Inside an impl block. The caller's `self` token cannot be used in the methods written here
+    // (macro hygiene), so the receiver is kept as a tag and rebuilt with this macro's `self`.
+    (**self => $($name:ident),+ $(,)?) => {
+        $($crate::forward_rig!(@name deref $name);)+
+    };
+    (self . $($path:tt)+) => {
+        $crate::forward_rig!(@split [] $($path)+);
+    };
+    (@split $path:tt => $($name:ident),+ $(,)?) => {
+        $($crate::forward_rig!(@name (field $path) $name);)+
+    };
+    (@split [$($path:tt)*] $next:tt $($rest:tt)*) => {
+        $crate::forward_rig!(@split [$($path)* $next] $($rest)*);
+    };
+    // Trait names stand for their methods.
+    (@name $r:tt SensorStream) => {
+        $crate::forward_rig!(@name $r next_sample);
+        $crate::forward_rig!(@name $r link_health);
+    };
+    (@name $r:tt Arm) => {
+        $crate::forward_rig!(@name $r servo);
+        $crate::forward_rig!(@name $r pose);
+        $crate::forward_rig!(@name $r halt);
+    };
+    (@name $r:tt Gripper) => {
+        $crate::forward_rig!(@name $r open_to);
+        $crate::forward_rig!(@name $r grip);
+        $crate::forward_rig!(@name $r jaw_width);
+        $crate::forward_rig!(@name $r jaws_busy);
+    };
+    (@name $r:tt Rig) => {
+        $crate::forward_rig!(@name $r describe);
+        $crate::forward_rig!(@name $r begin_task);
+        $crate::forward_rig!(@name $r stage_grasp);
+        $crate::forward_rig!(@name $r ground_truth);
+        $crate::forward_rig!(@name $r shutdown);
+    };
+    // One method each, with the trait's signature.
+    (@name $r:tt next_sample) => {
+        fn next_sample(&mut self) -> ::core::result::Result<$crate::sensor::Sample, $crate::rig::RigError> {
+            #[allow(unused_imports)]
+            use $crate::rig::SensorStream as _;
+            $crate::forward_rig!(@recv self $r).next_sample()
+        }
+    };
+    (@name $r:tt link_health) => {
+        fn link_health(&self) -> $crate::rig::LinkHealth {
+            #[allow(unused_imports)]
+            use $crate::rig::SensorStream as _;
+            $crate::forward_rig!(@recv self $r).link_health()
+        }
+    };
+    (@name $r:tt servo) => {
+        fn servo(&mut self, target: $crate::pose::Pose) -> ::core::result::Result<(), $crate::rig::RigError> {
+            #[allow(unused_imports)]
+            use $crate::rig::Arm as _;
+            $crate::forward_rig!(@recv self $r).servo(target)
+        }
+    };
+    (@name $r:tt pose) => {
+        fn pose(&self) -> $crate::pose::Pose {
+            #[allow(unused_imports)]
+            use $crate::rig::Arm as _;
+            $crate::forward_rig!(@recv self $r).pose()
+        }
+    };
+    (@name $r:tt halt) => {
+        fn halt(&mut self) -> ::core::result::Result<(), $crate::rig::RigError> {
+            #[allow(unused_imports)]
+            use $crate::rig::Arm as _;
+            $crate::forward_rig!(@recv self $r).halt()
+        }
+    };
+    (@name $r:tt open_to) => {
+        fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> ::core::result::Result<(), $crate::rig::RigError> {
+            #[allow(unused_imports)]
+            use $crate::rig::Gripper as _;
+            $crate::forward_rig!(@recv self $r).open_to(width_mm, speed_mm_s)
+        }
+    };
+    (@name $r:tt grip) => {
+        fn grip(&mut self, force_n: f64, speed_mm_s: f64) -> ::core::result::Result<(), $crate::rig::RigError> {
+            #[allow(unused_imports)]
+            use $crate::rig::Gripper as _;
+            $crate::forward_rig!(@recv self $r).grip(force_n, speed_mm_s)
+        }
+    };
+    (@name $r:tt jaw_width) => {
+        fn jaw_width(&self) -> f64 {
+            #[allow(unused_imports)]
+            use $crate::rig::Gripper as _;
+            $crate::forward_rig!(@recv self $r).jaw_width()
+        }
+    };
+    (@name $r:tt jaws_busy) => {
+        fn jaws_busy(&self) -> bool {
+            #[allow(unused_imports)]
+            use $crate::rig::Gripper as _;
+            $crate::forward_rig!(@recv self $r).jaws_busy()
+        }
+    };
+    (@name $r:tt describe) => {
+        fn describe(&self) -> ::std::string::String {
+            #[allow(unused_imports)]
+            use $crate::rig::Rig as _;
+            $crate::forward_rig!(@recv self $r).describe()
+        }
+    };
+    (@name $r:tt begin_task) => {
+        fn begin_task(&mut self, task_seed: u64) -> ::core::result::Result<(), $crate::rig::RigError> {
+            #[allow(unused_imports)]
+            use $crate::rig::Rig as _;
+            $crate::forward_rig!(@recv self $r).begin_task(task_seed)
+        }
+    };
+    (@name $r:tt stage_grasp) => {
+        fn stage_grasp(
+            &mut self,
+            count: u32,
+            pose: $crate::rig::GraspPose,
+        ) -> ::core::result::Result<(), $crate::rig::RigError> {
+            #[allow(unused_imports)]
+            use $crate::rig::Rig as _;
+            $crate::forward_rig!(@recv self $r).stage_grasp(count, pose)
+        }
+    };
+    (@name $r:tt ground_truth) => {
+        fn ground_truth(&self) -> ::core::option::Option<$crate::rig::GroundTruth> {
+            #[allow(unused_imports)]
+            use $crate::rig::Rig as _;
+            $crate::forward_rig!(@recv self $r).ground_truth()
+        }
+    };
+    (@name $r:tt shutdown) => {
+        fn shutdown(&mut self) -> ::core::result::Result<(), $crate::rig::RigError> {
+            #[allow(unused_imports)]
+            use $crate::rig::Rig as _;
+            $crate::forward_rig!(@recv self $r).shutdown()
+        }
+    };
+    // The inner rig; `$s` is the `self` of the method being written. Method-call syntax so that
+    // a field, a `&mut dyn Rig`, a `MutexGuard` and a `Box` all deref to the rig.
+    (@recv $s:ident deref) => { (**$s) };
+    (@recv $s:ident (field [$($path:tt)+])) => { $s.$($path)+ };
+}

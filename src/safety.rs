@@ -14,7 +14,7 @@
 
 use crate::pose::Pose;
 use crate::profile::Profile;
-use crate::rig::{Arm, GraspPose, Gripper, GroundTruth, LinkHealth, Rig, RigError, SensorStream};
+use crate::rig::{Arm, GraspPose, Gripper, Rig, RigError, SensorStream};
 use crate::sensor::Sample;
 
 /// The limits, copied out of a profile.
@@ -243,9 +243,7 @@ impl<R: Rig> SensorStream for Guarded<R> {
         Ok(s)
     }
 
-    fn link_health(&self) -> LinkHealth {
-        self.inner.link_health()
-    }
+    crate::forward_rig!(self.inner => link_health);
 }
 
 impl<R: Rig> Arm for Guarded<R> {
@@ -267,14 +265,12 @@ impl<R: Rig> Arm for Guarded<R> {
         self.forward()
     }
 
-    fn pose(&self) -> Pose {
-        self.inner.pose()
-    }
-
     fn halt(&mut self) -> Result<(), RigError> {
         self.resync();
         self.inner.halt()
     }
+
+    crate::forward_rig!(self.inner => pose);
 }
 
 impl<R: Rig> Gripper for Guarded<R> {
@@ -290,18 +286,10 @@ impl<R: Rig> Gripper for Guarded<R> {
         }
         self.inner.grip(force_n, speed_mm_s)
     }
-    fn jaw_width(&self) -> f64 {
-        self.inner.jaw_width()
-    }
-    fn jaws_busy(&self) -> bool {
-        self.inner.jaws_busy()
-    }
+    crate::forward_rig!(self.inner => jaw_width, jaws_busy);
 }
 
 impl<R: Rig> Rig for Guarded<R> {
-    fn describe(&self) -> String {
-        self.inner.describe()
-    }
     fn begin_task(&mut self, task_seed: u64) -> Result<(), RigError> {
         self.fault = None;
         self.resync();
@@ -312,68 +300,11 @@ impl<R: Rig> Rig for Guarded<R> {
         self.resync();
         self.inner.stage_grasp(count, pose)
     }
-    fn ground_truth(&self) -> Option<GroundTruth> {
-        self.inner.ground_truth()
-    }
     fn shutdown(&mut self) -> Result<(), RigError> {
         self.resync();
         self.inner.shutdown()
     }
-}
-
-/// `Box<dyn Rig>` is a rig too, so `Guarded<Box<dyn Rig>>` works for any rig chosen at run time.
-impl<T: Rig + ?Sized> SensorStream for Box<T> {
-    fn next_sample(&mut self) -> Result<Sample, RigError> {
-        (**self).next_sample()
-    }
-    fn link_health(&self) -> LinkHealth {
-        (**self).link_health()
-    }
-}
-
-impl<T: Rig + ?Sized> Arm for Box<T> {
-    fn servo(&mut self, target: Pose) -> Result<(), RigError> {
-        (**self).servo(target)
-    }
-    fn pose(&self) -> Pose {
-        (**self).pose()
-    }
-    fn halt(&mut self) -> Result<(), RigError> {
-        (**self).halt()
-    }
-}
-
-impl<T: Rig + ?Sized> Gripper for Box<T> {
-    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
-        (**self).open_to(width_mm, speed_mm_s)
-    }
-    fn grip(&mut self, force_n: f64, speed_mm_s: f64) -> Result<(), RigError> {
-        (**self).grip(force_n, speed_mm_s)
-    }
-    fn jaw_width(&self) -> f64 {
-        (**self).jaw_width()
-    }
-    fn jaws_busy(&self) -> bool {
-        (**self).jaws_busy()
-    }
-}
-
-impl<T: Rig + ?Sized> Rig for Box<T> {
-    fn describe(&self) -> String {
-        (**self).describe()
-    }
-    fn begin_task(&mut self, task_seed: u64) -> Result<(), RigError> {
-        (**self).begin_task(task_seed)
-    }
-    fn stage_grasp(&mut self, count: u32, pose: GraspPose) -> Result<(), RigError> {
-        (**self).stage_grasp(count, pose)
-    }
-    fn ground_truth(&self) -> Option<GroundTruth> {
-        (**self).ground_truth()
-    }
-    fn shutdown(&mut self) -> Result<(), RigError> {
-        (**self).shutdown()
-    }
+    crate::forward_rig!(self.inner => describe, ground_truth);
 }
 
 #[cfg(test)]

@@ -73,45 +73,16 @@ impl ffpick::rig::SensorStream for Recording<'_> {
         self.trace.push(&s);
         Ok(s)
     }
+    ffpick::forward_rig!(self.rig => link_health);
 }
-
 impl ffpick::rig::Arm for Recording<'_> {
-    fn servo(&mut self, target: ffpick::pose::Pose) -> Result<(), ffpick::rig::RigError> {
-        self.rig.servo(target)
-    }
-    fn pose(&self) -> ffpick::pose::Pose {
-        self.rig.pose()
-    }
-    fn halt(&mut self) -> Result<(), ffpick::rig::RigError> {
-        self.rig.halt()
-    }
+    ffpick::forward_rig!(self.rig => Arm);
 }
-
 impl ffpick::rig::Gripper for Recording<'_> {
-    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), ffpick::rig::RigError> {
-        self.rig.open_to(width_mm, speed_mm_s)
-    }
-    fn grip(&mut self, force_n: f64, speed_mm_s: f64) -> Result<(), ffpick::rig::RigError> {
-        self.rig.grip(force_n, speed_mm_s)
-    }
-    fn jaw_width(&self) -> f64 {
-        self.rig.jaw_width()
-    }
-    fn jaws_busy(&self) -> bool {
-        self.rig.jaws_busy()
-    }
+    ffpick::forward_rig!(self.rig => Gripper);
 }
-
 impl ffpick::rig::Rig for Recording<'_> {
-    fn describe(&self) -> String {
-        self.rig.describe()
-    }
-    fn begin_task(&mut self, task_seed: u64) -> Result<(), ffpick::rig::RigError> {
-        self.rig.begin_task(task_seed)
-    }
-    fn ground_truth(&self) -> Option<ffpick::rig::GroundTruth> {
-        self.rig.ground_truth()
-    }
+    ffpick::forward_rig!(self.rig => Rig);
 }
 
 /// One blind pick task (with the profile's retries) on the simulated rig, every sample to CSV.

@@ -3,8 +3,7 @@
 //! exit from whatever move is running.
 
 use super::Event;
-use crate::pose::Pose;
-use crate::rig::{Arm, Gripper, LinkHealth, Rig, RigError, SensorStream};
+use crate::rig::{Arm, Gripper, Rig, RigError, SensorStream};
 use crate::sensor::Sample;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -56,43 +55,96 @@ impl SensorStream for Meter<'_> {
         }
         Ok(s)
     }
-    fn link_health(&self) -> LinkHealth {
-        self.inner.link_health()
-    }
+    crate::forward_rig!(self.inner => link_health);
 }
 
+// Everything else reaches the rig unchanged — `begin_task`, `stage_grasp` and `shutdown` too (a
+// shutdown through the meter must leave slave mode, not just halt).
 impl Arm for Meter<'_> {
-    fn servo(&mut self, target: Pose) -> Result<(), RigError> {
-        self.inner.servo(target)
-    }
-    fn pose(&self) -> Pose {
-        self.inner.pose()
-    }
-    fn halt(&mut self) -> Result<(), RigError> {
-        self.inner.halt()
-    }
+    crate::forward_rig!(self.inner => Arm);
 }
-
 impl Gripper for Meter<'_> {
-    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
-        self.inner.open_to(width_mm, speed_mm_s)
-    }
-    fn grip(&mut self, force_n: f64, speed_mm_s: f64) -> Result<(), RigError> {
-        self.inner.grip(force_n, speed_mm_s)
-    }
-    fn jaw_width(&self) -> f64 {
-        self.inner.jaw_width()
-    }
-    fn jaws_busy(&self) -> bool {
-        self.inner.jaws_busy()
-    }
+    crate::forward_rig!(self.inner => Gripper);
+}
+impl Rig for Meter<'_> {
+    crate::forward_rig!(self.inner => Rig);
 }
 
-impl Rig for Meter<'_> {
-    fn describe(&self) -> String {
-        self.inner.describe()
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hw::kinematic::KinematicRig;
+    use crate::profile::Profile;
+    use crate::rig::GraspPose;
+
+    /// The kinematic rig, logging the calls whose default would hide a missing forward.
+    struct Spy {
+        rig: KinematicRig,
+        calls: Vec<String>,
     }
-    fn ground_truth(&self) -> Option<crate::rig::GroundTruth> {
-        self.inner.ground_truth()
+
+    impl SensorStream for Spy {
+        crate::forward_rig!(self.rig => SensorStream);
+    }
+    impl Arm for Spy {
+        fn halt(&mut self) -> Result<(), RigError> {
+            self.calls.push("halt".into());
+            self.rig.halt()
+        }
+        crate::forward_rig!(self.rig => servo, pose);
+    }
+    impl Gripper for Spy {
+        crate::forward_rig!(self.rig => Gripper);
+    }
+    impl Rig for Spy {
+        fn begin_task(&mut self, task_seed: u64) -> Result<(), RigError> {
+            self.calls.push(format!("begin_task {task_seed}"));
+            Ok(())
+        }
+        fn stage_grasp(&mut self, count: u32, pose: GraspPose) -> Result<(), RigError> {
+            self.calls
+                .push(format!("stage_grasp {count} {}", pose.number()));
+            Ok(())
+        }
+        fn shutdown(&mut self) -> Result<(), RigError> {
+            self.calls.push("shutdown".into());
+            Ok(())
+        }
+        crate::forward_rig!(self.rig => describe, ground_truth);
+    }
+
+    #[test]
+    fn every_rig_call_reaches_the_rig_unchanged() {
+        let p =
+            Profile::load(concat!(env!("CARGO_MANIFEST_DIR"), "/profiles/m6-sim.toml")).unwrap();
+        let home = KinematicRig::home(&p);
+        let mut spy = Spy {
+            rig: KinematicRig::new(&p, home),
+            calls: Vec::new(),
+        };
+        let stop = AtomicBool::new(false);
+        let mut on_event = |_: &Event| {};
+        let mut m = Meter {
+            inner: &mut spy,
+            stop: &stop,
+            on_event: &mut on_event,
+            t_first: None,
+            t_last: 0.0,
+            samples: 0,
+            period: p.period_s(),
+            budget_s: 1.0,
+            over_budget: false,
+            stop_seen: false,
+        };
+        m.begin_task(7).unwrap();
+        m.stage_grasp(2, GraspPose::ShaftVertical).unwrap();
+        m.halt().unwrap();
+        m.shutdown().unwrap();
+        assert_eq!(m.describe(), "kinematic test rig");
+        assert_eq!(m.pose(), home);
+        assert_eq!(
+            spy.calls,
+            ["begin_task 7", "stage_grasp 2 4", "halt", "shutdown"]
+        );
     }
 }
