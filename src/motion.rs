@@ -82,7 +82,7 @@ pub fn move_linear(
     period_s: f64,
     on_sample: &mut dyn FnMut(&Sample),
 ) -> Result<Pose, RigError> {
-    let dist = from.distance_mm(&to).max(from.angle_diff_deg(&to) * 0.5);
+    let dist = from.step_mm(&to);
     let profile = Trapezoid::new(dist, v_max, accel);
     let steps = (profile.duration() / period_s).ceil() as u64;
     for k in 1..=steps {

@@ -25,6 +25,22 @@ impl Pose {
         }
     }
 
+    /// The first six numbers of `v` as x, y, z (mm), rx, ry, rz (°) — the order of every pose
+    /// vector on the wire. `None` if there are fewer than six or one of them is not finite.
+    pub fn from_slice(v: &[f64]) -> Option<Pose> {
+        match v {
+            [x, y, z, rx, ry, rz, ..] if v[..6].iter().all(|a| a.is_finite()) => Some(Pose {
+                x: *x,
+                y: *y,
+                z: *z,
+                rx: *rx,
+                ry: *ry,
+                rz: *rz,
+            }),
+            _ => None,
+        }
+    }
+
     pub fn position(&self) -> Vector3<f64> {
         Vector3::new(self.x, self.y, self.z)
     }
@@ -98,7 +114,18 @@ impl Pose {
             .map(|d| d.abs())
             .fold(0.0, f64::max)
     }
+
+    /// Size of the move to `other` in the one step metric of motion, safety and the virtual
+    /// COBOTTA: `max(|Δposition| mm, MM_PER_DEG · max|Δangle| °)`, so a pure rotation is paced
+    /// like a translation.
+    pub fn step_mm(&self, other: &Pose) -> f64 {
+        self.distance_mm(other)
+            .max(self.angle_diff_deg(other) * MM_PER_DEG)
+    }
 }
+
+/// How far one degree of rotation counts in [`Pose::step_mm`], mm.
+pub const MM_PER_DEG: f64 = 0.5;
 
 impl std::fmt::Display for Pose {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -132,6 +159,36 @@ mod tests {
         );
         let z = Pose::default().rotated_local(0.0, 3.0);
         assert!((z.rz - 3.0).abs() < 1e-9 && z.rx.abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_step_metric_counts_a_degree_as_half_a_millimetre() {
+        let a = Pose::at(0.0, 0.0, 0.0);
+        assert_eq!(a.step_mm(&Pose::at(3.0, 4.0, 0.0)), 5.0);
+        let turned = Pose { rz: -8.0, ..a };
+        assert_eq!(a.step_mm(&turned), 4.0);
+        assert_eq!(turned.step_mm(&Pose { x: 5.0, ..turned }), 5.0);
+    }
+
+    #[test]
+    fn poses_from_slices_need_six_finite_numbers() {
+        let p = Pose::from_slice(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, f64::NAN]).unwrap();
+        assert_eq!(
+            p,
+            Pose {
+                x: 1.0,
+                y: 2.0,
+                z: 3.0,
+                rx: 4.0,
+                ry: 5.0,
+                rz: 6.0
+            }
+        );
+        assert_eq!(Pose::from_slice(&[1.0, 2.0, 3.0, 4.0, 5.0]), None);
+        assert_eq!(
+            Pose::from_slice(&[1.0, 2.0, 3.0, 4.0, f64::INFINITY, 6.0]),
+            None
+        );
     }
 
     #[test]

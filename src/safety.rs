@@ -4,8 +4,7 @@
 //! - limits how far the forwarded set-point moves per sensor cycle: at most
 //!   `safety.max_speed_mm_s` and speeding up by at most `safety.max_accel_mm_s2` (slowing down is
 //!   always allowed — stopping is the safe direction). A far set-point is approached at the limit,
-//!   never jumped to. Rotations are measured as in [`crate::motion::move_linear`]: 1° counts as
-//!   0.5 mm, so a step's size is `max(|Δposition| mm, 0.5·max|Δangle| °)`;
+//!   never jumped to. A step's size is [`Pose::step_mm`], the metric motion uses too;
 //! - runs a sensor watchdog on sample time: while the arm moves, a gap of more than
 //!   `safety.watchdog_ms` between fresh samples (or a repeated sample) halts the arm, and the
 //!   error stays latched until the next [`Rig::begin_task`].
@@ -62,11 +61,6 @@ impl Limits {
     }
 }
 
-/// Size of a move in the step metric (mm, with 1° = 0.5 mm).
-pub fn step_size(a: &Pose, b: &Pose) -> f64 {
-    a.distance_mm(b).max(a.angle_diff_deg(b) * 0.5)
-}
-
 /// The per-cycle tracker: where the forwarded set-point goes next. Pure.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tracker {
@@ -86,7 +80,7 @@ impl Tracker {
 
     /// The set-point to forward for the coming cycle toward `target`, and whether it was limited.
     pub fn step(&self, target: &Pose, lim: &Limits) -> (Pose, bool) {
-        let d = step_size(&self.base, target);
+        let d = self.base.step_mm(target);
         let v = lim
             .max_speed_mm_s
             .min(self.speed + lim.max_accel_mm_s2 * lim.period_s);
@@ -100,7 +94,7 @@ impl Tracker {
 
     /// A cycle passed with `forwarded` commanded.
     pub fn commit(&mut self, forwarded: Pose, period_s: f64) {
-        self.speed = step_size(&self.base, &forwarded) / period_s;
+        self.speed = self.base.step_mm(&forwarded) / period_s;
         self.base = forwarded;
     }
 }
@@ -175,7 +169,7 @@ impl<R: Rig> Guarded<R> {
     pub fn moving(&self) -> bool {
         match (&self.tracker, &self.target, &self.forwarded) {
             (Some(t), Some(target), Some(fwd)) => {
-                t.speed > 1e-9 || step_size(fwd, target) > 1e-9 || step_size(&t.base, fwd) > 1e-9
+                t.speed > 1e-9 || fwd.step_mm(target) > 1e-9 || t.base.step_mm(fwd) > 1e-9
             }
             _ => false,
         }
@@ -450,7 +444,7 @@ mod tests {
         let mut prev = start;
         let mut prev_v = 0.0;
         for p in c {
-            let v = step_size(&prev, p) / lim.period_s;
+            let v = prev.step_mm(p) / lim.period_s;
             assert!(v <= lim.max_speed_mm_s + 1e-6, "{v}");
             assert!(v - prev_v <= lim.max_accel_mm_s2 * lim.period_s + 1e-6);
             prev = *p;

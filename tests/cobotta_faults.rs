@@ -14,7 +14,7 @@ use ffpick::hw::kinematic::KinematicRig;
 use ffpick::hw::virtual_cobotta::{FaultPlan, Misbehave, Options, VirtualCobotta};
 use ffpick::profile::Profile;
 use ffpick::rig::{Arm, Rig, RigError, SensorStream};
-use ffpick::safety::{Guarded, Limits, step_size};
+use ffpick::safety::{Guarded, Limits};
 use std::net::TcpListener;
 use std::time::{Duration, Instant};
 
@@ -272,7 +272,7 @@ fn every_sent_set_point_keeps_speed_and_acceleration_per_slave_cycle() {
     let (mut v_prev, mut vmax) = (0.0f64, 0.0f64);
     let ys: Vec<f64> = sent.iter().map(|p| p.y).collect();
     for (i, w) in sent.windows(2).enumerate() {
-        let v = step_size(&w[0], &w[1]) / dt;
+        let v = w[0].step_mm(&w[1]) / dt;
         assert!(
             v <= s.max_speed_mm_s * (1.0 + 1e-9),
             "{v} mm/s per 8 ms cycle"

@@ -46,20 +46,10 @@ pub fn pose7(p: &Pose, fig: i32) -> Vec<f64> {
 /// Parse a 7-vector (x, y, z, rx, ry, rz, fig).
 pub fn parse_pose7(v: &Variant) -> Option<(Pose, i32)> {
     let a = v.as_f64_vec()?;
-    if a.len() < 7 || a.iter().any(|x| !x.is_finite()) {
-        return None;
+    match a.get(6) {
+        Some(fig) if fig.is_finite() => Some((Pose::from_slice(&a)?, *fig as i32)),
+        _ => None,
     }
-    Some((
-        Pose {
-            x: a[0],
-            y: a[1],
-            z: a[2],
-            rx: a[3],
-            ry: a[4],
-            rz: a[5],
-        },
-        a[6] as i32,
-    ))
 }
 
 /// The `@P P(...)` pose string of Robot_Move.

@@ -29,7 +29,7 @@ use super::virtual_cobotta::{HAND_MAX_FORCE_N, HAND_MAX_SPEED_MM_S};
 use crate::pose::Pose;
 use crate::profile::Profile;
 use crate::rig::{Arm, Gripper, LinkHealth, Rig, RigError, SensorStream};
-use crate::safety::{Limits, Tracker, step_size};
+use crate::safety::{Limits, Tracker};
 use crate::sensor::{Sample, Tk01};
 use link::{FreshHalt, HALT_BUDGET, LinkGuard, check_reported};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -346,7 +346,7 @@ fn robot_loop(
         // runs blind. A guarded caller never sends a far set-point, so this is the backstop for
         // unguarded use; the primary watchdog is the sample-time one in `safety`.
         if setpoint.is_some()
-            && step_size(&measured, &target) > 1.0
+            && measured.step_mm(&target) > 1.0
             && last_sample_at.elapsed() > backstop
         {
             fail(

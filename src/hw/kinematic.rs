@@ -6,7 +6,6 @@ use crate::pose::Pose;
 use crate::profile::Profile;
 use crate::rig::{Arm, Gripper, Rig, RigError, SensorStream};
 use crate::rng::Rng;
-use crate::safety::step_size;
 use crate::sensor::{Deflection, Sample, Tk01};
 
 pub struct KinematicRig {
@@ -56,7 +55,7 @@ impl KinematicRig {
 
 impl SensorStream for KinematicRig {
     fn next_sample(&mut self) -> Result<Sample, RigError> {
-        let d = step_size(&self.pose, &self.setpoint);
+        let d = self.pose.step_mm(&self.setpoint);
         let max = self.max_speed * self.period_s;
         self.pose = if d <= max {
             self.setpoint

@@ -53,7 +53,7 @@ pub(super) fn dispatch(s: &mut State, req: &Packet) -> (i32, Vec<Variant>) {
                 Some(p) => {
                     let from = s.rig.pose();
                     let to = from_cobotta(&p);
-                    let dist = from.distance_mm(&to).max(from.angle_diff_deg(&to) * 0.5);
+                    let dist = from.step_mm(&to);
                     let v = MOVE_SPEED_MM_S * s.ext_speed / 100.0;
                     s.plan = Some(Plan {
                         from,
@@ -154,16 +154,11 @@ pub(super) fn dispatch(s: &mut State, req: &Packet) -> (i32, Vec<Variant>) {
                     if !s.slave || s.error_stop {
                         return (E_INVALID_STATE, vec![]);
                     }
-                    match nums {
-                        Some(v) if v.len() == 7 && v.iter().all(|x| x.is_finite()) => {
-                            let p = Pose {
-                                x: v[0],
-                                y: v[1],
-                                z: v[2],
-                                rx: v[3],
-                                ry: v[4],
-                                rz: v[5],
-                            };
+                    let target = nums
+                        .filter(|v| v.len() == 7 && v[6].is_finite())
+                        .and_then(|v| Pose::from_slice(&v));
+                    match target {
+                        Some(p) => {
                             let now = s.samples as f64 * s.period_s;
                             let from = s
                                 .setpoint
@@ -202,15 +197,8 @@ pub fn parse_move(s: &str) -> Option<Pose> {
         .map(|x| x.trim().parse::<f64>())
         .collect::<Result<_, _>>()
         .ok()?;
-    if v.len() < 6 || v.iter().any(|x| !x.is_finite()) {
+    if v.iter().any(|x| !x.is_finite()) {
         return None;
     }
-    Some(Pose {
-        x: v[0],
-        y: v[1],
-        z: v[2],
-        rx: v[3],
-        ry: v[4],
-        rz: v[5],
-    })
+    Pose::from_slice(&v)
 }
