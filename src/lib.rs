@@ -28,6 +28,7 @@ pub mod rng;
 pub mod safety;
 pub mod sensor;
 pub mod sim;
+pub mod sync;
 pub mod trace;
 pub mod tui;
 pub mod tune;

@@ -31,6 +31,7 @@ use crate::profile::Profile;
 use crate::rig::{Arm, Gripper, LinkHealth, Rig, RigError, SensorStream};
 use crate::safety::{Limits, Tracker};
 use crate::sensor::{Sample, Tk01};
+use crate::sync::lock;
 use link::{FreshHalt, HALT_BUDGET, LinkGuard, check_reported};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender, channel};
@@ -75,13 +76,6 @@ pub struct CobottaRig {
     stop: Arc<AtomicBool>,
     describe: String,
     closed: bool,
-}
-
-fn lock(m: &Mutex<Shared>) -> std::sync::MutexGuard<'_, Shared> {
-    match m.lock() {
-        Ok(g) => g,
-        Err(p) => p.into_inner(),
-    }
 }
 
 impl CobottaRig {

@@ -11,6 +11,7 @@
 //! watchdog then halts the arm) and the process exits with status 130. So a signal always ends
 //! the process within about a second, whatever a thread is blocked on.
 
+use crate::sync::lock;
 use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Duration;
@@ -40,10 +41,7 @@ fn hooks() -> &'static Mutex<Vec<(u64, Kind, Hook)>> {
 
 fn subscribe(kind: Kind, f: Hook) -> Subscription {
     let id = NEXT_ID.fetch_add(1, Ordering::Relaxed);
-    match hooks().lock() {
-        Ok(mut h) => h.push((id, kind, f)),
-        Err(p) => p.into_inner().push((id, kind, f)),
-    }
+    lock(hooks()).push((id, kind, f));
     Subscription(id)
 }
 
@@ -53,11 +51,7 @@ pub struct Subscription(u64);
 
 impl Drop for Subscription {
     fn drop(&mut self) {
-        let mut h = match hooks().lock() {
-            Ok(h) => h,
-            Err(p) => p.into_inner(),
-        };
-        h.retain(|(id, _, _)| *id != self.0);
+        lock(hooks()).retain(|(id, _, _)| *id != self.0);
     }
 }
 
@@ -73,14 +67,11 @@ pub fn on_exit(f: impl Fn() + Send + Sync + 'static) -> Subscription {
 
 fn run(kind: Kind) {
     // Clone out first: a hook may subscribe or unsubscribe.
-    let list: Vec<Hook> = match hooks().lock() {
-        Ok(h) => h
-            .iter()
-            .filter(|(_, k, _)| *k == kind)
-            .map(|(_, _, f)| f.clone())
-            .collect(),
-        Err(_) => Vec::new(),
-    };
+    let list: Vec<Hook> = lock(hooks())
+        .iter()
+        .filter(|(_, k, _)| *k == kind)
+        .map(|(_, _, f)| f.clone())
+        .collect();
     for f in list {
         f();
     }

@@ -297,10 +297,7 @@ impl Tk01Stream {
     }
 
     pub fn health(&self) -> LinkHealth {
-        let g = match self.shared.0.lock() {
-            Ok(g) => g,
-            Err(p) => p.into_inner(),
-        };
+        let g = crate::sync::lock(&self.shared.0);
         let sum = |f: fn(&FingerSlot) -> u64| g.fingers.iter().map(f).sum::<u64>();
         let tm = &self.timing;
         let rate_hz = match (tm.first_t, tm.last_t) {

@@ -87,7 +87,7 @@ pub fn settled(
 ) -> Arc<Snapshot> {
     let key = pile_key(object, bins, sim);
     let cell = {
-        let mut map = cache().lock().unwrap_or_else(|e| e.into_inner());
+        let mut map = crate::sync::lock(cache());
         map.entry(key).or_default().clone()
     };
     cell.get_or_init(|| Arc::new(settle(object, bins, sim)))

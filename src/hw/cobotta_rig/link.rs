@@ -33,10 +33,7 @@ pub(super) struct FreshHalt {
 
 impl FreshHalt {
     pub(super) fn run(&self, budget: Duration) {
-        let mut done = match self.done.lock() {
-            Ok(g) => g,
-            Err(p) => p.into_inner(),
-        };
+        let mut done = crate::sync::lock(&self.done);
         if *done {
             return;
         }
