@@ -30,5 +30,6 @@ pub mod sensor;
 pub mod sim;
 pub mod sync;
 pub mod trace;
+pub mod trapezoid;
 pub mod tui;
 pub mod tune;

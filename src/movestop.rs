@@ -2,12 +2,13 @@
 //! the set speed, travel the distance, stop — and record the six channels while the fingertips
 //! (and whatever they hold) ring on the compliant sheets. Rig-independent.
 
-use crate::motion::{Trapezoid, dwell};
+use crate::motion::dwell;
 use crate::pose::Pose;
 use crate::profile::{Axis, MoveStopSection};
 use crate::rig::{Rig, RigError};
 use crate::sensor::Sample;
 use crate::trace::Trace;
+use crate::trapezoid::Trapezoid;
 
 /// Run the move-and-stop from the hand's current pose. The trace starts at the first sample of
 /// the move and lasts `window_s`; `on_sample` sees every sample including the quiet lead-in.

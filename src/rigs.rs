@@ -1,6 +1,9 @@
 //! Opens the rig a profile names — the physics simulation or the COBOTTA — behind the safety
 //! guard, so every caller (CLI, TUI, campaigns, bench, the virtual COBOTTA's backing rig) gets
-//! the same checks on every rig. Nothing else constructs a rig that moves.
+//! the same checks on every rig. Nothing else constructs a rig that moves. [`kinematic`] is the
+//! physics-free arm for tests and the virtual COBOTTA.
+
+pub mod kinematic;
 
 use crate::profile::{Profile, RigKind};
 use crate::rig::Rig;
@@ -59,10 +62,7 @@ pub fn open_backing(profile: &Profile, backing: Backing) -> Result<Box<dyn Rig>,
     Ok(match backing {
         Backing::Sim => Box::new(open_sim(profile)?),
         Backing::Kinematic => {
-            let rig = crate::hw::kinematic::KinematicRig::new(
-                profile,
-                crate::hw::kinematic::KinematicRig::home(profile),
-            );
+            let rig = kinematic::KinematicRig::new(profile, kinematic::KinematicRig::home(profile));
             Box::new(Guarded::new(rig, profile))
         }
     })

@@ -5,9 +5,9 @@
 //! detectable. Bounds are generous (3 s of slack) for a loaded 2-core machine.
 
 use ffpick::hw::bcap::E_FAIL;
-use ffpick::hw::kinematic::KinematicRig;
 use ffpick::hw::virtual_cobotta::{FaultPlan, Misbehave, Options, VirtualCobotta};
 use ffpick::profile::Profile;
+use ffpick::rigs::kinematic::KinematicRig;
 use nix::sys::signal::{Signal, kill};
 use nix::unistd::Pid;
 use std::net::TcpListener;

@@ -10,10 +10,10 @@
 use ffpick::hw::CobottaRig;
 use ffpick::hw::bcap::E_FAIL;
 use ffpick::hw::cobotta::SLAVE_CYCLE;
-use ffpick::hw::kinematic::KinematicRig;
 use ffpick::hw::virtual_cobotta::{FaultPlan, Misbehave, Options, VirtualCobotta};
 use ffpick::profile::Profile;
 use ffpick::rig::{Arm, Rig, RigError, SensorStream};
+use ffpick::rigs::kinematic::KinematicRig;
 use ffpick::safety::{Guarded, Limits};
 use std::net::TcpListener;
 use std::time::{Duration, Instant};

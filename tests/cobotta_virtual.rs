@@ -6,11 +6,11 @@
 use ffpick::hw::CobottaRig;
 use ffpick::hw::bcap::E_FAIL;
 use ffpick::hw::cobotta::{Session, from_cobotta, to_cobotta};
-use ffpick::hw::kinematic::KinematicRig;
 use ffpick::hw::virtual_cobotta::{FaultPlan, Options, VirtualCobotta};
 use ffpick::pose::Pose;
 use ffpick::profile::Profile;
 use ffpick::rig::{Arm, Gripper, Rig, RigError, SensorStream};
+use ffpick::rigs::kinematic::KinematicRig;
 use ffpick::safety::{Guarded, Limits};
 use std::net::TcpListener;
 use std::sync::atomic::Ordering;

@@ -2,11 +2,11 @@
 //! mass — for tests and benchmarks that must not depend on the physics simulation. They are a
 //! stand-in with the right shape (length, rate, channels, quantisation), not a model of the rig.
 
-use crate::motion::Trapezoid;
 use crate::profile::Profile;
 use crate::rig::GraspPose;
 use crate::rng::Rng;
 use crate::trace::Trace;
+use crate::trapezoid::Trapezoid;
 
 /// Ringing frequency for a class, Hz: ≈ 20 Hz empty, lower as bolts load the fingertip.
 pub fn ring_hz(count: u32) -> f64 {

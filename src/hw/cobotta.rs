@@ -20,6 +20,13 @@ pub const SLAVE_POSE_OVERWRITE: i32 = 0x201;
 /// The controller's fixed slave cycle.
 pub const SLAVE_CYCLE: Duration = Duration::from_millis(8);
 
+/// The electric gripper: HandMoveA speed 100 % and HandMoveH force 100 % (assumption); the real
+/// rig scales its commands by these and the virtual controller its jaws.
+pub const HAND_MAX_SPEED_MM_S: f64 = 100.0;
+pub const HAND_MAX_FORCE_N: f64 = 20.0;
+/// Jaw stroke of the electric gripper, mm (assumption, used as the fully open width).
+pub const JAW_STROKE_MM: f64 = 30.0;
+
 fn flip() -> UnitQuaternion<f64> {
     UnitQuaternion::from_euler_angles(std::f64::consts::PI, 0.0, 0.0)
 }

@@ -22,10 +22,9 @@ mod link;
 
 use super::HwError;
 use super::bcap::BcapError;
-use super::cobotta::{SLAVE_CYCLE, Session};
+use super::cobotta::{HAND_MAX_FORCE_N, HAND_MAX_SPEED_MM_S, SLAVE_CYCLE, Session};
 use super::signals;
 use super::tk01::Tk01Stream;
-use super::virtual_cobotta::{HAND_MAX_FORCE_N, HAND_MAX_SPEED_MM_S};
 use crate::pose::Pose;
 use crate::profile::Profile;
 use crate::rig::{Arm, Gripper, LinkHealth, Rig, RigError, SensorStream};

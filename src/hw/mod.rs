@@ -5,7 +5,6 @@
 pub mod bcap;
 pub mod cobotta;
 pub mod cobotta_rig;
-pub mod kinematic;
 pub mod pty;
 pub mod signals;
 pub mod tk01;

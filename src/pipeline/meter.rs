@@ -73,9 +73,9 @@ impl Rig for Meter<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::hw::kinematic::KinematicRig;
     use crate::profile::Profile;
     use crate::rig::GraspPose;
+    use crate::rigs::kinematic::KinematicRig;
 
     /// The kinematic rig, logging the calls whose default would hide a missing forward.
     struct Spy {

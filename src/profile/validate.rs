@@ -321,7 +321,7 @@ impl RawProfile {
         c.non_negative("move_stop.pre_s", m.pre_s);
         c.within("move_stop.window_s", m.window_s, 0.1, 10.0);
         let move_s =
-            crate::motion::Trapezoid::new(m.distance_mm, m.speed_mm_s, m.accel_mm_s2).duration();
+            crate::trapezoid::Trapezoid::new(m.distance_mm, m.speed_mm_s, m.accel_mm_s2).duration();
         if m.window_s < move_s {
             c.fail(
                 "move_stop.window_s",

@@ -48,7 +48,7 @@ pub fn staged_movestop(
 /// Time from the trace start at which the hand has stopped (trapezoid end plus tracking lag).
 pub fn stop_time(p: &Profile) -> f64 {
     let m = p.move_stop();
-    ffpick::motion::Trapezoid::new(m.distance_mm, m.speed_mm_s, m.accel_mm_s2).duration() + 0.03
+    ffpick::trapezoid::Trapezoid::new(m.distance_mm, m.speed_mm_s, m.accel_mm_s2).duration() + 0.03
 }
 
 /// Mean of t21 and t22 (both fingers ring together on the move).

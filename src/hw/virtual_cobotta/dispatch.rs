@@ -1,14 +1,13 @@
 //! The b-CAP subset the virtual COBOTTA answers: one request in, one HRESULT and reply out.
 
-use super::{
-    HAND_MAX_FORCE_N, HAND_MAX_SPEED_MM_S, MOVE_ACCEL_MM_S2, MOVE_SPEED_MM_S, Plan, SlaveTarget,
-    State,
-};
+use super::{MOVE_ACCEL_MM_S2, MOVE_SPEED_MM_S, Plan, SlaveTarget, State};
 use crate::hw::bcap::codec::{Packet, Variant};
 use crate::hw::bcap::{E_INVALID_STATE, E_INVALIDARG, E_NOTIMPL, Func, S_OK};
-use crate::hw::cobotta::{from_cobotta, pose7, to_cobotta};
-use crate::motion::Trapezoid;
+use crate::hw::cobotta::{
+    HAND_MAX_FORCE_N, HAND_MAX_SPEED_MM_S, JAW_STROKE_MM, from_cobotta, pose7, to_cobotta,
+};
 use crate::pose::Pose;
+use crate::trapezoid::Trapezoid;
 
 pub(super) fn call_name(req: &Packet) -> String {
     let f = Func::from_id(req.id).map(|f| f.name()).unwrap_or("unknown");
@@ -87,10 +86,7 @@ pub(super) fn dispatch(s: &mut State, req: &Packet) -> (i32, Vec<Variant>) {
                     let r = if nums[1] != 0.0 {
                         s.rig.grip(force, HAND_MAX_SPEED_MM_S * 0.2)
                     } else {
-                        s.rig.open_to(
-                            crate::hw::kinematic::JAW_STROKE_MM,
-                            HAND_MAX_SPEED_MM_S * 0.2,
-                        )
+                        s.rig.open_to(JAW_STROKE_MM, HAND_MAX_SPEED_MM_S * 0.2)
                     };
                     match r {
                         Ok(()) => (S_OK, vec![]),

@@ -19,9 +19,9 @@ use super::HwError;
 use super::cobotta::SLAVE_CYCLE;
 use super::pty::Pty;
 use super::tk01::format_frame;
-use crate::motion::Trapezoid;
 use crate::pose::Pose;
 use crate::rig::Rig;
+use crate::trapezoid::Trapezoid;
 use std::collections::VecDeque;
 use std::net::{SocketAddr, TcpListener};
 use std::path::PathBuf;
@@ -29,9 +29,6 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-/// Gripper of the virtual controller: HandMoveA speed 100 % and HandMoveH force 100 % (assumption).
-pub const HAND_MAX_SPEED_MM_S: f64 = 100.0;
-pub const HAND_MAX_FORCE_N: f64 = 20.0;
 /// Robot_Move at ExtSpeed 100 % (assumption).
 pub const MOVE_SPEED_MM_S: f64 = 150.0;
 pub const MOVE_ACCEL_MM_S2: f64 = 1000.0;

@@ -1,7 +1,11 @@
-//! A tiny kinematic rig: the hand follows its set-point within a speed limit, the jaws move at the
-//! commanded speed, the sensors read an unloaded sheet plus seeded noise. It backs the virtual
-//! COBOTTA in tests (and until the physics simulation is available) — no bolts, no contacts.
+//! A kinematic rig: an arm in free space. The hand follows its set-point within the profile's
+//! speed limit, the jaws move at the commanded speed, the sensors read an unloaded sheet plus
+//! seeded noise — no bolts, no contacts, no physics. It backs the virtual COBOTTA when asked for
+//! ([`super::Backing::Kinematic`]) and stands in for an arm in tests of the b-CAP link and the
+//! wrappers. (The tests' pile rig, `tests/kinrig`, adds a toy pile and ringing on top of the same
+//! idea for the pipeline tests.)
 
+use crate::hw::cobotta::JAW_STROKE_MM;
 use crate::pose::Pose;
 use crate::profile::Profile;
 use crate::rig::{Arm, Gripper, Rig, RigError, SensorStream};
@@ -21,9 +25,6 @@ pub struct KinematicRig {
     jaw_speed: f64,
     pub halts: u64,
 }
-
-/// Jaw stroke of the COBOTTA's electric gripper, mm (assumption, used as the fully open width).
-pub const JAW_STROKE_MM: f64 = 30.0;
 
 impl KinematicRig {
     pub fn new(profile: &Profile, start: Pose) -> KinematicRig {
