@@ -89,19 +89,6 @@ fn fmt_value(v: f64) -> String {
     }
 }
 
-/// Median wall time of `f` in seconds over `reps` runs (after one warm-up run).
-pub fn median_secs(reps: usize, mut f: impl FnMut()) -> f64 {
-    f();
-    let mut times: Vec<f64> = (0..reps.max(1))
-        .map(|_| {
-            let t = Instant::now();
-            f();
-            t.elapsed().as_secs_f64()
-        })
-        .collect();
-    median(&mut times)
-}
-
 pub fn median(xs: &mut [f64]) -> f64 {
     xs.sort_by(|a, b| a.total_cmp(b));
     let n = xs.len();

@@ -41,7 +41,7 @@ impl Limits {
     }
 
     /// Is a position inside the workspace box?
-    pub fn inside(&self, p: &Pose) -> bool {
+    fn inside(&self, p: &Pose) -> bool {
         let v = [p.x, p.y, p.z];
         (0..3).all(|i| {
             v[i].is_finite() && v[i] >= self.workspace_min_mm[i] && v[i] <= self.workspace_max_mm[i]
@@ -146,17 +146,6 @@ impl<R: Rig> Guarded<R> {
     pub fn inner_mut(&mut self) -> &mut R {
         &mut self.inner
     }
-    pub fn into_inner(self) -> R {
-        self.inner
-    }
-    pub fn limits(&self) -> &Limits {
-        &self.lim
-    }
-
-    /// The latched fault, if the guard halted the arm.
-    pub fn fault(&self) -> Option<&RigError> {
-        self.fault.as_ref()
-    }
 
     fn resync(&mut self) {
         self.tracker = None;
@@ -166,7 +155,7 @@ impl<R: Rig> Guarded<R> {
     }
 
     /// Is the arm (its forwarded set-point) moving?
-    pub fn moving(&self) -> bool {
+    fn moving(&self) -> bool {
         match (&self.tracker, &self.target, &self.forwarded) {
             (Some(t), Some(target), Some(fwd)) => {
                 t.speed > 1e-9 || fwd.step_mm(target) > 1e-9 || t.base.step_mm(fwd) > 1e-9

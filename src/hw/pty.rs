@@ -43,11 +43,6 @@ impl Pty {
         }
     }
 
-    /// Make `link` a symlink to this pty (replacing an earlier symlink, never a regular file).
-    pub fn link_as(&self, link: &Path) -> Result<(), HwError> {
-        Pty::link_at(&self.path, link)
-    }
-
     /// Make `link` a symlink to `target`. An existing symlink is replaced only when it is stale
     /// (its pty is gone); one that leads to a live pty belongs to another running instance and
     /// is refused, as is anything that is not a symlink.

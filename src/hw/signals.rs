@@ -115,11 +115,6 @@ pub fn install() -> bool {
     })
 }
 
-/// Request a safe stop without a signal (no backstop exit).
-pub fn request_stop() {
-    STOP.store(true, Ordering::SeqCst);
-}
-
 pub fn stop_requested() -> bool {
     STOP.load(Ordering::SeqCst)
 }

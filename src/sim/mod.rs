@@ -240,28 +240,6 @@ impl SimRig {
         self.bolts.extend_from_slice(handles);
     }
 
-    /// Raw impulses of both sheet joints (debugging the gripper force model).
-    pub fn joint_impulses(&self) -> [[f32; 6]; 2] {
-        self.hand.joints.map(|j| {
-            self.world
-                .impulse_joints
-                .get(j)
-                .map_or([0.0; 6], |j| j.impulses)
-        })
-    }
-
-    /// Bolts awake (dynamic, not sleeping) and frozen (fixed), for speed reports.
-    pub fn bolt_states(&self) -> (usize, usize) {
-        let b = &self.world.bodies;
-        let awake = self
-            .bolts
-            .iter()
-            .filter(|&&h| b[h].is_dynamic() && !b[h].is_sleeping())
-            .count();
-        let fixed = self.bolts.iter().filter(|&&h| b[h].is_fixed()).count();
-        (awake, fixed)
-    }
-
     /// Handles of every bolt in the world (pile, then staged).
     pub fn bolt_handles(&self) -> &[RigidBodyHandle] {
         &self.bolts

@@ -187,11 +187,6 @@ impl BcapClient {
         self.broken.as_deref()
     }
 
-    /// The serial number the next request will carry.
-    pub fn next_serial(&self) -> u16 {
-        self.serial
-    }
-
     /// Set the next serial number (0 is not a valid serial and becomes 1).
     pub fn set_next_serial(&mut self, serial: u16) {
         self.serial = serial.max(1);
