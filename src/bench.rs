@@ -11,7 +11,7 @@ pub struct Entry {
     pub name: String,
     pub value: f64,
     pub unit: String,
-    /// The goal from the issue, as text ("< 2000 ns"), if there is one.
+    /// The speed goal the figure is measured against, as text ("< 2000 ns"), if it has one.
     pub target: Option<String>,
     /// Whether the goal is met (None without a goal).
     pub met: Option<bool>,

@@ -479,9 +479,10 @@ mod tests {
         );
         assert_eq!(g.inner().halts, 1);
         assert_eq!(g.stats.watchdog_halts, 1);
-        // Latched: nothing moves until the next task.
-        assert!(g.servo(from).is_err());
-        assert!(g.next_sample().is_err());
+        // Latched: nothing moves until the next task, and every call says why.
+        assert_eq!(g.servo(from), Err(e.clone()));
+        assert_eq!(g.next_sample().map(|s| s.seq), Err(e.clone()));
+        assert_eq!(g.open_to(10.0, 10.0), Err(e));
         g.begin_task(2).unwrap();
         g.servo(from).unwrap();
         g.next_sample().unwrap();
@@ -514,7 +515,8 @@ mod tests {
                 break;
             }
         }
-        assert!(matches!(err, Some(RigError::Watchdog(_))), "{err:?}");
+        // The repeat carries the previous sample's time: a gap of 0 ms, stale all the same.
+        assert_eq!(err, Some(RigError::Watchdog(0.0)));
         assert_eq!(g.inner().halts, 1);
     }
 

@@ -6,7 +6,7 @@ mod kinrig;
 use ffpick::campaign::{CampaignControl, TaskRecord};
 use ffpick::counting::CountEstimator;
 use ffpick::profile::Profile;
-use ffpick::records::{self, Manifest, Start};
+use ffpick::records::{self, Manifest, RecordError, Start};
 use ffpick::rig::Rig;
 use kinrig::{FreqEstimator, KinRig, small};
 use std::path::{Path, PathBuf};
@@ -174,20 +174,28 @@ fn replay_passes_a_clean_record_and_names_the_first_tampered_task() {
     assert_eq!((m.index, m.field.as_str()), (3, "time_s"), "{m}");
     assert_eq!(v.matched, 3);
 
-    // A replay with another model is refused rather than reported as a mismatch.
-    struct Other;
+    // A replay with another model is refused rather than reported as a mismatch — even one that
+    // counts exactly like the record's, so only the model-hash check can refuse it.
+    struct Other(FreqEstimator);
     impl CountEstimator for Other {
         fn estimate(
             &self,
-            _: &ffpick::trace::Trace,
+            t: &ffpick::trace::Trace,
         ) -> Result<ffpick::counting::CountEstimate, String> {
-            Err("unused".into())
+            self.0.estimate(t)
         }
         fn model_hash(&self) -> String {
             "other".into()
         }
     }
-    assert!(records::replay(&rec, Some(&Other), &factory(&p), 1, &CampaignControl::new()).is_err());
+    let other = Other(FreqEstimator::new(&p));
+    match records::replay(&rec, Some(&other), &factory(&p), 1, &CampaignControl::new()) {
+        Err(RecordError::Invalid(msg)) => assert_eq!(
+            msg,
+            "the record was made with model freq-test-estimator but the model given is other"
+        ),
+        other => panic!("a replay with another model was not refused: {other:?}"),
+    }
 }
 
 #[test]

@@ -45,12 +45,19 @@ fn samples_are_readable_files_and_load_back() {
     );
     assert_eq!(again.entries()[0].labels, labels);
 
-    let e = Dataset::open(&root, "nope").unwrap_err().to_string();
+    let e = Dataset::open(&root, "nope").unwrap_err();
     assert!(
-        e.contains("not found") && e.contains("ffpick capture"),
+        matches!(&e, ffpick::dataset::DatasetError::NotFound { name, .. } if name == "nope"),
         "{e}"
     );
-    assert!(ds.append(&tr, &Labels::new(&p, 3, None, "x")).is_err());
+    assert!(
+        e.to_string().contains("ffpick capture --dataset nope"),
+        "{e}"
+    );
+    assert!(matches!(
+        ds.append(&tr, &Labels::new(&p, 3, None, "x")),
+        Err(ffpick::dataset::DatasetError::BadCount(3))
+    ));
 }
 
 #[test]

@@ -155,39 +155,19 @@ impl SensorStream for Liar {
         self.1 = self.1.wrapping_mul(1_103_515_245).wrapping_add(12_345);
         self.0.next_sample()
     }
+    ffpick::forward_rig!(self.0 => link_health);
 }
 impl Arm for Liar {
-    fn servo(&mut self, t: Pose) -> Result<(), RigError> {
-        self.0.servo(t)
-    }
-    fn pose(&self) -> Pose {
-        self.0.pose()
-    }
-    fn halt(&mut self) -> Result<(), RigError> {
-        self.0.halt()
-    }
+    ffpick::forward_rig!(self.0 => Arm);
 }
 impl Gripper for Liar {
-    fn open_to(&mut self, w: f64, v: f64) -> Result<(), RigError> {
-        self.0.open_to(w, v)
-    }
-    fn grip(&mut self, f: f64, v: f64) -> Result<(), RigError> {
-        self.0.grip(f, v)
-    }
-    fn jaw_width(&self) -> f64 {
-        self.0.jaw_width()
-    }
-    fn jaws_busy(&self) -> bool {
-        self.0.jaws_busy()
-    }
+    ffpick::forward_rig!(self.0 => Gripper);
 }
 impl Rig for Liar {
     fn describe(&self) -> String {
         "liar".into()
     }
-    fn begin_task(&mut self, s: u64) -> Result<(), RigError> {
-        self.0.begin_task(s)
-    }
+    ffpick::forward_rig!(self.0 => begin_task, stage_grasp, shutdown);
     fn ground_truth(&self) -> Option<GroundTruth> {
         Some(GroundTruth {
             held: self.1 % 4,

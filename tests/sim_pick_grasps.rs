@@ -1,7 +1,7 @@
 //! Where blind picks hold bolts in the fingertips, against where staged grasps put them: the
 //! staged dataset stands in for real picks only if its contact heights cover theirs.
 //! `FFPICK_PICK_TASKS=N cargo test --release --test sim_pick_grasps -- --nocapture` prints the
-//! measurement over N tasks (default 1).
+//! measurement over N tasks (default 3).
 
 mod common;
 use common::*;
@@ -9,10 +9,8 @@ use ffpick::counting::{CountEstimate, CountEstimator};
 use ffpick::estimate::features::{FeatureExtractor, FeatureSpec};
 use ffpick::movestop::move_and_stop;
 use ffpick::pipeline::run_task;
-use ffpick::pose::Pose;
 use ffpick::profile::Profile;
-use ffpick::rig::{Arm, GraspPose, Gripper, GroundTruth, Rig, RigError, SensorStream};
-use ffpick::sensor::Sample;
+use ffpick::rig::{Arm, GraspPose, Gripper, GroundTruth, Rig, SensorStream};
 use ffpick::sim::SimRig;
 use ffpick::sim::inhand::{HeldBolt, held_in_hand};
 use ffpick::trace::Trace;
@@ -43,42 +41,16 @@ struct Probe {
     seen: Mutex<Vec<(Vec<HeldBolt>, Option<Trace>)>>,
 }
 impl SensorStream for Probe {
-    fn next_sample(&mut self) -> Result<Sample, RigError> {
-        self.rig.next_sample()
-    }
+    ffpick::forward_rig!(self.rig => SensorStream);
 }
 impl Arm for Probe {
-    fn servo(&mut self, t: Pose) -> Result<(), RigError> {
-        self.rig.servo(t)
-    }
-    fn pose(&self) -> Pose {
-        self.rig.pose()
-    }
-    fn halt(&mut self) -> Result<(), RigError> {
-        self.rig.halt()
-    }
+    ffpick::forward_rig!(self.rig => Arm);
 }
 impl Gripper for Probe {
-    fn open_to(&mut self, w: f64, s: f64) -> Result<(), RigError> {
-        self.rig.open_to(w, s)
-    }
-    fn grip(&mut self, f: f64, s: f64) -> Result<(), RigError> {
-        self.rig.grip(f, s)
-    }
-    fn jaw_width(&self) -> f64 {
-        self.rig.jaw_width()
-    }
-    fn jaws_busy(&self) -> bool {
-        self.rig.jaws_busy()
-    }
+    ffpick::forward_rig!(self.rig => Gripper);
 }
 impl Rig for Probe {
-    fn describe(&self) -> String {
-        self.rig.describe()
-    }
-    fn begin_task(&mut self, s: u64) -> Result<(), RigError> {
-        self.rig.begin_task(s)
-    }
+    ffpick::forward_rig!(self.rig => describe, begin_task, stage_grasp, shutdown);
     fn ground_truth(&self) -> Option<GroundTruth> {
         let held = held_in_hand(&self.rig);
         if !held.is_empty() {

@@ -1,6 +1,7 @@
-//! b-CAP wire format: VARIANT arguments and packets, all little-endian (see the summary of
-//! the public protocol). Decoding never panics: every length is checked against what is left
-//! before anything is allocated or sliced.
+//! b-CAP wire format (DENSO's public protocol), all little-endian: a packet is SOH, its total
+//! length (u32), serial (u16), reserved (u16), function id or HRESULT (i32), argument count (u16),
+//! the VARIANT arguments, EOT. Decoding never panics: every length is checked against what is
+//! left before anything is allocated or sliced.
 
 /// VARTYPE codes used by the subset ffpick speaks.
 pub const VT_EMPTY: u16 = 0;
