@@ -2,52 +2,36 @@
 //! physics simulation): the campaign runner, the pipeline, the safety guard, the b-CAP session and
 //! the TK-01 serial driver, all real, on loopback and pseudo-terminals. Runs in real time.
 
+mod common;
+
+use common::cobotta::{SLACK_WATCHDOG_MS, cobotta_profile, serve};
 use ffpick::campaign::{self, CampaignControl, TaskRecord};
 use ffpick::hw::CobottaRig;
-use ffpick::hw::virtual_cobotta::{Options, VirtualCobotta};
+use ffpick::hw::virtual_cobotta::Options;
 use ffpick::pipeline::TaskEnd;
-use ffpick::profile::Profile;
 use ffpick::rig::Rig;
 use ffpick::safety::{Guarded, Limits};
 use ffpick::sim::SimRig;
-use std::net::TcpListener;
 use std::time::Instant;
 
 #[test]
 fn three_tasks_through_the_virtual_cobotta() {
-    let base = Profile::load("profiles/m6-cobotta.toml").unwrap();
-    let server = VirtualCobotta::start(
-        TcpListener::bind("127.0.0.1:0").unwrap(),
-        Box::new(SimRig::new(&base).unwrap()),
-        base.period_s(),
-        Options::default(),
-    )
-    .unwrap();
-    let addr = server.addr().to_string();
-    let ports = server.pty_paths().clone();
-    let profile = base
-        .edited(|raw| {
-            let c = raw.rig.cobotta.as_mut().unwrap();
-            c.bcap_addr = addr;
-            c.sensor_ports = [
-                ports[0].display().to_string(),
-                ports[1].display().to_string(),
-            ];
-            raw.campaign.trials = 3;
-            // The 5-DoF-only condition of Table II: no trained model needed in CI.
-            raw.campaign.estimation = false;
-            raw.campaign.max_attempts = 2;
-            raw.campaign.task_budget_s = 40.0;
-        })
-        .unwrap();
+    let base = cobotta_profile();
+    let sim = Box::new(SimRig::new(&base).unwrap());
+    let (server, profile) = serve(&base, sim, Options::default(), |raw| {
+        raw.campaign.trials = 3;
+        // The 5-DoF-only condition of Table II: no trained model needed in CI.
+        raw.campaign.estimation = false;
+        raw.campaign.max_attempts = 2;
+        raw.campaign.task_budget_s = 40.0;
+    });
     let factory = {
         let profile = profile.clone();
         move || -> Result<Box<dyn Rig>, String> {
-            // A shared CI machine deschedules threads for tens of ms: a watchdog with slack, see
-            // tests/cobotta_virtual.rs.
-            let rig = CobottaRig::connect_with(&profile, 1000.0).map_err(|e| e.to_string())?;
+            let rig =
+                CobottaRig::connect_with(&profile, SLACK_WATCHDOG_MS).map_err(|e| e.to_string())?;
             let lim = Limits {
-                watchdog_ms: 1000.0,
+                watchdog_ms: SLACK_WATCHDOG_MS,
                 ..Limits::from_profile(&profile)
             };
             Ok(Box::new(Guarded::with_limits(rig, lim)))

@@ -4,13 +4,13 @@
 //! campaign record intact, and the process gone about a second after the fault became
 //! detectable. Bounds are generous (3 s of slack) for a loaded 2-core machine.
 
+mod common;
+
+use common::cobotta::{cobotta_profile, kinematic, serve};
 use ffpick::hw::bcap::E_FAIL;
 use ffpick::hw::virtual_cobotta::{FaultPlan, Misbehave, Options, VirtualCobotta};
-use ffpick::profile::Profile;
-use ffpick::rigs::kinematic::KinematicRig;
 use nix::sys::signal::{Signal, kill};
 use nix::unistd::Pid;
-use std::net::TcpListener;
 use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -18,32 +18,17 @@ use std::time::{Duration, Instant};
 const SLACK: Duration = Duration::from_secs(3);
 
 fn start(faults: FaultPlan, name: &str) -> (VirtualCobotta, PathBuf, PathBuf) {
-    let base = Profile::load("profiles/m6-cobotta.toml").unwrap();
-    let server = VirtualCobotta::start(
-        TcpListener::bind("127.0.0.1:0").unwrap(),
-        Box::new(KinematicRig::new(&base, KinematicRig::home(&base))),
-        base.period_s(),
-        Options {
-            faults,
-            ..Options::default()
-        },
-    )
-    .unwrap();
-    let ports = server.pty_paths().clone();
-    let p = base
-        .edited(|raw| {
-            let c = raw.rig.cobotta.as_mut().unwrap();
-            c.bcap_addr = server.addr().to_string();
-            c.sensor_ports = [
-                ports[0].display().to_string(),
-                ports[1].display().to_string(),
-            ];
-            // The profile's loosest sensor watchdog: a loaded machine deschedules threads.
-            raw.safety.watchdog_ms = 50.0;
-            raw.campaign.trials = 1000;
-            raw.campaign.estimation = false;
-        })
-        .unwrap();
+    let base = cobotta_profile();
+    let options = Options {
+        faults,
+        ..Options::default()
+    };
+    let (server, p) = serve(&base, kinematic(&base), options, |raw| {
+        // The profile's loosest sensor watchdog: a loaded machine deschedules threads.
+        raw.safety.watchdog_ms = 50.0;
+        raw.campaign.trials = 1000;
+        raw.campaign.estimation = false;
+    });
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("signals-{name}"));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();

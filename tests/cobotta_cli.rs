@@ -1,41 +1,22 @@
 //! `ffpick sim-cobotta` end to end: start it as a process, point a copy of the cobotta profile at
 //! the address and symlinks it prints, drive the real client through it, stop it with SIGTERM.
 
-use ffpick::hw::CobottaRig;
+mod common;
+
+use common::cobotta::{profile_with_links, slack_guarded, spawn_sim_cobotta};
 use ffpick::profile::Profile;
 use ffpick::rig::{Arm, Rig, SensorStream};
-use ffpick::safety::{Guarded, Limits};
 use nix::sys::signal::{Signal, kill};
 use nix::unistd::Pid;
 use std::io::{BufRead, BufReader};
-use std::process::{Command, Stdio};
+use std::process::Stdio;
 
 #[test]
 fn sim_cobotta_serves_the_cobotta_profile_through_its_symlinks() {
     let dir = std::env::temp_dir().join(format!("ffpick-simcobotta-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let links = [dir.join("tk01-1"), dir.join("tk01-2")];
-    let text = std::fs::read_to_string("profiles/m6-cobotta.toml")
-        .unwrap()
-        .replace("/tmp/ffpick-tk01-1", &links[0].display().to_string())
-        .replace("/tmp/ffpick-tk01-2", &links[1].display().to_string());
-    let profile_path = dir.join("cobotta.toml");
-    std::fs::write(&profile_path, &text).unwrap();
-
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ffpick"))
-        .args([
-            "sim-cobotta",
-            "--backing",
-            "kinematic",
-            "--listen",
-            "127.0.0.1:0",
-        ])
-        .arg("--profile")
-        .arg(&profile_path)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    let (text, profile_path, links) = profile_with_links(&dir);
+    let mut child = spawn_sim_cobotta(&profile_path, Stdio::null());
     let mut out = BufReader::new(child.stdout.take().unwrap());
     let mut lines = Vec::new();
     let mut addr = String::new();
@@ -62,14 +43,8 @@ fn sim_cobotta_serves_the_cobotta_profile_through_its_symlinks() {
         &profile_path,
     )
     .unwrap();
-    // CI machines are shared: a watchdog with slack, see tests/cobotta_virtual.rs.
-    let mut rig = Guarded::with_limits(
-        CobottaRig::connect_with(&profile, 250.0).unwrap(),
-        Limits {
-            watchdog_ms: 250.0,
-            ..Limits::from_profile(&profile)
-        },
-    );
+    // CI machines are shared: a watchdog with slack (see common::cobotta::SLACK_WATCHDOG_MS).
+    let mut rig = slack_guarded(&profile, 250.0);
     let to = rig.pose().translated_local(0.0, 0.0, 5.0);
     rig.servo(to).unwrap();
     // Until the slave cycle has delivered the last set-point (bounded: a busy machine is slow).

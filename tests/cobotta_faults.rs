@@ -7,60 +7,35 @@
 //!
 //! Time bounds are generous (3 s where the design needs ≲ 1 s) for a loaded 2-core machine.
 
+mod common;
+
+use common::cobotta::{SLACK_WATCHDOG_MS, cobotta_profile, kinematic, serve, slack_guarded};
 use ffpick::hw::CobottaRig;
 use ffpick::hw::bcap::E_FAIL;
 use ffpick::hw::cobotta::SLAVE_CYCLE;
 use ffpick::hw::virtual_cobotta::{FaultPlan, Misbehave, Options, VirtualCobotta};
 use ffpick::profile::Profile;
 use ffpick::rig::{Arm, Rig, RigError, SensorStream};
-use ffpick::rigs::kinematic::KinematicRig;
-use ffpick::safety::{Guarded, Limits};
-use std::net::TcpListener;
+use ffpick::safety::Guarded;
 use std::time::{Duration, Instant};
 
-/// Watchdog slack for a loaded machine (the profile's 20 ms is tested in src/safety.rs).
-const SLACK_WATCHDOG_MS: f64 = 1000.0;
 const SLACK: Duration = Duration::from_secs(3);
 
 fn start(faults: FaultPlan) -> (VirtualCobotta, Profile) {
-    let base = Profile::load("profiles/m6-cobotta.toml").unwrap();
-    let rig = KinematicRig::new(&base, KinematicRig::home(&base));
-    let server = VirtualCobotta::start(
-        TcpListener::bind("127.0.0.1:0").unwrap(),
-        Box::new(rig),
-        base.period_s(),
-        Options {
-            faults,
-            ..Options::default()
-        },
-    )
-    .unwrap();
-    let addr = server.addr().to_string();
-    let ports = server.pty_paths().clone();
-    let profile = base
-        .edited(|raw| {
-            let c = raw.rig.cobotta.as_mut().unwrap();
-            c.bcap_addr = addr;
-            c.sensor_ports = [
-                ports[0].display().to_string(),
-                ports[1].display().to_string(),
-            ];
-            c.timeout_ms = 500;
-            c.keepalive_cap_ms = 1000;
-        })
-        .unwrap();
-    (server, profile)
+    let base = cobotta_profile();
+    let options = Options {
+        faults,
+        ..Options::default()
+    };
+    serve(&base, kinematic(&base), options, |raw| {
+        let c = raw.rig.cobotta.as_mut().unwrap();
+        c.timeout_ms = 500;
+        c.keepalive_cap_ms = 1000;
+    })
 }
 
 fn guarded(profile: &Profile) -> Guarded<CobottaRig> {
-    let lim = Limits {
-        watchdog_ms: SLACK_WATCHDOG_MS,
-        ..Limits::from_profile(profile)
-    };
-    Guarded::with_limits(
-        CobottaRig::connect_with(profile, SLACK_WATCHDOG_MS).unwrap(),
-        lim,
-    )
+    slack_guarded(profile, SLACK_WATCHDOG_MS)
 }
 
 /// The first log line starting with `prefix` at or after `from`.

@@ -2,14 +2,15 @@
 //! slave mode and read back through the TK-01 serial driver shows the fingertips ringing, exactly
 //! as the simulated rig does when driven directly.
 
-use ffpick::hw::CobottaRig;
-use ffpick::hw::virtual_cobotta::{Options, VirtualCobotta};
+mod common;
+
+use common::cobotta::{cobotta_profile, serve, slack_guarded};
+use ffpick::hw::virtual_cobotta::Options;
 use ffpick::movestop::move_and_stop;
 use ffpick::profile::Profile;
 use ffpick::rig::{Arm, Rig, SensorStream};
-use ffpick::safety::{Guarded, Limits};
+use ffpick::safety::Guarded;
 use ffpick::sim::SimRig;
-use std::net::TcpListener;
 
 fn spread(v: &[f64]) -> f64 {
     let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
@@ -19,35 +20,12 @@ fn spread(v: &[f64]) -> f64 {
 
 #[test]
 fn a_move_and_stop_through_the_virtual_cobotta_rings_the_fingers() {
-    let base = Profile::load("profiles/m6-cobotta.toml").unwrap();
-    let sim = SimRig::new(&base).unwrap();
-    let server = VirtualCobotta::start(
-        TcpListener::bind("127.0.0.1:0").unwrap(),
-        Box::new(sim),
-        base.period_s(),
-        Options::default(),
-    )
-    .unwrap();
-    let addr = server.addr().to_string();
-    let ports = server.pty_paths().clone();
-    let profile = base
-        .edited(|raw| {
-            let c = raw.rig.cobotta.as_mut().unwrap();
-            c.bcap_addr = addr;
-            c.sensor_ports = [
-                ports[0].display().to_string(),
-                ports[1].display().to_string(),
-            ];
-        })
-        .unwrap();
-    // Shared CI machine: a watchdog with slack, see tests/cobotta_virtual.rs.
-    let mut rig = Guarded::with_limits(
-        CobottaRig::connect_with(&profile, 250.0).unwrap(),
-        Limits {
-            watchdog_ms: 250.0,
-            ..Limits::from_profile(&profile)
-        },
-    );
+    let base = cobotta_profile();
+    let sim = Box::new(SimRig::new(&base).unwrap());
+    let (server, profile) = serve(&base, sim, Options::default(), |_| {});
+    // Shared CI machine: a watchdog with slack (see common::cobotta::SLACK_WATCHDOG_MS); 250 ms
+    // is enough for one move.
+    let mut rig = slack_guarded(&profile, 250.0);
     let start = rig.pose();
     let before = server.with_rig(|r| r.pose()).unwrap();
     assert!(start.distance_mm(&before) < 1e-6, "{start} vs {before}");

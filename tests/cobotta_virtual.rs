@@ -3,6 +3,9 @@
 //! the connection mid-move and one that answers with an error HRESULT. Each must end with the arm
 //! halted and a message that names the failed call.
 
+mod common;
+
+use common::cobotta::{SLACK_WATCHDOG_MS, cobotta_profile, kinematic, serve, slack_guarded};
 use ffpick::hw::CobottaRig;
 use ffpick::hw::bcap::E_FAIL;
 use ffpick::hw::cobotta::{Session, from_cobotta, to_cobotta};
@@ -10,45 +13,19 @@ use ffpick::hw::virtual_cobotta::{FaultPlan, Options, VirtualCobotta};
 use ffpick::pose::Pose;
 use ffpick::profile::Profile;
 use ffpick::rig::{Arm, Gripper, Rig, RigError, SensorStream};
-use ffpick::rigs::kinematic::KinematicRig;
-use ffpick::safety::{Guarded, Limits};
-use std::net::TcpListener;
+use ffpick::safety::Guarded;
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
-/// A shared 2-core CI machine deschedules threads for tens of ms; the profile's 20 ms watchdog is
-/// tested on its own (src/safety.rs and the backstop test below), here it must not pre-empt the
-/// faults. Profiles refuse more than 50 ms, so the slack is given to the rig and guard directly.
-const SLACK_WATCHDOG_MS: f64 = 1000.0;
-
 fn start(faults: FaultPlan) -> (VirtualCobotta, Profile) {
-    let base = Profile::load("profiles/m6-cobotta.toml").unwrap();
-    let listener = TcpListener::bind("127.0.0.1:0").unwrap();
-    let rig = KinematicRig::new(&base, KinematicRig::home(&base));
-    let server = VirtualCobotta::start(
-        listener,
-        Box::new(rig),
-        base.period_s(),
-        Options {
-            faults,
-            ..Options::default()
-        },
-    )
-    .unwrap();
-    let addr = server.addr().to_string();
-    let ports = server.pty_paths().clone();
-    let profile = base
-        .edited(|raw| {
-            let c = raw.rig.cobotta.as_mut().unwrap();
-            c.bcap_addr = addr;
-            c.sensor_ports = [
-                ports[0].display().to_string(),
-                ports[1].display().to_string(),
-            ];
-            c.timeout_ms = 500;
-        })
-        .unwrap();
-    (server, profile)
+    let base = cobotta_profile();
+    let options = Options {
+        faults,
+        ..Options::default()
+    };
+    serve(&base, kinematic(&base), options, |raw| {
+        raw.rig.cobotta.as_mut().unwrap().timeout_ms = 500;
+    })
 }
 
 /// The rig with [`SLACK_WATCHDOG_MS`], unguarded.
@@ -58,11 +35,7 @@ fn connect(profile: &Profile) -> CobottaRig {
 
 /// The rig with [`SLACK_WATCHDOG_MS`] behind the profile's other safety limits.
 fn guarded(profile: &Profile) -> Guarded<CobottaRig> {
-    let lim = Limits {
-        watchdog_ms: SLACK_WATCHDOG_MS,
-        ..Limits::from_profile(profile)
-    };
-    Guarded::with_limits(connect(profile), lim)
+    slack_guarded(profile, SLACK_WATCHDOG_MS)
 }
 
 /// Position of `needle` in the log at or after `from`.

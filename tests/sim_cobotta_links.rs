@@ -2,39 +2,18 @@
 //! links is refused and leaves them alone, an instance removes only the links it made, and a
 //! stale link left by a killed instance is replaced.
 
+mod common;
+
+use common::cobotta::{profile_with_links, spawn_sim_cobotta};
 use nix::sys::signal::{Signal, kill};
 use nix::unistd::Pid;
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use std::process::{Child, Stdio};
 use std::time::{Duration, Instant};
 
-fn profile_with_links(dir: &Path) -> (PathBuf, [PathBuf; 2]) {
-    let links = [dir.join("tk01-1"), dir.join("tk01-2")];
-    let text = std::fs::read_to_string("profiles/m6-cobotta.toml")
-        .unwrap()
-        .replace("/tmp/ffpick-tk01-1", &links[0].display().to_string())
-        .replace("/tmp/ffpick-tk01-2", &links[1].display().to_string());
-    let path = dir.join("cobotta.toml");
-    std::fs::write(&path, text).unwrap();
-    (path, links)
-}
-
 fn spawn(profile: &Path) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_ffpick"))
-        .args([
-            "sim-cobotta",
-            "--backing",
-            "kinematic",
-            "--listen",
-            "127.0.0.1:0",
-        ])
-        .arg("--profile")
-        .arg(profile)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap()
+    spawn_sim_cobotta(profile, Stdio::piped())
 }
 
 type Out = BufReader<std::process::ChildStdout>;
@@ -81,7 +60,7 @@ fn links_belong_to_the_instance_that_made_them() {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sim-cobotta-links");
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    let (profile, links) = profile_with_links(&dir);
+    let (_, profile, links) = profile_with_links(&dir);
 
     // A stale link from a killed instance is replaced.
     std::os::unix::fs::symlink("/nonexistent/pty", &links[0]).unwrap();

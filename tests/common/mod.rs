@@ -1,6 +1,7 @@
 //! Shared helpers of the simulation tests: staged move-and-stop runs and spectra.
 #![allow(dead_code)]
 
+pub mod cobotta;
 pub mod seating;
 
 use ffpick::movestop::move_and_stop;
