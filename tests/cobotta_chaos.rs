@@ -6,9 +6,9 @@
 
 mod common;
 
-use common::cobotta::{cobotta_profile, kinematic, serve};
+use common::cobotta::serve_kinematic;
 use ffpick::hw::bcap::E_FAIL;
-use ffpick::hw::virtual_cobotta::{FaultPlan, Misbehave, Options, VirtualCobotta};
+use ffpick::hw::virtual_cobotta::{FaultPlan, Misbehave, VirtualCobotta};
 use nix::sys::signal::{Signal, kill};
 use nix::unistd::Pid;
 use std::path::PathBuf;
@@ -18,12 +18,7 @@ use std::time::{Duration, Instant};
 const SLACK: Duration = Duration::from_secs(3);
 
 fn start(faults: FaultPlan, name: &str) -> (VirtualCobotta, PathBuf, PathBuf) {
-    let base = cobotta_profile();
-    let options = Options {
-        faults,
-        ..Options::default()
-    };
-    let (server, p) = serve(&base, kinematic(&base), options, |raw| {
+    let (server, p) = serve_kinematic(faults, |raw| {
         // The profile's loosest sensor watchdog: a loaded machine deschedules threads.
         raw.safety.watchdog_ms = 50.0;
         raw.campaign.trials = 1000;

@@ -9,11 +9,11 @@
 
 mod common;
 
-use common::cobotta::{SLACK_WATCHDOG_MS, cobotta_profile, kinematic, serve, slack_guarded};
+use common::cobotta::{SLACK_WATCHDOG_MS, serve_kinematic, slack_guarded};
 use ffpick::hw::CobottaRig;
 use ffpick::hw::bcap::E_FAIL;
 use ffpick::hw::cobotta::SLAVE_CYCLE;
-use ffpick::hw::virtual_cobotta::{FaultPlan, Misbehave, Options, VirtualCobotta};
+use ffpick::hw::virtual_cobotta::{FaultPlan, Misbehave, VirtualCobotta};
 use ffpick::profile::Profile;
 use ffpick::rig::{Arm, Rig, RigError, SensorStream};
 use ffpick::safety::Guarded;
@@ -22,12 +22,7 @@ use std::time::{Duration, Instant};
 const SLACK: Duration = Duration::from_secs(3);
 
 fn start(faults: FaultPlan) -> (VirtualCobotta, Profile) {
-    let base = cobotta_profile();
-    let options = Options {
-        faults,
-        ..Options::default()
-    };
-    serve(&base, kinematic(&base), options, |raw| {
+    serve_kinematic(faults, |raw| {
         let c = raw.rig.cobotta.as_mut().unwrap();
         c.timeout_ms = 500;
         c.keepalive_cap_ms = 1000;

@@ -5,11 +5,11 @@
 
 mod common;
 
-use common::cobotta::{SLACK_WATCHDOG_MS, cobotta_profile, kinematic, serve, slack_guarded};
+use common::cobotta::{SLACK_WATCHDOG_MS, serve_kinematic, slack_guarded};
 use ffpick::hw::CobottaRig;
 use ffpick::hw::bcap::E_FAIL;
 use ffpick::hw::cobotta::{Session, from_cobotta, to_cobotta};
-use ffpick::hw::virtual_cobotta::{FaultPlan, Options, VirtualCobotta};
+use ffpick::hw::virtual_cobotta::{FaultPlan, VirtualCobotta};
 use ffpick::pose::Pose;
 use ffpick::profile::Profile;
 use ffpick::rig::{Arm, Gripper, Rig, RigError, SensorStream};
@@ -18,12 +18,7 @@ use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
 fn start(faults: FaultPlan) -> (VirtualCobotta, Profile) {
-    let base = cobotta_profile();
-    let options = Options {
-        faults,
-        ..Options::default()
-    };
-    serve(&base, kinematic(&base), options, |raw| {
+    serve_kinematic(faults, |raw| {
         raw.rig.cobotta.as_mut().unwrap().timeout_ms = 500;
     })
 }

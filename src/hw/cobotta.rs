@@ -108,32 +108,7 @@ impl Session {
         ext_speed_pct: [f64; 3],
     ) -> Result<Session, BcapError> {
         let mut client = BcapClient::connect_capped(addr, timeout, keepalive_cap)?;
-        client.call(Func::ServiceStart, "", vec![Variant::bstr(SERVICE_OPTIONS)])?;
-        let r = client.call(
-            Func::ControllerConnect,
-            "",
-            vec![
-                Variant::bstr(""),
-                Variant::bstr(PROVIDER),
-                Variant::bstr(controller_host),
-                Variant::bstr(""),
-            ],
-        )?;
-        let ctrl = r
-            .into_iter()
-            .next()
-            .filter(|v| v.as_i32().is_some())
-            .ok_or_else(|| reply_err("Controller_Connect", "no controller handle"))?;
-        let r = client.call(
-            Func::ControllerGetRobot,
-            "",
-            vec![ctrl.clone(), Variant::bstr("Arm"), Variant::bstr("")],
-        )?;
-        let robot = r
-            .into_iter()
-            .next()
-            .filter(|v| v.as_i32().is_some())
-            .ok_or_else(|| reply_err("Controller_GetRobot", "no robot handle"))?;
+        let (ctrl, robot) = open_handles(&mut client, controller_host)?;
         let mut s = Session {
             client,
             addr: addr.to_string(),
@@ -372,6 +347,40 @@ impl Session {
     }
 }
 
+/// Service_Start, Controller_Connect and Controller_GetRobot: the controller's and the arm's
+/// handles, each the integer first value of its reply.
+fn open_handles(
+    c: &mut BcapClient,
+    controller_host: &str,
+) -> Result<(Variant, Variant), BcapError> {
+    c.call(Func::ServiceStart, "", vec![Variant::bstr(SERVICE_OPTIONS)])?;
+    let handle = |reply: Vec<Variant>, call: &str, what: &str| {
+        reply
+            .into_iter()
+            .next()
+            .filter(|v| v.as_i32().is_some())
+            .ok_or_else(|| reply_err(call, what))
+    };
+    let connect = vec![
+        Variant::bstr(""),
+        Variant::bstr(PROVIDER),
+        Variant::bstr(controller_host),
+        Variant::bstr(""),
+    ];
+    let ctrl = handle(
+        c.call(Func::ControllerConnect, "", connect)?,
+        "Controller_Connect",
+        "no controller handle",
+    )?;
+    let arm = vec![ctrl.clone(), Variant::bstr("Arm"), Variant::bstr("")];
+    let robot = handle(
+        c.call(Func::ControllerGetRobot, "", arm)?,
+        "Controller_GetRobot",
+        "no robot handle",
+    )?;
+    Ok((ctrl, robot))
+}
+
 /// Robot_Halt over a new connection, for when a session's own link is wedged: Service_Start,
 /// Controller_Connect, Controller_GetRobot, Robot_Halt, then release and disconnect; the whole
 /// sequence within `budget`. The session's link must be closed first: a controller serves one
@@ -392,30 +401,7 @@ pub fn halt_on_fresh_connection(
     }
     let mut c = BcapClient::connect(addr, timeout.min(budget))?;
     c.set_outer_deadline(Some(deadline));
-    c.call(Func::ServiceStart, "", vec![Variant::bstr(SERVICE_OPTIONS)])?;
-    let ctrl = c
-        .call(
-            Func::ControllerConnect,
-            "",
-            vec![
-                Variant::bstr(""),
-                Variant::bstr(PROVIDER),
-                Variant::bstr(controller_host),
-                Variant::bstr(""),
-            ],
-        )?
-        .into_iter()
-        .next()
-        .ok_or_else(|| reply_err("Controller_Connect", "no controller handle"))?;
-    let robot = c
-        .call(
-            Func::ControllerGetRobot,
-            "",
-            vec![ctrl.clone(), Variant::bstr("Arm"), Variant::bstr("")],
-        )?
-        .into_iter()
-        .next()
-        .ok_or_else(|| reply_err("Controller_GetRobot", "no robot handle"))?;
+    let (ctrl, robot) = open_handles(&mut c, controller_host)?;
     let halted = c.call(Func::RobotHalt, "", vec![robot.clone(), Variant::bstr("")]);
     // Tidy up, best effort: the halt is what matters.
     let _ = c

@@ -3,7 +3,7 @@
 //! its pty links.
 
 use ffpick::hw::CobottaRig;
-use ffpick::hw::virtual_cobotta::{Options, VirtualCobotta};
+use ffpick::hw::virtual_cobotta::{FaultPlan, Options, VirtualCobotta};
 use ffpick::profile::{Profile, RawProfile};
 use ffpick::rig::Rig;
 use ffpick::rigs::kinematic::KinematicRig;
@@ -23,9 +23,19 @@ pub fn cobotta_profile() -> Profile {
     Profile::load("profiles/m6-cobotta.toml").unwrap()
 }
 
-/// The physics-free arm at the home pose of `base`.
-pub fn kinematic(base: &Profile) -> Box<dyn Rig> {
-    Box::new(KinematicRig::new(base, KinematicRig::home(base)))
+/// [`serve`] the cobotta profile from the physics-free arm at its home pose, misbehaving as
+/// `faults` says.
+pub fn serve_kinematic(
+    faults: FaultPlan,
+    edit: impl FnOnce(&mut RawProfile),
+) -> (VirtualCobotta, Profile) {
+    let base = cobotta_profile();
+    let arm = Box::new(KinematicRig::new(&base, KinematicRig::home(&base)));
+    let options = Options {
+        faults,
+        ..Options::default()
+    };
+    serve(&base, arm, options, edit)
 }
 
 /// Start a virtual COBOTTA backed by `backing` and point a copy of `base` at it (its b-CAP
