@@ -17,34 +17,32 @@ pub enum WireError {
     Codec(#[from] CodecError),
 }
 
+/// One `read` into `buf` (which must not be empty), retried when interrupted: `Some(n)` bytes
+/// read, `None` when the read timed out or would block; a closed or reset connection is
+/// [`WireError::Closed`].
+pub fn read_some(r: &mut impl Read, buf: &mut [u8]) -> Result<Option<usize>, WireError> {
+    use std::io::ErrorKind;
+    loop {
+        return match r.read(buf) {
+            Ok(0) => Err(WireError::Closed),
+            Ok(n) => Ok(Some(n)),
+            Err(e) => match e.kind() {
+                ErrorKind::Interrupted => continue,
+                ErrorKind::WouldBlock | ErrorKind::TimedOut => Ok(None),
+                ErrorKind::ConnectionReset
+                | ErrorKind::ConnectionAborted
+                | ErrorKind::BrokenPipe
+                | ErrorKind::UnexpectedEof => Err(WireError::Closed),
+                _ => Err(WireError::Io(e)),
+            },
+        };
+    }
+}
+
 fn read_exact(r: &mut impl Read, buf: &mut [u8]) -> Result<(), WireError> {
     let mut got = 0;
     while got < buf.len() {
-        match r.read(&mut buf[got..]) {
-            Ok(0) => return Err(WireError::Closed),
-            Ok(n) => got += n,
-            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
-            Err(e)
-                if matches!(
-                    e.kind(),
-                    std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
-                ) =>
-            {
-                return Err(WireError::Timeout);
-            }
-            Err(e)
-                if matches!(
-                    e.kind(),
-                    std::io::ErrorKind::ConnectionReset
-                        | std::io::ErrorKind::ConnectionAborted
-                        | std::io::ErrorKind::BrokenPipe
-                        | std::io::ErrorKind::UnexpectedEof
-                ) =>
-            {
-                return Err(WireError::Closed);
-            }
-            Err(e) => return Err(WireError::Io(e)),
-        }
+        got += read_some(r, &mut buf[got..])?.ok_or(WireError::Timeout)?;
     }
     Ok(())
 }

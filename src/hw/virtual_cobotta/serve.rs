@@ -9,9 +9,9 @@
 use super::dispatch::{call_name, dispatch};
 use super::{Misbehave, Options, SLAVE_TARGETS_KEPT, State};
 use crate::hw::bcap::codec::{CodecError, Packet, Variant, packet_len};
-use crate::hw::bcap::wire::WireError;
+use crate::hw::bcap::wire::{WireError, read_some};
 use crate::hw::bcap::{E_FAIL, E_INVALID_STATE, Func, S_EXECUTING, S_OK};
-use std::io::{Read, Write};
+use std::io::Write;
 use std::net::{TcpListener, TcpStream};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
@@ -138,29 +138,9 @@ impl PacketReader {
                 packet_len(&self.buf)? - self.buf.len()
             };
             let mut chunk = vec![0u8; want.min(64 << 10)];
-            match stream.read(&mut chunk) {
-                Ok(0) => return Err(WireError::Closed),
-                Ok(n) => self.buf.extend_from_slice(&chunk[..n]),
-                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
-                Err(e)
-                    if matches!(
-                        e.kind(),
-                        std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
-                    ) =>
-                {
-                    return Ok(None);
-                }
-                Err(e)
-                    if matches!(
-                        e.kind(),
-                        std::io::ErrorKind::ConnectionReset
-                            | std::io::ErrorKind::ConnectionAborted
-                            | std::io::ErrorKind::BrokenPipe
-                    ) =>
-                {
-                    return Err(WireError::Closed);
-                }
-                Err(e) => return Err(WireError::Io(e)),
+            match read_some(stream, &mut chunk)? {
+                Some(n) => self.buf.extend_from_slice(&chunk[..n]),
+                None => return Ok(None),
             }
         }
     }
