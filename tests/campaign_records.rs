@@ -1,14 +1,14 @@
-//! Campaign records on the kinematic test rig: reproducible for a seed, the same for any number of
-//! workers, resumable after a kill, and replay catches a tampered record.
+//! Campaign records on the pile test rig (`common::pile_rig`): reproducible for a seed, the same
+//! for any number of workers, resumable after a kill, and replay catches a tampered record.
 
-mod kinrig;
+mod common;
 
+use common::pile_rig::{FreqEstimator, PileRig, small_campaign};
 use ffpick::campaign::{CampaignControl, TaskRecord};
 use ffpick::counting::CountEstimator;
 use ffpick::profile::Profile;
 use ffpick::records::{self, Manifest, RecordError, Start};
 use ffpick::rig::Rig;
-use kinrig::{FreqEstimator, KinRig, small};
 use std::path::{Path, PathBuf};
 
 fn tmp(name: &str) -> PathBuf {
@@ -18,7 +18,7 @@ fn tmp(name: &str) -> PathBuf {
 }
 
 fn factory(p: &Profile) -> impl Fn() -> Result<Box<dyn Rig>, String> + Sync + '_ {
-    move || Ok(Box::new(KinRig::new(p)) as Box<dyn Rig>)
+    move || Ok(Box::new(PileRig::new(p)) as Box<dyn Rig>)
 }
 
 /// Run (or resume) a recorded campaign; `stop_after` stops it once that many tasks are written.
@@ -73,7 +73,7 @@ fn summary_without_time(dir: &Path) -> serde_json::Value {
 
 #[test]
 fn same_seed_twice_gives_identical_records() {
-    let p = small("m6-sim", 6, true);
+    let p = small_campaign("m6-sim", 6, true);
     let (a, b) = (tmp("same-a"), tmp("same-b"));
     let ra = campaign(&a, &p, 1, false, None);
     campaign(&b, &p, 1, false, None);
@@ -104,7 +104,7 @@ fn same_seed_twice_gives_identical_records() {
 
 #[test]
 fn one_and_two_workers_agree() {
-    let p = small("m6-sim", 7, true);
+    let p = small_campaign("m6-sim", 7, true);
     let (a, b) = (tmp("jobs-1"), tmp("jobs-2"));
     campaign(&a, &p, 1, false, None);
     campaign(&b, &p, 2, false, None);
@@ -114,7 +114,7 @@ fn one_and_two_workers_agree() {
 
 #[test]
 fn a_killed_campaign_resumes_to_the_same_result() {
-    let p = small("m6-sim", 6, false);
+    let p = small_campaign("m6-sim", 6, false);
     let full = tmp("resume-full");
     campaign(&full, &p, 1, false, None);
 
@@ -150,7 +150,7 @@ fn a_killed_campaign_resumes_to_the_same_result() {
 
 #[test]
 fn replay_passes_a_clean_record_and_names_the_first_tampered_task() {
-    let p = small("m6-sim", 5, true);
+    let p = small_campaign("m6-sim", 5, true);
     let dir = tmp("replay");
     let rec = campaign(&dir, &p, 2, false, None);
     let est = FreqEstimator::new(&p);
@@ -200,7 +200,7 @@ fn replay_passes_a_clean_record_and_names_the_first_tampered_task() {
 
 #[test]
 fn resume_keeps_a_whole_unterminated_line_and_drops_only_a_torn_one() {
-    let p = small("m6-sim", 4, false);
+    let p = small_campaign("m6-sim", 4, false);
     let dir = tmp("resume-edges");
     let stopped = campaign(&dir, &p, 1, false, Some(2));
     let n = stopped.tasks.len();

@@ -1,16 +1,16 @@
-//! The pick state machine on the kinematic test rig: the branches of Fig. 1, the events in order,
-//! the bounds (attempts, time budget, stop, rig faults), and decisions that never read the truth.
+//! The pick state machine on the pile test rig (`common::pile_rig`): the branches of Fig. 1, the
+//! events in order, the bounds (attempts, time budget, stop, rig faults), and decisions that
+//! never read the truth.
 
 mod common;
-mod kinrig;
 
+use common::pile_rig::{FreqEstimator, PileRig, small_campaign};
 use ffpick::counting::CountEstimator;
 use ffpick::pipeline::{Event, Phase, PipelineError, RetryReason, TaskEnd, TaskOutcome, run_task};
 use ffpick::pose::Pose;
 use ffpick::profile::Profile;
 use ffpick::rig::{Arm, Gripper, GroundTruth, Rig, RigError, SensorStream};
 use ffpick::sensor::Sample;
-use kinrig::{FreqEstimator, KinRig, small};
 use std::sync::atomic::AtomicBool;
 
 fn run(rig: &mut dyn Rig, p: &Profile, seed: u64) -> (TaskOutcome, Vec<Event>) {
@@ -44,8 +44,8 @@ fn phases_of_last_attempt(events: &[Event]) -> Vec<Phase> {
 
 #[test]
 fn a_placed_task_runs_fig1_in_order_and_times_add_up() {
-    let p = small("m6-sim", 1, true);
-    let mut rig = KinRig::new(&p);
+    let p = small_campaign("m6-sim", 1, true);
+    let mut rig = PileRig::new(&p);
     let mut seen_retry = [false; 2];
     let mut placed = 0;
     for seed in 0..12 {
@@ -111,8 +111,8 @@ fn a_placed_task_runs_fig1_in_order_and_times_add_up() {
 
 #[test]
 fn five_dof_only_never_moves_and_stops() {
-    let p = small("m6-sim", 1, false);
-    let mut rig = KinRig::new(&p);
+    let p = small_campaign("m6-sim", 1, false);
+    let mut rig = PileRig::new(&p);
     let mut outcomes = vec![];
     for seed in 0..8 {
         let (out, ev) = run(&mut rig, &p, seed);
@@ -137,18 +137,18 @@ fn five_dof_only_never_moves_and_stops() {
 
 #[test]
 fn tasks_are_independent_of_what_ran_before() {
-    let p = small("m6-sim", 1, true);
-    let mut used = KinRig::new(&p);
+    let p = small_campaign("m6-sim", 1, true);
+    let mut used = PileRig::new(&p);
     for seed in 0..3 {
         run(&mut used, &p, seed);
     }
     let (a, _) = run(&mut used, &p, 7);
-    let (b, _) = run(&mut KinRig::new(&p), &p, 7);
+    let (b, _) = run(&mut PileRig::new(&p), &p, 7);
     assert_eq!(a, b);
 }
 
 /// A rig whose ground truth is nonsense: the decisions must not change.
-struct Liar(KinRig, u32);
+struct Liar(PileRig, u32);
 
 impl SensorStream for Liar {
     fn next_sample(&mut self) -> Result<Sample, RigError> {
@@ -179,10 +179,10 @@ impl Rig for Liar {
 
 #[test]
 fn decisions_never_read_the_ground_truth() {
-    let p = small("m6-sim", 1, true);
+    let p = small_campaign("m6-sim", 1, true);
     for seed in 0..4 {
-        let (mut honest, _) = run(&mut KinRig::new(&p), &p, seed);
-        let (mut lied, _) = run(&mut Liar(KinRig::new(&p), 1), &p, seed);
+        let (mut honest, _) = run(&mut PileRig::new(&p), &p, seed);
+        let (mut lied, _) = run(&mut Liar(PileRig::new(&p), 1), &p, seed);
         for o in [&mut honest, &mut lied] {
             o.placed_true = None;
             for a in &mut o.attempts {
@@ -198,10 +198,10 @@ fn decisions_never_read_the_ground_truth() {
 #[test]
 fn attempts_budget_stop_and_faults_bound_a_task() {
     // Budget: a task that cannot finish in 4 s of rig time ends there.
-    let p = small("m6-sim", 1, true)
+    let p = small_campaign("m6-sim", 1, true)
         .edited(|r| r.campaign.task_budget_s = 4.0)
         .unwrap();
-    let (out, _) = run(&mut KinRig::new(&p), &p, 1);
+    let (out, _) = run(&mut PileRig::new(&p), &p, 1);
     assert_eq!(out.end, TaskEnd::BudgetExceeded);
     assert!(
         out.time_s <= 4.0 + p.period_s() + 1e-9 && out.time_s > 3.9,
@@ -210,11 +210,11 @@ fn attempts_budget_stop_and_faults_bound_a_task() {
     );
 
     // Attempts: one attempt only, never more.
-    let p1 = small("m6-sim", 1, true)
+    let p1 = small_campaign("m6-sim", 1, true)
         .edited(|r| r.campaign.max_attempts = 1)
         .unwrap();
     for seed in 0..6 {
-        let (out, _) = run(&mut KinRig::new(&p1), &p1, seed);
+        let (out, _) = run(&mut PileRig::new(&p1), &p1, seed);
         assert_eq!(out.attempts.len(), 1);
         if out.attempts[0].retry.is_some() {
             assert_eq!(out.end, TaskEnd::AttemptsExhausted);
@@ -222,15 +222,15 @@ fn attempts_budget_stop_and_faults_bound_a_task() {
     }
 
     // Stop: a raised flag ends the task at the next sample, unrecorded.
-    let p = small("m6-sim", 1, true);
+    let p = small_campaign("m6-sim", 1, true);
     let est = FreqEstimator::new(&p);
     let stop = AtomicBool::new(true);
-    let r = run_task(&mut KinRig::new(&p), &p, Some(&est), 1, &stop, &mut |_| {});
+    let r = run_task(&mut PileRig::new(&p), &p, Some(&est), 1, &stop, &mut |_| {});
     assert_eq!(r, Err(PipelineError::Stopped));
 
     // Estimation asked for but no estimator: refused up front.
     let r = run_task(
-        &mut KinRig::new(&p),
+        &mut PileRig::new(&p),
         &p,
         None,
         1,
@@ -240,7 +240,7 @@ fn attempts_budget_stop_and_faults_bound_a_task() {
     assert_eq!(r, Err(PipelineError::NoEstimator));
 
     // A refused command ends the task as a rig fault.
-    let mut rig = KinRig::new(&p);
+    let mut rig = PileRig::new(&p);
     rig.fail_after = Some(300);
     let (out, _) = run(&mut rig, &p, 1);
     assert!(
@@ -252,8 +252,8 @@ fn attempts_budget_stop_and_faults_bound_a_task() {
 
 #[test]
 fn a_one_finger_start_ends_with_both_sheets_loaded() {
-    let p = small("m6-sim", 1, false);
-    let mut rig = KinRig::new(&p);
+    let p = small_campaign("m6-sim", 1, false);
+    let mut rig = PileRig::new(&p);
     let bin = p.rig().bin.clone();
     let start = |seed: u64| {
         let mut r = ffpick::rng::Rng::new(seed);

@@ -1,7 +1,9 @@
-//! Shared helpers of the simulation tests: staged move-and-stop runs and spectra.
+//! Shared helpers of the integration tests: staged move-and-stop runs and spectra on the
+//! simulation, the pile test rig ([`pile_rig`]), and the COBOTTA tests' start-up ([`cobotta`]).
 #![allow(dead_code)]
 
 pub mod cobotta;
+pub mod pile_rig;
 pub mod seating;
 
 use ffpick::movestop::move_and_stop;
