@@ -367,3 +367,54 @@ macro_rules! forward_rig {
     (@recv $s:ident deref) => { (**$s) };
     (@recv $s:ident (field [$($path:tt)+])) => { $s.$($path)+ };
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::profile::Profile;
+    use crate::rigs::kinematic::KinematicRig;
+    use std::sync::{Arc, Mutex, MutexGuard};
+
+    /// A shared handle, forwarded whole through a lock, as the TUI shares its rig.
+    struct Shared(Arc<Mutex<KinematicRig>>);
+
+    impl Shared {
+        fn lock(&self) -> MutexGuard<'_, KinematicRig> {
+            crate::sync::lock(&self.0)
+        }
+    }
+
+    crate::forward_rig!(impl[] Shared => self.lock());
+
+    #[test]
+    fn a_boxed_shared_handle_forwards_every_call() {
+        let p =
+            Profile::load(concat!(env!("CARGO_MANIFEST_DIR"), "/profiles/m6-sim.toml")).unwrap();
+        let home = KinematicRig::home(&p);
+        let inner = Arc::new(Mutex::new(KinematicRig::new(&p, home)));
+        let mut rig: Box<dyn Rig> = Box::new(Shared(inner.clone()));
+        let to = home.translated_local(0.0, 0.0, 0.5);
+        rig.servo(to).unwrap();
+        assert_eq!(rig.next_sample().unwrap().seq, 0);
+        assert_eq!(rig.pose(), to);
+        // From the 30 mm stroke at 5 mm a sample: busy for three samples, at 12 mm after four.
+        rig.open_to(12.0, 1000.0).unwrap();
+        for _ in 0..3 {
+            rig.next_sample().unwrap();
+            assert!(rig.jaws_busy());
+        }
+        rig.next_sample().unwrap();
+        assert!(!rig.jaws_busy());
+        assert_eq!(rig.jaw_width(), 12.0);
+        assert_eq!(rig.describe(), "kinematic test rig");
+        assert_eq!(rig.ground_truth(), None);
+        rig.halt().unwrap();
+        rig.shutdown().unwrap();
+        // The kinematic rig's shutdown is its halt: both reached it.
+        assert_eq!(inner.lock().unwrap().halts, 2);
+        assert_eq!(
+            rig.stage_grasp(1, GraspPose::HeadVertical),
+            Err(RigError::Unsupported("staged grasps"))
+        );
+    }
+}
