@@ -103,6 +103,13 @@ impl Pose {
         }
     }
 
+    /// Is the position finite and inside the box `lo..=hi` (mm, base frame)? The angles are not
+    /// looked at.
+    pub fn within(&self, lo: &[f64; 3], hi: &[f64; 3]) -> bool {
+        let v = [self.x, self.y, self.z];
+        (0..3).all(|i| v[i].is_finite() && v[i] >= lo[i] && v[i] <= hi[i])
+    }
+
     pub fn distance_mm(&self, other: &Pose) -> f64 {
         (self.position() - other.position()).norm()
     }
@@ -189,6 +196,19 @@ mod tests {
             Pose::from_slice(&[1.0, 2.0, 3.0, 4.0, f64::INFINITY, 6.0]),
             None
         );
+    }
+
+    #[test]
+    fn a_box_holds_its_edges_and_nothing_non_finite() {
+        let (lo, hi) = ([0.0, -1.0, 0.0], [10.0, 1.0, 5.0]);
+        assert!(Pose::at(10.0, -1.0, 0.0).within(&lo, &hi));
+        assert!(!Pose::at(10.1, 0.0, 1.0).within(&lo, &hi));
+        assert!(!Pose::at(f64::NAN, 0.0, 1.0).within(&lo, &hi));
+        let turned = Pose {
+            rz: f64::INFINITY,
+            ..Pose::at(1.0, 0.0, 1.0)
+        };
+        assert!(turned.within(&lo, &hi), "angles are not the box's business");
     }
 
     #[test]

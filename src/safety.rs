@@ -40,17 +40,9 @@ impl Limits {
         }
     }
 
-    /// Is a position inside the workspace box?
-    fn inside(&self, p: &Pose) -> bool {
-        let v = [p.x, p.y, p.z];
-        (0..3).all(|i| {
-            v[i].is_finite() && v[i] >= self.workspace_min_mm[i] && v[i] <= self.workspace_max_mm[i]
-        })
-    }
-
     pub fn check_target(&self, p: &Pose) -> Result<(), RigError> {
         let finite = [p.rx, p.ry, p.rz].iter().all(|a| a.is_finite());
-        if finite && self.inside(p) {
+        if finite && p.within(&self.workspace_min_mm, &self.workspace_max_mm) {
             Ok(())
         } else {
             Err(RigError::Refused(format!(

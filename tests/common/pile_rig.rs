@@ -225,13 +225,10 @@ impl Arm for PileRig {
             return Err(RigError::Refused("test fault".into()));
         }
         let s = self.p.safety();
-        let p = target.position();
-        for i in 0..3 {
-            if p[i] < s.workspace_min_mm[i] || p[i] > s.workspace_max_mm[i] {
-                return Err(RigError::Refused(format!(
-                    "outside the workspace: {target}"
-                )));
-            }
+        if !target.within(&s.workspace_min_mm, &s.workspace_max_mm) {
+            return Err(RigError::Refused(format!(
+                "outside the workspace: {target}"
+            )));
         }
         self.pose = target;
         Ok(())

@@ -179,8 +179,7 @@ pub(super) fn dispatch(s: &mut State, req: &Packet) -> (i32, Vec<Variant>) {
 /// Inside the COBOTTA's reach box (its angles are any finite number).
 fn in_reach(p: &Pose) -> bool {
     let (lo, hi) = crate::profile::REACH_BOX_MM;
-    let v = [p.x, p.y, p.z];
-    (0..3).all(|i| v[i] >= lo[i] && v[i] <= hi[i])
+    p.within(&lo, &hi)
 }
 
 /// Parse `@P P(x,y,z,rx,ry,rz,fig)` (also `P(...)`).
