@@ -1,10 +1,12 @@
 //! ffpick — vision-sensorless bin picking with compliant F-Fingers (Ohara, Koyama, Harada).
 //!
 //! Pure core (no terminal, serial or network): [`profile`], [`sensor`], [`control`], [`grasp`],
-//! [`pose`], [`motion`], [`movestop`], [`trace`], [`estimate`], [`pipeline`], [`campaign`],
-//! [`tune`] (gain search on simulated campaigns).
-//! Rig traits: [`rig`]. Edges: [`sim`] (rapier3d), [`hw`] (b-CAP COBOTTA, TK-01 serial),
-//! [`dataset`] and [`records`] (files), [`tui`] (ratatui), [`bench`].
+//! [`pose`], [`trapezoid`], [`motion`], [`movestop`], [`trace`], [`estimate`], [`pipeline`],
+//! [`campaign`], [`tune`] (gain search on simulated campaigns); [`sync`] (the poison-tolerant lock).
+//! Rig traits and wrappers: [`rig`] (with [`forward_rig!`]); [`rigs`] opens them (and holds
+//! [`rigs::kinematic`], the physics-free arm). Edges: [`sim`] (rapier3d), [`hw`] (b-CAP
+//! COBOTTA, TK-01 serial), [`dataset`] and [`records`] (files), [`tui`] (ratatui),
+//! [`bench`](mod@bench).
 
 pub mod bench;
 pub mod campaign;

@@ -11,7 +11,7 @@
 //! session's link is wedged. Every set-point sent is checked against the workspace box and
 //! limited in speed and acceleration per 8 ms slave cycle (the guard limits per 5 ms sensor
 //! cycle, so one slave cycle may carry two of its steps); a reported pose that is not finite or
-//! lies outside the box stops the arm. A link watchdog on its own thread ([`link`]) cuts a call
+//! lies outside the box stops the arm. A link watchdog on its own thread (`link.rs`) cuts a call
 //! that overran its deadline, or still runs after a stop request or while closing.
 //!
 //! To check on the real controller: gripper commands run between two slvMove calls; if a

@@ -5,8 +5,9 @@
 //! never past `keepalive_cap` after the request. Any failure of the link (timeout, lost
 //! connection, garbage, a reply with another serial number) makes the client unusable: the stream
 //! is out of sync, and the caller is expected to halt the arm another way
-//! ([`halt_on_fresh_connection`]) and tear down. A [`LinkWatch`] lets another thread see a call
-//! overrun its deadline and cut the socket, so no thread can stay blocked on a wedged peer.
+//! ([`crate::hw::cobotta::halt_on_fresh_connection`]) and tear down. A [`LinkWatch`] lets another
+//! thread see a call overrun its deadline and cut the socket, so no thread can stay blocked on a
+//! wedged peer.
 
 use super::codec::{Packet, Variant};
 use super::wire::{WireError, read_packet_until};
