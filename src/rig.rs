@@ -1,6 +1,9 @@
 //! The small traits through which the pipeline drives any rig — the physics simulation, the real
 //! COBOTTA with TK-01 sensors, or a replay. Time is the sensor stream: the pipeline advances one
 //! 5 ms sample at a time, so a simulated rig runs as fast as it can compute and stays deterministic.
+//!
+//! A wrapper around a rig (the safety guard, the pipeline's meter, a recorder, a shared handle)
+//! writes only the calls it changes and forwards the rest with [`crate::forward_rig!`].
 
 use crate::pose::Pose;
 use crate::sensor::Sample;
