@@ -11,7 +11,7 @@ pub struct Entry {
     pub name: String,
     pub value: f64,
     pub unit: String,
-    /// The goal from the issue, as text ("< 2000 ns"), if there is one.
+    /// The speed goal the figure is measured against, as text ("< 2000 ns"), if it has one.
     pub target: Option<String>,
     /// Whether the goal is met (None without a goal).
     pub met: Option<bool>,
@@ -87,19 +87,6 @@ fn fmt_value(v: f64) -> String {
     } else {
         format!("{v:.4}")
     }
-}
-
-/// Median wall time of `f` in seconds over `reps` runs (after one warm-up run).
-pub fn median_secs(reps: usize, mut f: impl FnMut()) -> f64 {
-    f();
-    let mut times: Vec<f64> = (0..reps.max(1))
-        .map(|_| {
-            let t = Instant::now();
-            f();
-            t.elapsed().as_secs_f64()
-        })
-        .collect();
-    median(&mut times)
 }
 
 pub fn median(xs: &mut [f64]) -> f64 {

@@ -3,16 +3,19 @@
 //! The layers, innermost first (each uses only the ones above it in this list):
 //!
 //! - **Pure core** — no terminal, serial, network or physics: [`pose`], [`rng`], [`hashing`],
-//!   [`sensor`], [`profile`] (also reads its TOML file), [`control`], [`grasp`], [`motion`],
-//!   [`movestop`], [`trace`], [`counting`], [`estimate`] (also reads and writes its model file),
-//!   [`pipeline`], [`campaign`] (runner and Table II statistics), [`safety`].
-//! - **Rig traits**: [`rig`]; [`rigs`] opens the profile's rig behind [`safety::Guarded`].
+//!   [`sync`] (the poison-tolerant lock), [`sensor`], [`trapezoid`], [`profile`] (also reads its
+//!   TOML file), [`control`], [`grasp`], [`motion`], [`movestop`], [`trace`], [`counting`],
+//!   [`estimate`] (also reads and writes its model file), [`pipeline`], [`campaign`] (runner and
+//!   Table II statistics), [`safety`].
+//! - **Rig traits and wrappers**: [`rig`] (with [`forward_rig!`]); [`rigs`] opens the profile's
+//!   rig behind [`safety::Guarded`] (and holds [`rigs::kinematic`], the physics-free arm).
 //! - **Edges**: [`sim`] (rapier3d), [`hw`] (b-CAP COBOTTA, TK-01 serial, virtual COBOTTA),
 //!   [`dataset`] and [`records`] (the dataset and campaign-record files), [`clock`] (wall time
 //!   for labels and names).
 //! - **Application layer**: [`app`] — capture in every mode, discard, add a campaign's picks,
-//!   train and save, save a profile — the work the CLI and the TUI share; [`tune`] (gain search
-//!   on simulated campaigns) and [`bench`](mod@bench) (speed measurements), run by the CLI.
+//!   train and save, save a profile, start a campaign record — the work the CLI and the TUI
+//!   share; [`tune`] (gain search on simulated campaigns) and [`bench`](mod@bench) (speed
+//!   measurements), run by the CLI.
 //! - **Front-ends**: [`tui`] (ratatui) and the binary (`src/main.rs`, `src/cli/`): arguments or
 //!   keys in, [`app`] calls, their own rendering out.
 
@@ -39,6 +42,8 @@ pub mod rng;
 pub mod safety;
 pub mod sensor;
 pub mod sim;
+pub mod sync;
 pub mod trace;
+pub mod trapezoid;
 pub mod tui;
 pub mod tune;

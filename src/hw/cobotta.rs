@@ -20,6 +20,13 @@ pub const SLAVE_POSE_OVERWRITE: i32 = 0x201;
 /// The controller's fixed slave cycle.
 pub const SLAVE_CYCLE: Duration = Duration::from_millis(8);
 
+/// The electric gripper: HandMoveA speed 100 % and HandMoveH force 100 % (assumption); the real
+/// rig scales its commands by these and the virtual controller its jaws.
+pub const HAND_MAX_SPEED_MM_S: f64 = 100.0;
+pub const HAND_MAX_FORCE_N: f64 = 20.0;
+/// Jaw stroke of the electric gripper, mm (assumption, used as the fully open width).
+pub const JAW_STROKE_MM: f64 = 30.0;
+
 fn flip() -> UnitQuaternion<f64> {
     UnitQuaternion::from_euler_angles(std::f64::consts::PI, 0.0, 0.0)
 }
@@ -46,20 +53,10 @@ pub fn pose7(p: &Pose, fig: i32) -> Vec<f64> {
 /// Parse a 7-vector (x, y, z, rx, ry, rz, fig).
 pub fn parse_pose7(v: &Variant) -> Option<(Pose, i32)> {
     let a = v.as_f64_vec()?;
-    if a.len() < 7 || a.iter().any(|x| !x.is_finite()) {
-        return None;
+    match a.get(6) {
+        Some(fig) if fig.is_finite() => Some((Pose::from_slice(&a)?, *fig as i32)),
+        _ => None,
     }
-    Some((
-        Pose {
-            x: a[0],
-            y: a[1],
-            z: a[2],
-            rx: a[3],
-            ry: a[4],
-            rz: a[5],
-        },
-        a[6] as i32,
-    ))
 }
 
 /// The `@P P(...)` pose string of Robot_Move.
@@ -111,32 +108,7 @@ impl Session {
         ext_speed_pct: [f64; 3],
     ) -> Result<Session, BcapError> {
         let mut client = BcapClient::connect_capped(addr, timeout, keepalive_cap)?;
-        client.call(Func::ServiceStart, "", vec![Variant::bstr(SERVICE_OPTIONS)])?;
-        let r = client.call(
-            Func::ControllerConnect,
-            "",
-            vec![
-                Variant::bstr(""),
-                Variant::bstr(PROVIDER),
-                Variant::bstr(controller_host),
-                Variant::bstr(""),
-            ],
-        )?;
-        let ctrl = r
-            .into_iter()
-            .next()
-            .filter(|v| v.as_i32().is_some())
-            .ok_or_else(|| reply_err("Controller_Connect", "no controller handle"))?;
-        let r = client.call(
-            Func::ControllerGetRobot,
-            "",
-            vec![ctrl.clone(), Variant::bstr("Arm"), Variant::bstr("")],
-        )?;
-        let robot = r
-            .into_iter()
-            .next()
-            .filter(|v| v.as_i32().is_some())
-            .ok_or_else(|| reply_err("Controller_GetRobot", "no robot handle"))?;
+        let (ctrl, robot) = open_handles(&mut client, controller_host)?;
         let mut s = Session {
             client,
             addr: addr.to_string(),
@@ -375,6 +347,40 @@ impl Session {
     }
 }
 
+/// Service_Start, Controller_Connect and Controller_GetRobot: the controller's and the arm's
+/// handles, each the integer first value of its reply.
+fn open_handles(
+    c: &mut BcapClient,
+    controller_host: &str,
+) -> Result<(Variant, Variant), BcapError> {
+    c.call(Func::ServiceStart, "", vec![Variant::bstr(SERVICE_OPTIONS)])?;
+    let handle = |reply: Vec<Variant>, call: &str, what: &str| {
+        reply
+            .into_iter()
+            .next()
+            .filter(|v| v.as_i32().is_some())
+            .ok_or_else(|| reply_err(call, what))
+    };
+    let connect = vec![
+        Variant::bstr(""),
+        Variant::bstr(PROVIDER),
+        Variant::bstr(controller_host),
+        Variant::bstr(""),
+    ];
+    let ctrl = handle(
+        c.call(Func::ControllerConnect, "", connect)?,
+        "Controller_Connect",
+        "no controller handle",
+    )?;
+    let arm = vec![ctrl.clone(), Variant::bstr("Arm"), Variant::bstr("")];
+    let robot = handle(
+        c.call(Func::ControllerGetRobot, "", arm)?,
+        "Controller_GetRobot",
+        "no robot handle",
+    )?;
+    Ok((ctrl, robot))
+}
+
 /// Robot_Halt over a new connection, for when a session's own link is wedged: Service_Start,
 /// Controller_Connect, Controller_GetRobot, Robot_Halt, then release and disconnect; the whole
 /// sequence within `budget`. The session's link must be closed first: a controller serves one
@@ -395,30 +401,7 @@ pub fn halt_on_fresh_connection(
     }
     let mut c = BcapClient::connect(addr, timeout.min(budget))?;
     c.set_outer_deadline(Some(deadline));
-    c.call(Func::ServiceStart, "", vec![Variant::bstr(SERVICE_OPTIONS)])?;
-    let ctrl = c
-        .call(
-            Func::ControllerConnect,
-            "",
-            vec![
-                Variant::bstr(""),
-                Variant::bstr(PROVIDER),
-                Variant::bstr(controller_host),
-                Variant::bstr(""),
-            ],
-        )?
-        .into_iter()
-        .next()
-        .ok_or_else(|| reply_err("Controller_Connect", "no controller handle"))?;
-    let robot = c
-        .call(
-            Func::ControllerGetRobot,
-            "",
-            vec![ctrl.clone(), Variant::bstr("Arm"), Variant::bstr("")],
-        )?
-        .into_iter()
-        .next()
-        .ok_or_else(|| reply_err("Controller_GetRobot", "no robot handle"))?;
+    let (ctrl, robot) = open_handles(&mut c, controller_host)?;
     let halted = c.call(Func::RobotHalt, "", vec![robot.clone(), Variant::bstr("")]);
     // Tidy up, best effort: the halt is what matters.
     let _ = c

@@ -11,7 +11,7 @@
 //! session's link is wedged. Every set-point sent is checked against the workspace box and
 //! limited in speed and acceleration per 8 ms slave cycle (the guard limits per 5 ms sensor
 //! cycle, so one slave cycle may carry two of its steps); a reported pose that is not finite or
-//! lies outside the box stops the arm. A link watchdog on its own thread ([`link`]) cuts a call
+//! lies outside the box stops the arm. A link watchdog on its own thread (`link.rs`) cuts a call
 //! that overran its deadline, or still runs after a stop request or while closing.
 //!
 //! To check on the real controller: gripper commands run between two slvMove calls; if a
@@ -22,15 +22,15 @@ mod link;
 
 use super::HwError;
 use super::bcap::BcapError;
-use super::cobotta::{SLAVE_CYCLE, Session};
+use super::cobotta::{HAND_MAX_FORCE_N, HAND_MAX_SPEED_MM_S, SLAVE_CYCLE, Session};
 use super::signals;
 use super::tk01::Tk01Stream;
-use super::virtual_cobotta::{HAND_MAX_FORCE_N, HAND_MAX_SPEED_MM_S};
 use crate::pose::Pose;
 use crate::profile::Profile;
 use crate::rig::{Arm, Gripper, LinkHealth, Rig, RigError, SensorStream};
-use crate::safety::{Limits, Tracker, step_size};
+use crate::safety::{Limits, Tracker};
 use crate::sensor::{Sample, Tk01};
+use crate::sync::lock;
 use link::{FreshHalt, HALT_BUDGET, LinkGuard, check_reported};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender, channel};
@@ -75,13 +75,6 @@ pub struct CobottaRig {
     stop: Arc<AtomicBool>,
     describe: String,
     closed: bool,
-}
-
-fn lock(m: &Mutex<Shared>) -> std::sync::MutexGuard<'_, Shared> {
-    match m.lock() {
-        Ok(g) => g,
-        Err(p) => p.into_inner(),
-    }
 }
 
 impl CobottaRig {
@@ -346,7 +339,7 @@ fn robot_loop(
         // runs blind. A guarded caller never sends a far set-point, so this is the backstop for
         // unguarded use; the primary watchdog is the sample-time one in `safety`.
         if setpoint.is_some()
-            && step_size(&measured, &target) > 1.0
+            && measured.step_mm(&target) > 1.0
             && last_sample_at.elapsed() > backstop
         {
             fail(

@@ -1,6 +1,9 @@
-//! Shared helpers of the simulation tests: staged move-and-stop runs and spectra.
+//! Shared helpers of the integration tests: staged move-and-stop runs and spectra on the
+//! simulation, the pile test rig ([`pile_rig`]), and the COBOTTA tests' start-up ([`cobotta`]).
 #![allow(dead_code)]
 
+pub mod cobotta;
+pub mod pile_rig;
 pub mod seating;
 
 use ffpick::movestop::move_and_stop;
@@ -48,7 +51,7 @@ pub fn staged_movestop(
 /// Time from the trace start at which the hand has stopped (trapezoid end plus tracking lag).
 pub fn stop_time(p: &Profile) -> f64 {
     let m = p.move_stop();
-    ffpick::motion::Trapezoid::new(m.distance_mm, m.speed_mm_s, m.accel_mm_s2).duration() + 0.03
+    ffpick::trapezoid::Trapezoid::new(m.distance_mm, m.speed_mm_s, m.accel_mm_s2).duration() + 0.03
 }
 
 /// Mean of t21 and t22 (both fingers ring together on the move).

@@ -5,8 +5,9 @@
 //! never past `keepalive_cap` after the request. Any failure of the link (timeout, lost
 //! connection, garbage, a reply with another serial number) makes the client unusable: the stream
 //! is out of sync, and the caller is expected to halt the arm another way
-//! ([`halt_on_fresh_connection`]) and tear down. A [`LinkWatch`] lets another thread see a call
-//! overrun its deadline and cut the socket, so no thread can stay blocked on a wedged peer.
+//! ([`crate::hw::cobotta::halt_on_fresh_connection`]) and tear down. A [`LinkWatch`] lets another
+//! thread see a call overrun its deadline and cut the socket, so no thread can stay blocked on a
+//! wedged peer.
 
 use super::codec::{Packet, Variant};
 use super::wire::{WireError, read_packet_until};
@@ -185,11 +186,6 @@ impl BcapClient {
     /// Why the link is unusable, if it is.
     pub fn broken(&self) -> Option<&str> {
         self.broken.as_deref()
-    }
-
-    /// The serial number the next request will carry.
-    pub fn next_serial(&self) -> u16 {
-        self.serial
     }
 
     /// Set the next serial number (0 is not a valid serial and becomes 1).

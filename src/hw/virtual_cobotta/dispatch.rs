@@ -1,14 +1,13 @@
 //! The b-CAP subset the virtual COBOTTA answers: one request in, one HRESULT and reply out.
 
-use super::{
-    HAND_MAX_FORCE_N, HAND_MAX_SPEED_MM_S, MOVE_ACCEL_MM_S2, MOVE_SPEED_MM_S, Plan, SlaveTarget,
-    State,
-};
+use super::{MOVE_ACCEL_MM_S2, MOVE_SPEED_MM_S, Plan, SlaveTarget, State};
 use crate::hw::bcap::codec::{Packet, Variant};
 use crate::hw::bcap::{E_INVALID_STATE, E_INVALIDARG, E_NOTIMPL, Func, S_OK};
-use crate::hw::cobotta::{from_cobotta, pose7, to_cobotta};
-use crate::motion::Trapezoid;
+use crate::hw::cobotta::{
+    HAND_MAX_FORCE_N, HAND_MAX_SPEED_MM_S, JAW_STROKE_MM, from_cobotta, pose7, to_cobotta,
+};
 use crate::pose::Pose;
+use crate::trapezoid::Trapezoid;
 
 pub(super) fn call_name(req: &Packet) -> String {
     let f = Func::from_id(req.id).map(|f| f.name()).unwrap_or("unknown");
@@ -53,7 +52,7 @@ pub(super) fn dispatch(s: &mut State, req: &Packet) -> (i32, Vec<Variant>) {
                 Some(p) => {
                     let from = s.rig.pose();
                     let to = from_cobotta(&p);
-                    let dist = from.distance_mm(&to).max(from.angle_diff_deg(&to) * 0.5);
+                    let dist = from.step_mm(&to);
                     let v = MOVE_SPEED_MM_S * s.ext_speed / 100.0;
                     s.plan = Some(Plan {
                         from,
@@ -87,10 +86,7 @@ pub(super) fn dispatch(s: &mut State, req: &Packet) -> (i32, Vec<Variant>) {
                     let r = if nums[1] != 0.0 {
                         s.rig.grip(force, HAND_MAX_SPEED_MM_S * 0.2)
                     } else {
-                        s.rig.open_to(
-                            crate::hw::kinematic::JAW_STROKE_MM,
-                            HAND_MAX_SPEED_MM_S * 0.2,
-                        )
+                        s.rig.open_to(JAW_STROKE_MM, HAND_MAX_SPEED_MM_S * 0.2)
                     };
                     match r {
                         Ok(()) => (S_OK, vec![]),
@@ -154,16 +150,11 @@ pub(super) fn dispatch(s: &mut State, req: &Packet) -> (i32, Vec<Variant>) {
                     if !s.slave || s.error_stop {
                         return (E_INVALID_STATE, vec![]);
                     }
-                    match nums {
-                        Some(v) if v.len() == 7 && v.iter().all(|x| x.is_finite()) => {
-                            let p = Pose {
-                                x: v[0],
-                                y: v[1],
-                                z: v[2],
-                                rx: v[3],
-                                ry: v[4],
-                                rz: v[5],
-                            };
+                    let target = nums
+                        .filter(|v| v.len() == 7 && v[6].is_finite())
+                        .and_then(|v| Pose::from_slice(&v));
+                    match target {
+                        Some(p) => {
                             let now = s.samples as f64 * s.period_s;
                             let from = s
                                 .setpoint
@@ -188,8 +179,7 @@ pub(super) fn dispatch(s: &mut State, req: &Packet) -> (i32, Vec<Variant>) {
 /// Inside the COBOTTA's reach box (its angles are any finite number).
 fn in_reach(p: &Pose) -> bool {
     let (lo, hi) = crate::profile::REACH_BOX_MM;
-    let v = [p.x, p.y, p.z];
-    (0..3).all(|i| v[i] >= lo[i] && v[i] <= hi[i])
+    p.within(&lo, &hi)
 }
 
 /// Parse `@P P(x,y,z,rx,ry,rz,fig)` (also `P(...)`).
@@ -202,15 +192,8 @@ pub fn parse_move(s: &str) -> Option<Pose> {
         .map(|x| x.trim().parse::<f64>())
         .collect::<Result<_, _>>()
         .ok()?;
-    if v.len() < 6 || v.iter().any(|x| !x.is_finite()) {
+    if v.iter().any(|x| !x.is_finite()) {
         return None;
     }
-    Some(Pose {
-        x: v[0],
-        y: v[1],
-        z: v[2],
-        rx: v[3],
-        ry: v[4],
-        rz: v[5],
-    })
+    Pose::from_slice(&v)
 }
