@@ -20,6 +20,10 @@ pub struct GraspChecks {
     pub after_close: f64,
     /// l2 right before the move-and-stop (after the lift).
     pub before_move: f64,
+    /// l2 once the move-and-stop has rung out (only when the count is estimated): a bolt the
+    /// move shook out leaves the grip empty, which the spectrum alone can read as one bolt.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub after_move_stop: Option<f64>,
 }
 
 impl GraspChecks {
@@ -71,21 +75,24 @@ mod tests {
         assert!(
             GraspChecks {
                 after_close: 1.6,
-                before_move: 0.5
+                before_move: 0.5,
+                ..GraspChecks::default()
             }
             .grasped(t)
         );
         assert!(
             GraspChecks {
                 after_close: 0.5,
-                before_move: 1.6
+                before_move: 1.6,
+                ..GraspChecks::default()
             }
             .grasped(t)
         );
         assert!(
             !GraspChecks {
                 after_close: 1.5,
-                before_move: 1.4
+                before_move: 1.4,
+                ..GraspChecks::default()
             }
             .grasped(t)
         );

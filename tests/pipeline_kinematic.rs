@@ -95,6 +95,7 @@ fn a_placed_task_runs_fig1_in_order_and_times_add_up() {
                 tail[..],
                 [
                     Event::Estimate { .. },
+                    Event::GraspCheck { which: 3, .. },
                     Event::GraspCheck { which: 2, .. },
                     Event::GraspCheck { which: 1, .. }
                 ]
@@ -280,4 +281,76 @@ fn a_one_finger_start_ends_with_both_sheets_loaded() {
             r.pose
         );
     }
+}
+
+/// A rig that loses its grip on every move-and-stop: from the first set-point step longer than
+/// any transit's (the move runs at 240 mm/s, transits at 200) until the jaws open, both sheets
+/// read no squeeze. The fingertips still ring, so the estimator alone would count one bolt.
+struct Shaken {
+    rig: PileRig,
+    last: Option<Pose>,
+    shaken: bool,
+}
+
+impl SensorStream for Shaken {
+    fn next_sample(&mut self) -> Result<Sample, RigError> {
+        let mut s = self.rig.next_sample()?;
+        if self.shaken {
+            for f in &mut s.fingers {
+                f.t1 = 0.0;
+            }
+        }
+        Ok(s)
+    }
+    ffpick::forward_rig!(self.rig => link_health);
+}
+impl Arm for Shaken {
+    fn servo(&mut self, target: Pose) -> Result<(), RigError> {
+        if let Some(l) = self.last {
+            self.shaken |= (target.x - l.x).abs() > 1.1;
+        }
+        self.last = Some(target);
+        self.rig.servo(target)
+    }
+    ffpick::forward_rig!(self.rig => pose, halt);
+}
+impl Gripper for Shaken {
+    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        self.shaken = false;
+        self.rig.open_to(width_mm, speed_mm_s)
+    }
+    ffpick::forward_rig!(self.rig => grip, jaw_width, jaws_busy);
+}
+impl Rig for Shaken {
+    ffpick::forward_rig!(self.rig => Rig);
+}
+
+#[test]
+fn a_grip_emptied_by_the_move_and_stop_is_not_placed() {
+    let p = small_campaign("m6-sim", 1, true);
+    let period_mm = p.move_stop().speed_mm_s * p.period_s();
+    assert!(period_mm > 1.1 && p.grasp().travel_speed_mm_s * p.period_s() < 1.1);
+    let mut estimated = 0;
+    for seed in 0..4 {
+        let mut rig = Shaken {
+            rig: PileRig::new(&p),
+            last: None,
+            shaken: false,
+        };
+        let (out, events) = run(&mut rig, &p, seed);
+        assert_eq!(out.end, TaskEnd::AttemptsExhausted, "seed {seed}");
+        for a in out.attempts.iter().filter(|a| a.estimate.is_some()) {
+            estimated += 1;
+            let c = a.checks.unwrap();
+            assert!(c.after_move_stop.unwrap() < p.grasp().l2_threshold);
+            assert_eq!(a.retry, Some(RetryReason::LostInMoveStop));
+        }
+        assert!(
+            events
+                .iter()
+                .any(|e| matches!(e, Event::GraspCheck { which: 3, .. }))
+                == out.attempts.iter().any(|a| a.estimate.is_some())
+        );
+    }
+    assert!(estimated > 0, "no attempt reached the move-and-stop");
 }

@@ -86,6 +86,8 @@ pub enum RetryReason {
     FeedbackTimeout,
     /// d1 + d2 rose during the close: the tips rode up over a bolt; reopened and seated again.
     RodeOver,
+    /// Eq. 6 read the grip empty after the move-and-stop: the move shook the bolt out.
+    LostInMoveStop,
 }
 
 /// Why an attempt ended the way it did, from what the pipeline measured (plus, in the sim, what
@@ -177,7 +179,7 @@ pub enum Event {
         converged: bool,
         pose: Pose,
     },
-    /// One Eq. 6 check (`which` 1 = after closing, 2 = before the move-and-stop).
+    /// One Eq. 6 check (`which` 1 = after closing, 2 = before the move-and-stop, 3 = after it).
     GraspCheck {
         which: u8,
         l2: f64,

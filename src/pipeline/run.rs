@@ -358,6 +358,7 @@ impl Runner<'_> {
         let checks = GraspChecks {
             after_close,
             before_move: l2_norm(&s),
+            after_move_stop: None,
         };
         self.check(2, checks.before_move);
         let grasped = checks.decide(g.rule, g.l2_threshold);
@@ -422,10 +423,22 @@ impl Runner<'_> {
                     time_s,
                 });
             }
+            // Eq. 6 once more, on the still hand: whatever the spectrum says, an empty grip
+            // holds nothing.
+            let s = self.hold(SETTLE_S)?;
+            let after_move_stop = l2_norm(&s);
+            self.check(3, after_move_stop);
             let a = self.current();
             a.estimate = Some(estimate);
             a.true_held = true_held;
+            if let Some(c) = a.checks.as_mut() {
+                c.after_move_stop = Some(after_move_stop);
+            }
             self.m.emit(Event::Estimate { estimate });
+            if after_move_stop <= g.l2_threshold {
+                self.drop_back(false)?;
+                return self.end(outcome, RetryReason::LostInMoveStop);
+            }
             if estimate.count != 1 {
                 self.drop_back(true)?;
                 return self.end(outcome, RetryReason::CountNotOne);
