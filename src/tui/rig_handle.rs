@@ -5,8 +5,7 @@
 use super::event::AppEvent;
 use super::pacing::Pacer;
 use super::shared::RunControl;
-use crate::pose::Pose;
-use crate::rig::{Arm, GraspPose, Gripper, LinkHealth, Rig, RigError, SensorStream};
+use crate::rig::{Arm, Gripper, Rig, RigError, SensorStream};
 use crate::sensor::Sample;
 use std::sync::mpsc::Sender;
 use std::sync::{Arc, Mutex, MutexGuard};
@@ -75,54 +74,19 @@ impl SensorStream for TappedRig {
         }
         Ok(s)
     }
-    fn link_health(&self) -> LinkHealth {
-        self.inner.link_health()
-    }
+    crate::forward_rig!(self.inner => link_health);
 }
 
 impl Arm for TappedRig {
-    fn servo(&mut self, target: Pose) -> Result<(), RigError> {
-        self.inner.servo(target)
-    }
-    fn pose(&self) -> Pose {
-        self.inner.pose()
-    }
-    fn halt(&mut self) -> Result<(), RigError> {
-        self.inner.halt()
-    }
+    crate::forward_rig!(self.inner => Arm);
 }
 
 impl Gripper for TappedRig {
-    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
-        self.inner.open_to(width_mm, speed_mm_s)
-    }
-    fn grip(&mut self, force_n: f64, speed_mm_s: f64) -> Result<(), RigError> {
-        self.inner.grip(force_n, speed_mm_s)
-    }
-    fn jaw_width(&self) -> f64 {
-        self.inner.jaw_width()
-    }
-    fn jaws_busy(&self) -> bool {
-        self.inner.jaws_busy()
-    }
+    crate::forward_rig!(self.inner => Gripper);
 }
 
 impl Rig for TappedRig {
-    fn describe(&self) -> String {
-        self.inner.describe()
-    }
-    fn begin_task(&mut self, task_seed: u64) -> Result<(), RigError> {
-        self.inner.begin_task(task_seed)
-    }
-    fn stage_grasp(&mut self, count: u32, pose: GraspPose) -> Result<(), RigError> {
-        self.inner.stage_grasp(count, pose)
-    }
-    fn ground_truth(&self) -> Option<crate::rig::GroundTruth> {
-        self.inner.ground_truth()
-    }
-    fn shutdown(&mut self) -> Result<(), RigError> {
-        self.inner.shutdown()
-    }
+    crate::forward_rig!(self.inner => Rig);
 }
 
 /// The one rig, shared so that a campaign's rig factory can hand it to the runner's thread
@@ -136,60 +100,8 @@ impl SharedRig {
     }
 
     pub fn lock(&self) -> MutexGuard<'_, TappedRig> {
-        self.0.lock().unwrap_or_else(|p| p.into_inner())
+        crate::sync::lock(&self.0)
     }
 }
 
-impl SensorStream for SharedRig {
-    fn next_sample(&mut self) -> Result<Sample, RigError> {
-        self.lock().next_sample()
-    }
-    fn link_health(&self) -> LinkHealth {
-        self.lock().link_health()
-    }
-}
-
-impl Arm for SharedRig {
-    fn servo(&mut self, target: Pose) -> Result<(), RigError> {
-        self.lock().servo(target)
-    }
-    fn pose(&self) -> Pose {
-        self.lock().pose()
-    }
-    fn halt(&mut self) -> Result<(), RigError> {
-        self.lock().halt()
-    }
-}
-
-impl Gripper for SharedRig {
-    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
-        self.lock().open_to(width_mm, speed_mm_s)
-    }
-    fn grip(&mut self, force_n: f64, speed_mm_s: f64) -> Result<(), RigError> {
-        self.lock().grip(force_n, speed_mm_s)
-    }
-    fn jaw_width(&self) -> f64 {
-        self.lock().jaw_width()
-    }
-    fn jaws_busy(&self) -> bool {
-        self.lock().jaws_busy()
-    }
-}
-
-impl Rig for SharedRig {
-    fn describe(&self) -> String {
-        self.lock().describe()
-    }
-    fn begin_task(&mut self, task_seed: u64) -> Result<(), RigError> {
-        self.lock().begin_task(task_seed)
-    }
-    fn stage_grasp(&mut self, count: u32, pose: GraspPose) -> Result<(), RigError> {
-        self.lock().stage_grasp(count, pose)
-    }
-    fn ground_truth(&self) -> Option<crate::rig::GroundTruth> {
-        self.lock().ground_truth()
-    }
-    fn shutdown(&mut self) -> Result<(), RigError> {
-        self.lock().shutdown()
-    }
-}
+crate::forward_rig!(impl[] SharedRig => self.lock());
