@@ -23,19 +23,12 @@ impl LiveProfile {
 
     /// The newest profile (cheap: an `Arc` clone).
     pub fn get(&self) -> Arc<Profile> {
-        match self.inner.read() {
-            Ok(p) => p.clone(),
-            Err(poisoned) => poisoned.into_inner().clone(),
-        }
+        crate::sync::read(&self.inner).clone()
     }
 
     /// Publish a (validated) profile; bumps the version a worker can poll per cycle.
     pub fn set(&self, profile: Profile) {
-        let mut slot = match self.inner.write() {
-            Ok(g) => g,
-            Err(poisoned) => poisoned.into_inner(),
-        };
-        *slot = Arc::new(profile);
+        *crate::sync::write(&self.inner) = Arc::new(profile);
         self.version.fetch_add(1, Ordering::Release);
     }
 
@@ -53,17 +46,11 @@ pub struct ModelSlot {
 
 impl ModelSlot {
     pub fn get(&self) -> Option<Arc<dyn CountEstimator>> {
-        match self.inner.lock() {
-            Ok(m) => m.clone(),
-            Err(poisoned) => poisoned.into_inner().clone(),
-        }
+        crate::sync::lock(&self.inner).clone()
     }
 
     pub fn set(&self, model: Arc<dyn CountEstimator>) {
-        match self.inner.lock() {
-            Ok(mut m) => *m = Some(model),
-            Err(poisoned) => *poisoned.into_inner() = Some(model),
-        }
+        *crate::sync::lock(&self.inner) = Some(model);
     }
 }
 
@@ -100,12 +87,7 @@ impl RunControl {
     }
     /// Stop now, mid-task.
     pub fn abort(&self) {
-        if let Some(hook) = self
-            .on_abort
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .as_ref()
-        {
+        if let Some(hook) = crate::sync::lock(&self.on_abort).as_ref() {
             hook();
         }
         self.abort.store(true, Ordering::SeqCst);
@@ -114,7 +96,7 @@ impl RunControl {
 
     /// Install (or with `None` remove) the hook `abort` calls first.
     pub fn set_abort_hook(&self, hook: Option<AbortHook>) {
-        *self.on_abort.lock().unwrap_or_else(|p| p.into_inner()) = hook;
+        *crate::sync::lock(&self.on_abort) = hook;
     }
     pub fn is_aborted(&self) -> bool {
         self.abort.load(Ordering::SeqCst)

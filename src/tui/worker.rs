@@ -151,10 +151,7 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
         } else {
             IDLE_POLL
         };
-        let next = commands
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .recv_timeout(timeout);
+        let next = crate::sync::lock(&commands).recv_timeout(timeout);
         let cmd = match next {
             Ok(c) => c,
             Err(RecvTimeoutError::Timeout) => {
@@ -280,7 +277,7 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
 /// runs). A quit answers "skip" so the capture ends at its next sample.
 fn ask_count(sh: &Shared, commands: &Mutex<Receiver<Command>>) -> Option<u32> {
     let _ = sh.events.send(AppEvent::AskCount);
-    let commands = commands.lock().unwrap_or_else(|p| p.into_inner());
+    let commands = crate::sync::lock(commands);
     loop {
         match commands.recv_timeout(IDLE_POLL) {
             Ok(Command::PickCount(n)) => return n.map(|n| n.min(2)),
