@@ -29,6 +29,16 @@ pub fn utc_timestamp(unix_s: u64) -> String {
     )
 }
 
+/// The wall-clock time written into labels, `YYYY-MM-DDTHH:MM:SSZ`. `SOURCE_DATE_EPOCH` (the
+/// reproducible-builds convention, seconds since the epoch) fixes it, so two captures of the same
+/// sample can be compared byte for byte.
+pub fn label_timestamp() -> String {
+    let fixed = std::env::var("SOURCE_DATE_EPOCH")
+        .ok()
+        .and_then(|s| s.trim().parse::<u64>().ok());
+    utc_timestamp(fixed.unwrap_or_else(unix_now))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -37,6 +47,7 @@ mod tests {
     fn timestamps_are_civil_utc() {
         assert_eq!(utc_timestamp(0), "1970-01-01T00:00:00Z");
         assert_eq!(utc_timestamp(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(utc_timestamp(1_797_000_000), "2026-12-11T14:40:00Z");
         assert_eq!(utc_timestamp(1_797_097_907), "2026-12-12T17:51:47Z");
     }
 }

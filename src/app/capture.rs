@@ -2,7 +2,7 @@
 //! technician on the COBOTTA, or taken from blind picks. One seed scheme, one retry rule and one
 //! `held` record, so the CLI and the TUI write the same bytes for the same dataset index.
 
-use super::{AppError, Workspace, timestamp};
+use super::{AppError, Workspace};
 use crate::dataset::{self, CaptureError, Dataset, Labels, Origin, Plan, SampleMeta};
 use crate::profile::{Profile, RigKind};
 use crate::records;
@@ -96,7 +96,7 @@ pub fn capture_sample(
     let mut labels = Labels::new(profile, count, pose, &rig.describe()).with_origin(origin);
     labels.seed = seed;
     labels.held = rig.ground_truth().map(|g| g.held);
-    labels.timestamp = timestamp();
+    labels.timestamp = crate::clock::label_timestamp();
     let meta = ds.append(&trace, &labels)?;
     Ok(Captured { meta, trace, pose })
 }

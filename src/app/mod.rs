@@ -121,13 +121,3 @@ impl Workspace {
         Ok(Dataset::open(self.datasets(), name)?)
     }
 }
-
-/// The wall-clock time written into labels, `YYYY-MM-DDTHH:MM:SSZ`. `SOURCE_DATE_EPOCH` (the
-/// reproducible-builds convention, seconds since the epoch) fixes it, so two captures of the same
-/// sample can be compared byte for byte.
-pub fn timestamp() -> String {
-    let fixed = std::env::var("SOURCE_DATE_EPOCH")
-        .ok()
-        .and_then(|s| s.trim().parse::<u64>().ok());
-    crate::clock::utc_timestamp(fixed.unwrap_or_else(crate::clock::unix_now))
-}

@@ -28,8 +28,6 @@ use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-pub use crate::clock::utc_timestamp;
-
 /// Where datasets live, relative to the project root.
 pub const DATASETS_DIR: &str = "recordings/datasets";
 pub const MANIFEST: &str = "manifest.jsonl";

@@ -3,7 +3,7 @@
 //! dataset ([`add_from_campaign`]). Both append one sample at a time through [`Dataset::append`],
 //! so an interruption costs at most the sample in flight.
 
-use super::{CaptureError, Dataset, DatasetError, Labels, Origin, SampleMeta, utc_timestamp};
+use super::{CaptureError, Dataset, DatasetError, Labels, Origin, SampleMeta};
 use crate::counting::{CountEstimate, CountEstimator};
 use crate::pipeline::{AttemptOutcome, Event, PipelineError, run_task};
 use crate::profile::Profile;
@@ -170,7 +170,7 @@ fn picked_labels(
     l.seed = Some(seed);
     l.held = held;
     l.outcome = Some(outcome);
-    l.timestamp = utc_timestamp(records::unix_now());
+    l.timestamp = crate::clock::label_timestamp();
     l
 }
 

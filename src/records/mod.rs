@@ -16,6 +16,7 @@ pub mod traces;
 pub use replay::{Mismatch, ReplayVerdict, compare_line, replay};
 
 use crate::campaign::{Summary, TaskRecord, TaskSink, summarize};
+use crate::clock::{unix_now, utc_timestamp};
 use crate::profile::{Profile, ProfileError};
 use serde::{Deserialize, Serialize};
 use std::fs::{File, OpenOptions};
@@ -85,7 +86,7 @@ impl Manifest {
             profile_source: profile.source.display().to_string(),
             rig,
             created_unix_s: now,
-            created_utc: utc_string(now),
+            created_utc: utc_timestamp(now),
         }
     }
 }
@@ -291,13 +292,6 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RecordError> {
     std::fs::rename(&tmp, path).map_err(|e| io(path, e))
 }
 
-pub use crate::clock::unix_now;
-
-/// ISO 8601 UTC, second resolution.
-pub fn utc_string(unix_s: u64) -> String {
-    crate::clock::utc_timestamp(unix_s)
-}
-
 /// A default folder name: `m6-sim-est-s1-n200-20261212T171500Z`.
 pub fn default_name(profile: &Profile) -> String {
     let stem = profile
@@ -308,7 +302,7 @@ pub fn default_name(profile: &Profile) -> String {
         .to_string();
     let c = profile.campaign();
     let cond = if c.estimation { "est" } else { "5dof" };
-    let when = utc_string(unix_now()).replace(['-', ':'], "");
+    let when = utc_timestamp(unix_now()).replace(['-', ':'], "");
     format!("{stem}-{cond}-s{}-n{}-{when}", c.seed, c.trials)
 }
 
@@ -442,13 +436,6 @@ pub fn run_campaign(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn utc_dates() {
-        assert_eq!(utc_string(0), "1970-01-01T00:00:00Z");
-        assert_eq!(utc_string(951_782_400), "2000-02-29T00:00:00Z");
-        assert_eq!(utc_string(1_797_000_000), "2026-12-11T14:40:00Z");
-    }
 
     #[test]
     fn torn_tail_is_not_a_task() {
