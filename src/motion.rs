@@ -1,13 +1,12 @@
 //! Trajectories streamed to [`crate::rig::Arm::servo`] one sample at a time: straight moves
 //! (approach, lift, transport, and the move-and-stop excitation) on a [`Trapezoid`] speed profile,
-//! and dwells.
+//! and dwells. The speed profile itself lives in the dependency-free [`crate::trapezoid`], which
+//! the profile validator uses too.
 
 use crate::pose::Pose;
 use crate::rig::{Rig, RigError};
 use crate::sensor::Sample;
-// The profile itself lives in the dependency-free `trapezoid` (the profile validator needs it
-// too); re-exported here for `cli/sim_ringing.rs`.
-pub use crate::trapezoid::Trapezoid;
+use crate::trapezoid::Trapezoid;
 
 /// Stream a straight move from `from` to `to` (position and angles interpolated together) at
 /// `v_max` mm/s and `accel` mm/s², one set-point per sample; `on_sample` sees every sample.

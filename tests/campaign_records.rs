@@ -37,7 +37,7 @@ fn campaign(
     } else {
         Start::New {
             profile: p,
-            manifest: Manifest::new(p, est.map(|e| e.model_hash()), "kinematic".into()),
+            manifest: Manifest::new(p, est.map(|e| e.model_hash()), "pile test rig".into()),
         }
     };
     let mut written = 0;

@@ -1,16 +1,16 @@
-//! Datasets that learn from picks, on the kinematic test rig: estimation campaigns keep every
+//! Datasets that learn from picks, on the pile test rig (`common::pile_rig`): estimation campaigns keep every
 //! move-and-stop trace, `add_from_campaign` turns them into labelled picked samples exactly once,
 //! `capture_from_picks` captures from blind picks, and training refuses a corrupt sample.
 
-mod kinrig;
+mod common;
 
+use common::pile_rig::{FreqEstimator, PileRig, small_campaign};
 use ffpick::campaign::{CampaignControl, TaskRecord};
 use ffpick::counting::CountEstimator;
 use ffpick::dataset::{self, Dataset, Origin, PickedPlan};
 use ffpick::profile::Profile;
 use ffpick::records::{self, Manifest, Start, traces};
 use ffpick::rig::Rig;
-use kinrig::{FreqEstimator, KinRig, small};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
@@ -26,7 +26,7 @@ fn campaign(dir: &Path, p: &Profile) -> records::Record {
     rec
 }
 
-/// A new campaign record at `dir` on the kinematic rig, `jobs` tasks at a time.
+/// A new campaign record at `dir` on the pile rig, `jobs` tasks at a time.
 fn run_campaign(
     dir: &Path,
     p: &Profile,
@@ -34,8 +34,8 @@ fn run_campaign(
     jobs: usize,
 ) -> (records::Record, bool) {
     let control = CampaignControl::new();
-    let manifest = Manifest::new(p, Some(est.model_hash()), "kinematic".into());
-    let factory = || Ok(Box::new(KinRig::new(p)) as Box<dyn Rig>);
+    let manifest = Manifest::new(p, Some(est.model_hash()), "pile test rig".into());
+    let factory = || Ok(Box::new(PileRig::new(p)) as Box<dyn Rig>);
     records::run_campaign(
         dir,
         Start::New {
@@ -67,7 +67,7 @@ fn measured(rec: &records::Record) -> Vec<(u64, u32, u32)> {
 
 #[test]
 fn campaign_traces_become_picked_samples_once() {
-    let p = small("m6-sim", 4, true);
+    let p = small_campaign("m6-sim", 4, true);
     let dir = tmp("record");
     let rec = campaign(&dir, &p);
     let want = measured(&rec);
@@ -130,7 +130,7 @@ fn strip_truth(dir: &Path) {
 #[test]
 fn real_rig_attempts_are_labelled_by_the_cli_and_listed_until_they_are() {
     use ffpick::app::{AppError, capture};
-    let p = small("m6-sim", 3, true);
+    let p = small_campaign("m6-sim", 3, true);
     let dir = tmp("record-label");
     let rec = campaign(&dir, &p);
     let want = measured(&rec);
@@ -205,7 +205,7 @@ fn real_rig_attempts_are_labelled_by_the_cli_and_listed_until_they_are() {
 
 #[test]
 fn real_rig_records_add_only_technician_labelled_attempts() {
-    let p = small("m6-sim", 3, true);
+    let p = small_campaign("m6-sim", 3, true);
     let dir = tmp("record-real");
     let rec = campaign(&dir, &p);
     let want = measured(&rec);
@@ -234,10 +234,10 @@ fn real_rig_records_add_only_technician_labelled_attempts() {
 
 #[test]
 fn pick_capture_labels_from_ground_truth_and_drops_back() {
-    let p = small("m6-sim", 1, false);
+    let p = small_campaign("m6-sim", 1, false);
     let root = tmp("ds-pick");
     let mut ds = Dataset::create_or_open(&root, "pick").unwrap();
-    let mut rig = KinRig::new(&p);
+    let mut rig = PileRig::new(&p);
     let stop = AtomicBool::new(false);
     let mut seen = Vec::new();
     let r = dataset::capture_from_picks(&mut rig, &p, &mut ds, 3, None, &stop, &mut |m| {
@@ -262,7 +262,7 @@ fn pick_capture_labels_from_ground_truth_and_drops_back() {
 
 #[test]
 fn a_corrupt_sample_is_refused_by_name_and_nothing_is_touched() {
-    let p = small("m6-sim", 2, true);
+    let p = small_campaign("m6-sim", 2, true);
     let dir = tmp("record-corrupt");
     campaign(&dir, &p);
     for (case, edit) in [("truncated", 0usize), ("nan", 1), ("label", 2)] {
@@ -311,7 +311,7 @@ fn a_corrupt_sample_is_refused_by_name_and_nothing_is_touched() {
 #[test]
 fn training_reports_held_out_picked_accuracy() {
     use ffpick::estimate::{LabelledTrace, synthetic, train};
-    let p = kinrig::profile("m6-sim");
+    let p = common::profile("m6-sim");
     let sample = |count: u32, seed: u64, origin: Origin| LabelledTrace {
         trace: synthetic::trace(&p, count, None, seed),
         count,
@@ -385,7 +385,7 @@ impl CountEstimator for Unsure {
 
 #[test]
 fn unsure_estimates_are_measured_twice_and_both_are_kept() {
-    let p = small("m6-sim", 3, true)
+    let p = small_campaign("m6-sim", 3, true)
         .edited(|r| r.estimator.remeasure = true)
         .unwrap();
     assert_eq!(p.estimator().remeasure_margin(), Some(0.25));
@@ -419,7 +419,9 @@ fn unsure_estimates_are_measured_twice_and_both_are_kept() {
     assert_eq!(added as usize, 2 * measured.len());
     // Off by default: the shipped profile never remeasures.
     assert_eq!(
-        small("m6-sim", 1, true).estimator().remeasure_margin(),
+        small_campaign("m6-sim", 1, true)
+            .estimator()
+            .remeasure_margin(),
         None
     );
 }

@@ -1,9 +1,10 @@
 //! The TUI's live campaign row is the record's summary: a campaign run by the TUI's campaign
-//! service (on the kinematic test rig) reaches the Campaign pane through the event channel, and
+//! service (on the pile test rig, `common::pile_rig`) reaches the Campaign pane through the event channel, and
 //! the pane's statistics equal what `ffpick report --json` prints for the record it wrote.
 
-mod kinrig;
+mod common;
 
+use common::pile_rig::{FreqEstimator, PileRig, small_campaign};
 use ffpick::app::Workspace;
 use ffpick::tui::event::AppEvent;
 use ffpick::tui::real::RealServices;
@@ -12,7 +13,6 @@ use ffpick::tui::services::{CampaignCtx, Services};
 use ffpick::tui::shared::ModelSlot;
 use ffpick::tui::state::CampaignPhase;
 use ffpick::tui::{App, handle_event};
-use kinrig::{FreqEstimator, KinRig, small};
 use std::path::PathBuf;
 use std::process::Command;
 use std::sync::Arc;
@@ -21,13 +21,13 @@ use std::sync::Arc;
 fn the_campaign_pane_shows_what_report_json_prints() {
     let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tui-campaign-row");
     let _ = std::fs::remove_dir_all(&root);
-    let profile = small("m6-sim", 4, true);
+    let profile = small_campaign("m6-sim", 4, true);
     let mut app = App::new(profile.clone());
     let (tx, rx) = std::sync::mpsc::channel();
     let model = ModelSlot::default();
     model.set(Arc::new(FreqEstimator::new(&profile)));
     let rig = SharedRig::new(TappedRig::new(
-        Box::new(KinRig::new(&profile)),
+        Box::new(PileRig::new(&profile)),
         tx.clone(),
         app.control.clone(),
     ));

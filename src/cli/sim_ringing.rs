@@ -3,10 +3,10 @@
 //! t2 peak of a move-and-stop staged in the paper's nominal poses (no placement jitter).
 
 use ffpick::estimate::ringing::{band_energy, dominant_hz};
-use ffpick::motion::Trapezoid;
 use ffpick::movestop::move_and_stop;
 use ffpick::profile::SheetShape;
 use ffpick::rig::{Arm, GraspPose, Rig};
+use ffpick::trapezoid::Trapezoid;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

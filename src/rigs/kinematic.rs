@@ -2,7 +2,7 @@
 //! speed limit, the jaws move at the commanded speed, the sensors read an unloaded sheet plus
 //! seeded noise — no bolts, no contacts, no physics. It backs the virtual COBOTTA when asked for
 //! ([`super::Backing::Kinematic`]) and stands in for an arm in tests of the b-CAP link and the
-//! wrappers. (The tests' pile rig, `tests/kinrig`, adds a toy pile and ringing on top of the same
+//! wrappers. (The tests' pile rig, `tests/common/pile_rig.rs`, adds a toy pile and ringing on top of the same
 //! idea for the pipeline tests.)
 
 use crate::hw::cobotta::JAW_STROKE_MM;
