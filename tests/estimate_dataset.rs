@@ -1,17 +1,15 @@
 //! Datasets: append-only sample files + manifest, loading after an interrupted capture, the
 //! paper's guided plan, and `capture_one` driving a rig through the move-and-stop.
 
+mod common;
+
+use common::fake_rig::FakeRig;
 use ffpick::dataset::{CaptureError, Dataset, Labels, MANIFEST, capture_one};
 use ffpick::estimate::synthetic;
 use ffpick::pose::Pose;
-use ffpick::profile::Profile;
-use ffpick::rig::{Arm, GraspPose, Gripper, GroundTruth, Rig, RigError, SensorStream};
-use ffpick::sensor::{FingerReading, Sample};
+use ffpick::rig::{Arm, GraspPose};
+use ffpick::sensor::FingerReading;
 use std::path::PathBuf;
-
-fn profile() -> Profile {
-    Profile::load(concat!(env!("CARGO_MANIFEST_DIR"), "/profiles/m6-sim.toml")).unwrap()
-}
 
 fn fresh_root(name: &str) -> PathBuf {
     let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
@@ -21,7 +19,7 @@ fn fresh_root(name: &str) -> PathBuf {
 
 #[test]
 fn samples_are_readable_files_and_load_back() {
-    let p = profile();
+    let p = common::profile("m6-sim");
     let root = fresh_root("ds-roundtrip");
     let mut ds = Dataset::create_or_open(&root, "m6").unwrap();
     let tr = synthetic::trace(&p, 1, Some(GraspPose::ShaftHorizontal), 7);
@@ -62,7 +60,7 @@ fn samples_are_readable_files_and_load_back() {
 
 #[test]
 fn a_dataset_interrupted_mid_capture_still_loads_and_grows() {
-    let p = profile();
+    let p = common::profile("m6-sim");
     let root = fresh_root("ds-interrupted");
     let mut ds = Dataset::create_or_open(&root, "cut").unwrap();
     for i in 0..4u32 {
@@ -112,121 +110,23 @@ fn a_dataset_interrupted_mid_capture_still_loads_and_grows() {
     assert!(report.skipped[0].contains("0002-c1-p1.csv"), "{report:?}");
 }
 
-/// A rig whose fingertips ring on t2 after the hand stops, harder with more staged bolts.
-struct RingingRig {
-    period: f64,
-    t: f64,
-    seq: u64,
-    pose: Pose,
-    last: Pose,
-    staged: Option<(u32, GraspPose)>,
-    can_stage: bool,
-    stopped_at: Option<f64>,
-    servo_calls: usize,
-    /// Ground truth: `Some(true)` when staged bolts slip out, `None` for a rig that cannot tell.
-    drops: Option<bool>,
-}
-
-impl RingingRig {
-    fn new(can_stage: bool) -> RingingRig {
-        RingingRig {
-            period: 0.005,
-            t: 0.0,
-            seq: 0,
-            pose: Pose::default(),
-            last: Pose::default(),
-            staged: None,
-            can_stage,
-            stopped_at: None,
-            servo_calls: 0,
-            drops: None,
-        }
-    }
-}
-
-impl SensorStream for RingingRig {
-    fn next_sample(&mut self) -> Result<Sample, RigError> {
-        self.t += self.period;
-        self.seq += 1;
-        let moved = self.pose.distance_mm(&self.last) > 1e-9;
-        self.last = self.pose;
-        if moved {
-            self.stopped_at = None;
-        } else if self.stopped_at.is_none() && self.servo_calls > 0 {
-            self.stopped_at = Some(self.t);
-        }
-        let count = self.staged.map_or(0, |s| s.0) as f64;
-        let t2 = self.stopped_at.map_or(0.0, |t0| {
-            let d = self.t - t0;
-            (1.0 + count) * (-d / 0.1).exp() * (std::f64::consts::TAU * 12.0 * d).sin()
-        });
-        let f = FingerReading {
-            t1: 0.0,
-            t2,
-            d: 0.3,
-        };
-        Ok(Sample {
-            seq: self.seq,
-            t: self.t,
-            fingers: [f, f],
-            saturated: 0,
-        })
-    }
-}
-
-impl Arm for RingingRig {
-    fn servo(&mut self, target: Pose) -> Result<(), RigError> {
-        self.servo_calls += 1;
-        self.pose = target;
-        Ok(())
-    }
-    fn pose(&self) -> Pose {
-        self.pose
-    }
-    fn halt(&mut self) -> Result<(), RigError> {
-        Ok(())
-    }
-}
-
-impl Gripper for RingingRig {
-    fn open_to(&mut self, _w: f64, _s: f64) -> Result<(), RigError> {
-        Ok(())
-    }
-    fn grip(&mut self, _f: f64, _s: f64) -> Result<(), RigError> {
-        Ok(())
-    }
-    fn jaw_width(&self) -> f64 {
-        0.0
-    }
-    fn jaws_busy(&self) -> bool {
-        false
-    }
-}
-
-impl Rig for RingingRig {
-    fn describe(&self) -> String {
-        "ringing test rig".into()
-    }
-    fn stage_grasp(&mut self, count: u32, pose: GraspPose) -> Result<(), RigError> {
-        if !self.can_stage {
-            return Err(RigError::Unsupported("staged grasps"));
-        }
-        self.staged = Some((count, pose));
-        Ok(())
-    }
-    fn ground_truth(&self) -> Option<GroundTruth> {
-        let staged = self.staged.map_or(0, |s| s.0);
-        self.drops.map(|d| GroundTruth {
-            held: if d { 0 } else { staged },
-            ..GroundTruth::default()
-        })
-    }
+/// A fake rig whose fingertips ring on t2 after the hand stops, harder with more staged bolts.
+fn ringing_rig(can_stage: bool) -> FakeRig {
+    let mut rig = FakeRig::new("ringing test rig", Pose::default(), |m| FingerReading {
+        t1: 0.0,
+        t2: m.since_stop.map_or(0.0, |d| {
+            (1.0 + m.staged as f64) * (-d / 0.1).exp() * (std::f64::consts::TAU * 12.0 * d).sin()
+        }),
+        d: 0.3,
+    });
+    rig.can_stage = can_stage;
+    rig
 }
 
 #[test]
 fn capture_one_stages_then_runs_the_profiles_move_and_stop() {
-    let p = profile();
-    let mut rig = RingingRig::new(true);
+    let p = common::profile("m6-sim");
+    let mut rig = ringing_rig(true);
     let tr = capture_one(&mut rig, &p, 1, Some(GraspPose::HeadVertical)).unwrap();
     assert_eq!(rig.staged, Some((1, GraspPose::HeadVertical)));
     // The window of the profile (1.6 s at 200 Hz), the hand 100 mm further along x.
@@ -249,7 +149,7 @@ fn capture_one_stages_then_runs_the_profiles_move_and_stop() {
     assert_eq!(e, CaptureError::NotHeld { staged: 2, held: 0 });
     capture_one(&mut rig, &p, 0, None).unwrap();
 
-    let mut manual = RingingRig::new(false);
+    let mut manual = ringing_rig(false);
     let e = capture_one(&mut manual, &p, 0, None).unwrap_err();
     assert_eq!(e, CaptureError::NeedsTechnician);
     assert!(e.to_string().contains("by hand"));

@@ -7,8 +7,8 @@ use ffpick::counting::{CountEstimate, CountEstimator};
 use ffpick::pipeline::AttemptOutcome;
 use ffpick::pose::Pose;
 use ffpick::profile::Profile;
-use ffpick::rig::{Arm, GraspPose, Gripper, Rig, RigError, SensorStream};
-use ffpick::sensor::{FingerReading, Sample};
+use ffpick::rig::{GraspPose, Rig, SensorStream};
+use ffpick::sensor::FingerReading;
 use ffpick::trace::Trace;
 use ffpick::tui::event::AppEvent;
 use ffpick::tui::rig_handle::{SharedRig, TappedRig};
@@ -23,69 +23,21 @@ use std::sync::mpsc::{self, Receiver, Sender};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
+mod common;
 mod tui_common;
 
-/// A rig that only counts time: the hand goes where it is told, fingers read a fixed ring.
-struct FakeRig {
-    seq: u64,
-    pose: Pose,
-    shut: Arc<AtomicBool>,
-}
+use common::fake_rig::FakeRig;
 
-impl SensorStream for FakeRig {
-    fn next_sample(&mut self) -> Result<Sample, RigError> {
-        self.seq += 1;
-        let t = self.seq as f64 * 0.005;
-        let f = FingerReading {
-            t1: 0.5,
-            t2: ((t * 50.0).sin() * 10.0).round() / 10.0,
-            d: 0.4,
-        };
-        Ok(Sample {
-            seq: self.seq,
-            t,
-            fingers: [f, f],
-            saturated: 0,
-        })
-    }
-}
-impl Arm for FakeRig {
-    fn servo(&mut self, target: Pose) -> Result<(), RigError> {
-        self.pose = target;
-        Ok(())
-    }
-    fn pose(&self) -> Pose {
-        self.pose
-    }
-    fn halt(&mut self) -> Result<(), RigError> {
-        Ok(())
-    }
-}
-impl Gripper for FakeRig {
-    fn open_to(&mut self, _: f64, _: f64) -> Result<(), RigError> {
-        Ok(())
-    }
-    fn grip(&mut self, _: f64, _: f64) -> Result<(), RigError> {
-        Ok(())
-    }
-    fn jaw_width(&self) -> f64 {
-        10.0
-    }
-    fn jaws_busy(&self) -> bool {
-        false
-    }
-}
-impl Rig for FakeRig {
-    fn describe(&self) -> String {
-        "fake rig".into()
-    }
-    fn stage_grasp(&mut self, _: u32, _: GraspPose) -> Result<(), RigError> {
-        Ok(())
-    }
-    fn shutdown(&mut self) -> Result<(), RigError> {
-        self.shut.store(true, Ordering::SeqCst);
-        Ok(())
-    }
+/// A fake rig at `pose` whose fingers read a fixed ring; `shutdown` sets `shut`.
+fn fake_rig(pose: Pose, shut: Arc<AtomicBool>) -> Box<dyn Rig> {
+    let mut rig = FakeRig::new("fake rig", pose, |m| FingerReading {
+        t1: 0.5,
+        t2: ((m.t * 50.0).sin() * 10.0).round() / 10.0,
+        d: 0.4,
+    });
+    rig.jaw_width = 10.0;
+    rig.shut = shut;
+    Box::new(rig)
 }
 
 struct Always1;
@@ -133,11 +85,7 @@ impl Fake {
 
 impl Services for Fake {
     fn open_rig(&self, _: &Profile) -> Result<Box<dyn Rig>, AppError> {
-        Ok(Box::new(FakeRig {
-            seq: 0,
-            pose: Pose::at(250.0, -60.0, 45.0),
-            shut: self.shut.clone(),
-        }))
+        Ok(fake_rig(Pose::at(250.0, -60.0, 45.0), self.shut.clone()))
     }
     fn dataset(&self, _: &Profile) -> Result<DatasetView, AppError> {
         Ok(self.view())
@@ -436,19 +384,15 @@ fn run_loop_draws_and_quits_on_a_test_backend() {
     assert!(screen.contains("[1 Live]"), "{screen}");
 }
 
-fn fake_rig() -> Box<dyn Rig> {
-    Box::new(FakeRig {
-        seq: 0,
-        pose: Pose::at(250.0, -60.0, 50.0),
-        shut: Arc::new(AtomicBool::new(false)),
-    })
-}
-
 #[test]
 fn at_one_times_the_tap_holds_samples_to_wall_time() {
     let (tx, _rx) = mpsc::channel();
     let control = ffpick::tui::shared::RunControl::default();
-    let mut rig = TappedRig::new(fake_rig(), tx, control.clone());
+    let mut rig = TappedRig::new(
+        fake_rig(Pose::at(250.0, -60.0, 50.0), Arc::default()),
+        tx,
+        control.clone(),
+    );
     // As fast as possible: 200 ms of rig time in far less wall time.
     let t0 = Instant::now();
     for _ in 0..41 {

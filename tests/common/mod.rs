@@ -1,8 +1,10 @@
 //! Shared helpers of the integration tests: staged move-and-stop runs and spectra on the
-//! simulation, the pile test rig ([`pile_rig`]), and the COBOTTA tests' start-up ([`cobotta`]).
+//! simulation, the pile test rig ([`pile_rig`]), a fake rig with no physics ([`fake_rig`]), and
+//! the COBOTTA tests' start-up ([`cobotta`]).
 #![allow(dead_code)]
 
 pub mod cobotta;
+pub mod fake_rig;
 pub mod pile_rig;
 pub mod seating;
 
