@@ -250,7 +250,7 @@ pub fn campaign_tasks_per_min(
     crate::campaign::run(
         &p,
         estimator,
-        factory.as_ref(),
+        &factory,
         crate::campaign::Options {
             jobs,
             ..Default::default()

@@ -68,8 +68,11 @@ pub fn open_backing(profile: &Profile, backing: Backing) -> Result<Box<dyn Rig>,
     })
 }
 
-/// A factory for campaign workers: one rig per worker, each opened like [`open`].
-pub fn factory(profile: &Profile) -> Box<crate::campaign::RigFactory<'static>> {
+/// A factory for campaign workers (a `campaign::RigFactory`): one rig per worker, each opened
+/// like [`open`].
+pub fn factory(
+    profile: &Profile,
+) -> impl Fn() -> Result<Box<dyn Rig>, OpenRigError> + Sync + 'static {
     let p = profile.clone();
-    Box::new(move || open(&p).map_err(|e| e.to_string()))
+    move || open(&p)
 }

@@ -4,11 +4,13 @@
 mod common;
 
 use common::pile_rig::{FreqEstimator, PileRig, small_campaign};
-use ffpick::campaign::{CampaignControl, TaskRecord};
+use ffpick::campaign::{CampaignControl, CampaignError, TaskRecord};
 use ffpick::counting::CountEstimator;
 use ffpick::profile::Profile;
 use ffpick::records::{self, Manifest, RecordError, Start};
 use ffpick::rig::Rig;
+use ffpick::rigs::OpenRigError;
+use ffpick::sim::SimError;
 use std::path::{Path, PathBuf};
 
 fn tmp(name: &str) -> PathBuf {
@@ -17,7 +19,7 @@ fn tmp(name: &str) -> PathBuf {
     dir
 }
 
-fn factory(p: &Profile) -> impl Fn() -> Result<Box<dyn Rig>, String> + Sync + '_ {
+fn factory(p: &Profile) -> impl Fn() -> Result<Box<dyn Rig>, OpenRigError> + Sync + '_ {
     move || Ok(Box::new(PileRig::new(p)) as Box<dyn Rig>)
 }
 
@@ -241,4 +243,38 @@ fn resume_keeps_a_whole_unterminated_line_and_drops_only_a_torn_one() {
         e.contains("5 task lines, but the campaign has 4 trials"),
         "{e}"
     );
+}
+
+#[test]
+fn a_rig_that_cannot_be_opened_ends_the_campaign_with_its_typed_error() {
+    let p = small_campaign("m6-sim", 2, false);
+    let dir = tmp("no-rig");
+    let no_rig = || -> Result<Box<dyn Rig>, OpenRigError> {
+        Err(OpenRigError::Sim {
+            file: "x.toml".into(),
+            source: SimError::NoSimSection("x.toml".into()),
+        })
+    };
+    let r = records::run_campaign(
+        &dir,
+        Start::New {
+            profile: &p,
+            manifest: Manifest::new(&p, None, "no rig".into()),
+        },
+        None,
+        &no_rig,
+        1,
+        &CampaignControl::new(),
+        &mut |_: &TaskRecord| {},
+        &|_, _| {},
+    );
+    match r {
+        Err(RecordError::Campaign(CampaignError::Rig(OpenRigError::Sim { file, source }))) => {
+            assert_eq!(file, "x.toml");
+            assert_eq!(source.to_string(), "profile x.toml has no [rig.sim] table");
+        }
+        other => panic!("not the factory's error: {other:?}"),
+    }
+    // The record was created and holds no task.
+    assert_eq!(records::open(&dir).unwrap().tasks.len(), 0);
 }

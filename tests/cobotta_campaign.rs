@@ -10,6 +10,7 @@ use ffpick::hw::CobottaRig;
 use ffpick::hw::virtual_cobotta::Options;
 use ffpick::pipeline::TaskEnd;
 use ffpick::rig::Rig;
+use ffpick::rigs::OpenRigError;
 use ffpick::safety::{Guarded, Limits};
 use ffpick::sim::SimRig;
 use std::time::Instant;
@@ -27,9 +28,13 @@ fn three_tasks_through_the_virtual_cobotta() {
     });
     let factory = {
         let profile = profile.clone();
-        move || -> Result<Box<dyn Rig>, String> {
-            let rig =
-                CobottaRig::connect_with(&profile, SLACK_WATCHDOG_MS).map_err(|e| e.to_string())?;
+        move || -> Result<Box<dyn Rig>, OpenRigError> {
+            let rig = CobottaRig::connect_with(&profile, SLACK_WATCHDOG_MS).map_err(|source| {
+                OpenRigError::Cobotta {
+                    file: profile.source.display().to_string(),
+                    source,
+                }
+            })?;
             let lim = Limits {
                 watchdog_ms: SLACK_WATCHDOG_MS,
                 ..Limits::from_profile(&profile)

@@ -157,7 +157,7 @@ fn capture_then_a_three_task_campaign_in_a_pty() {
     let mut first = rec.clone();
     first.tasks.truncate(1);
     first.lines.truncate(1);
-    let fresh = || ffpick::rigs::open(&rec.profile).map_err(|e| e.to_string());
+    let fresh = || ffpick::rigs::open(&rec.profile);
     let verdict = records::replay(
         &first,
         Some(&model),

@@ -12,6 +12,7 @@ use crate::counting::CountEstimator;
 use crate::pipeline::{Event, PipelineError, TaskOutcome, run_task};
 use crate::profile::Profile;
 use crate::rig::Rig;
+use crate::rigs::OpenRigError;
 use crate::rng::Rng;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -63,7 +64,7 @@ pub fn task_seed(seed: u64, index: u64) -> u64 {
 }
 
 /// Makes one rig per worker.
-pub type RigFactory<'a> = dyn Fn() -> Result<Box<dyn Rig>, String> + Sync + 'a;
+pub type RigFactory<'a> = dyn Fn() -> Result<Box<dyn Rig>, OpenRigError> + Sync + 'a;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Options {
@@ -90,7 +91,7 @@ pub enum CampaignError {
     #[error("task {index}: {error}")]
     Task { index: u64, error: PipelineError },
     #[error("cannot make a rig: {0}")]
-    Rig(String),
+    Rig(OpenRigError),
     #[error("worker pool: {0}")]
     Pool(String),
     #[error("record: {0}")]

@@ -44,6 +44,8 @@ pub enum RecordError {
     Profile(#[from] ProfileError),
     #[error("{0}")]
     Invalid(String),
+    #[error(transparent)]
+    Campaign(#[from] crate::campaign::CampaignError),
 }
 
 fn io(path: &Path, e: impl std::fmt::Display) -> RecordError {
@@ -429,7 +431,7 @@ pub fn run_campaign(
     if let Some(e) = trace_error.into_inner().ok().flatten() {
         return Err(e);
     }
-    let end = result.map_err(|e| RecordError::Invalid(e.to_string()))?;
+    let end = result?;
     Ok((after, end.stopped))
 }
 

@@ -157,7 +157,6 @@ pub fn replay(
         control,
         &mut sink,
         &|_, _| {},
-    )
-    .map_err(|e| RecordError::Invalid(e.to_string()))?;
+    )?;
     Ok(ReplayVerdict { matched, mismatch })
 }

@@ -15,6 +15,7 @@ use crate::pipeline::{Event, run_task};
 use crate::profile::Profile;
 use crate::records;
 use crate::rig::{GraspPose, Rig};
+use crate::rigs::OpenRigError;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::Sender;
@@ -86,7 +87,7 @@ fn live_event(task: Option<u64>, e: &Event) -> Option<AppEvent> {
 struct OneRig(SharedRig);
 
 impl OneRig {
-    fn factory(&self) -> Result<Box<dyn Rig>, String> {
+    fn factory(&self) -> Result<Box<dyn Rig>, OpenRigError> {
         Ok(Box::new(self.0.clone()))
     }
 }
