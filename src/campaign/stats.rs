@@ -202,12 +202,15 @@ impl Tally {
 }
 
 impl Summary {
-    /// The `--json` form: exactly the keys of the issue, in its order.
+    /// The `--json` form as a value, with exactly the keys `trials`, `success_rate`,
+    /// `mean_task_time_s`, `placed`, `estimation_accuracy`, `picks_per_hour`, `mean_attempts`,
+    /// `hold_rate` and `attempt_outcomes` (a `serde_json::Value` sorts them).
     pub fn to_json(&self) -> serde_json::Value {
         serde_json::to_value(self.json_form()).expect("plain numbers")
     }
 
-    /// The `--json` line, keys in the issue's order.
+    /// The line `ffpick report --json` prints: the keys of [`Summary::to_json`] in the order
+    /// listed there.
     pub fn to_json_line(&self) -> String {
         serde_json::to_string(&self.json_form()).expect("plain numbers")
     }

@@ -14,7 +14,7 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType, Paragraph};
 
-/// Gauge order on screen: finger 1's then finger 2's tilts, then the depressions (issue order).
+/// Gauge order on screen, one line each: finger 1's two tilts and its depression, then finger 2's.
 const GAUGES: [&str; 6] = ["t11", "t12", "d1", "t21", "t22", "d2"];
 
 pub fn draw(f: &mut Frame, area: Rect, app: &App) {
