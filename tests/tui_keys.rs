@@ -15,6 +15,14 @@ fn app() -> App {
     App::new(Profile::load("profiles/m6-sim.toml").unwrap())
 }
 
+/// A value for `gain` that the shipped profile does not hold: `shipped + 0.01`, as typed.
+fn other_than_shipped(a: &App, gain: Gain) -> (String, f64) {
+    let typed = format!("{:.4}", a.profile.gain(gain) + 0.01);
+    let v: f64 = typed.parse().unwrap();
+    assert_ne!(v, a.profile.gain(gain));
+    (typed, v)
+}
+
 fn key(app: &mut App, code: KeyCode) {
     handle_event(app, AppEvent::Key(KeyEvent::new(code, KeyModifiers::NONE)));
 }
@@ -41,11 +49,12 @@ fn typing_a_gain_reaches_the_shared_profile() {
     key(&mut a, KeyCode::Char('2'));
     assert_eq!(a.pane, Pane::Gains);
     key(&mut a, KeyCode::Down); // ky
-    type_gain(&mut a, "0.03");
+    let (typed, v) = other_than_shipped(&a, Gain::Ky);
+    type_gain(&mut a, &typed);
     assert!(a.input.is_none());
-    assert_eq!(a.profile.gain(Gain::Ky), 0.03);
+    assert_eq!(a.profile.gain(Gain::Ky), v);
     // The worker's handle sees it at once.
-    assert_eq!(a.live_profile.get().gain(Gain::Ky), 0.03);
+    assert_eq!(a.live_profile.get().gain(Gain::Ky), v);
     assert!(a.live_profile.version() > 0);
     assert!(a.gains.unsaved);
 }
@@ -101,12 +110,20 @@ fn nudging_below_zero_is_refused() {
     let mut a = app();
     key(&mut a, KeyCode::Char('2'));
     for _ in 0..4 {
-        key(&mut a, KeyCode::Down); // krz = 0.05
+        key(&mut a, KeyCode::Down); // krz
     }
-    for _ in 0..10 {
+    let shipped = a.profile.gain(Gain::Krz);
+    assert!(
+        shipped > 0.0,
+        "the test needs a positive krz, got {shipped}"
+    );
+    // Two presses more than it takes to reach zero.
+    let presses = (shipped / ffpick::tui::app::nudge_step(Gain::Krz)).ceil() as usize + 2;
+    for _ in 0..presses {
         key(&mut a, KeyCode::Char('-'));
     }
-    assert!(a.profile.gain(Gain::Krz) >= 0.0);
+    let now = a.profile.gain(Gain::Krz);
+    assert!((0.0..shipped).contains(&now), "{shipped} -> {now}");
     assert!(a.gains.refusal.is_some());
 }
 
@@ -173,7 +190,8 @@ fn save_writes_a_profile_that_loads_and_asks_before_overwriting() {
     let path = dir.join("tuned.toml");
     let mut a = app();
     key(&mut a, KeyCode::Char('2'));
-    type_gain(&mut a, "0.03"); // kx
+    let (typed, kx) = other_than_shipped(&a, Gain::Kx);
+    type_gain(&mut a, &typed);
     save_as(&mut a, &path);
     let saved = Profile::load(&path).expect("the saved profile validates");
     let check = std::process::Command::new(env!("CARGO_BIN_EXE_ffpick"))
@@ -182,20 +200,26 @@ fn save_writes_a_profile_that_loads_and_asks_before_overwriting() {
         .output()
         .unwrap();
     assert!(check.status.success(), "ffpick check: {check:?}");
-    assert_eq!(saved.gain(Gain::Kx), 0.03);
+    assert_eq!(saved.gain(Gain::Kx), kx);
     assert!(!a.gains.unsaved);
     assert_eq!(a.profile.source, path);
 
     // In place: the file exists, so it asks; "n" keeps the file, "y" writes.
     key(&mut a, KeyCode::Char('+'));
+    let nudged = a.profile.gain(Gain::Kx);
+    let step = ffpick::tui::app::nudge_step(Gain::Kx);
+    assert!(
+        (nudged - (kx + step)).abs() < 1e-12,
+        "{kx} + {step} -> {nudged}"
+    );
     save_as(&mut a, &path);
     assert_eq!(a.confirm, Some(Confirm::Overwrite(path.clone())));
     key(&mut a, KeyCode::Char('n'));
-    assert_eq!(Profile::load(&path).unwrap().gain(Gain::Kx), 0.03);
+    assert_eq!(Profile::load(&path).unwrap().gain(Gain::Kx), kx);
     save_as(&mut a, &path);
     key(&mut a, KeyCode::Char('y'));
     run_saves(&mut a);
-    assert_eq!(Profile::load(&path).unwrap().gain(Gain::Kx), 0.035);
+    assert_eq!(Profile::load(&path).unwrap().gain(Gain::Kx), nudged);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
