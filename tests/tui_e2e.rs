@@ -8,7 +8,7 @@ use nix::pty::{Winsize, openpty};
 use std::fs::File;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::{Child, Command, Stdio};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -27,17 +27,9 @@ fn log_has(dir: &Path, needle: &str) -> bool {
         .is_ok_and(|t| t.contains(needle))
 }
 
-#[test]
-fn capture_then_a_three_task_campaign_in_a_pty() {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let work = std::env::temp_dir().join(format!("ffpick-tui-e2e-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&work);
-    std::fs::create_dir_all(work.join("recordings/models")).unwrap();
-    // The shipped model, so the campaign runs the paper's full condition (with estimation); the
-    // dataset starts empty so the capture sample is the only one.
-    let model = "recordings/models/m6-sim.model.json";
-    std::fs::copy(root.join(model), work.join(model)).unwrap();
-
+/// `ffpick tui` on the shipped M6 profile in an 80×24 pseudo-terminal run from `work`: the
+/// child, the terminal's input, and everything it has drawn so far (read by a thread).
+fn spawn_tui(root: &Path, work: &Path) -> (Child, File, Arc<Mutex<Vec<u8>>>) {
     let pty = openpty(
         &Winsize {
             ws_row: 24,
@@ -49,10 +41,10 @@ fn capture_then_a_three_task_campaign_in_a_pty() {
     )
     .unwrap();
     let slave = pty.slave;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ffpick"))
+    let child = Command::new(env!("CARGO_BIN_EXE_ffpick"))
         .args(["tui", "--profile"])
         .arg(root.join("profiles/m6-sim.toml"))
-        .current_dir(&work)
+        .current_dir(work)
         .env("TERM", "xterm-256color")
         .env("FFPICK_LOG", "info")
         .stdin(Stdio::from(slave.try_clone().unwrap()))
@@ -60,7 +52,7 @@ fn capture_then_a_three_task_campaign_in_a_pty() {
         .stderr(Stdio::from(slave))
         .spawn()
         .unwrap();
-    let mut keys = File::from(pty.master.try_clone().unwrap());
+    let keys = File::from(pty.master.try_clone().unwrap());
     let screen = Arc::new(Mutex::new(Vec::<u8>::new()));
     {
         let screen = screen.clone();
@@ -75,6 +67,21 @@ fn capture_then_a_three_task_campaign_in_a_pty() {
             }
         });
     }
+    (child, keys, screen)
+}
+
+#[test]
+fn capture_then_a_three_task_campaign_in_a_pty() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let work = std::env::temp_dir().join(format!("ffpick-tui-e2e-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&work);
+    std::fs::create_dir_all(work.join("recordings/models")).unwrap();
+    // The shipped model, so the campaign runs the paper's full condition (with estimation); the
+    // dataset starts empty so the capture sample is the only one.
+    let model = "recordings/models/m6-sim.model.json";
+    std::fs::copy(root.join(model), work.join(model)).unwrap();
+
+    let (mut child, mut keys, screen) = spawn_tui(&root, &work);
     let mut press = |s: &str| {
         keys.write_all(s.as_bytes()).unwrap();
         keys.flush().unwrap();
@@ -180,42 +187,7 @@ fn sighup_ends_the_tui_with_the_terminal_restored() {
     let work = std::env::temp_dir().join(format!("ffpick-tui-hup-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&work);
     std::fs::create_dir_all(&work).unwrap();
-    let pty = openpty(
-        &Winsize {
-            ws_row: 24,
-            ws_col: 80,
-            ws_xpixel: 0,
-            ws_ypixel: 0,
-        },
-        None,
-    )
-    .unwrap();
-    let slave = pty.slave;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ffpick"))
-        .args(["tui", "--profile"])
-        .arg(root.join("profiles/m6-sim.toml"))
-        .current_dir(&work)
-        .env("TERM", "xterm-256color")
-        .env("FFPICK_LOG", "info")
-        .stdin(Stdio::from(slave.try_clone().unwrap()))
-        .stdout(Stdio::from(slave.try_clone().unwrap()))
-        .stderr(Stdio::from(slave))
-        .spawn()
-        .unwrap();
-    let screen = Arc::new(Mutex::new(Vec::<u8>::new()));
-    {
-        let screen = screen.clone();
-        let mut out = File::from(pty.master);
-        std::thread::spawn(move || {
-            let mut buf = [0u8; 4096];
-            while let Ok(n) = out.read(&mut buf) {
-                if n == 0 {
-                    break;
-                }
-                screen.lock().unwrap().extend_from_slice(&buf[..n]);
-            }
-        });
-    }
+    let (mut child, _keys, screen) = spawn_tui(&root, &work);
     wait_for("the rig", || log_has(&work, "ui: rig ready"));
     nix::sys::signal::kill(
         nix::unistd::Pid::from_raw(child.id() as i32),

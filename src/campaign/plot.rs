@@ -76,14 +76,7 @@ fn histogram(o: &mut String, tasks: &[TaskRecord]) {
         }
     }
     let top = (0..nb).map(|i| ok[i] + bad[i]).max().unwrap_or(1).max(1) as f64;
-    let _ = writeln!(
-        o,
-        r##"<line x1="{x0}" y1="{}" x2="{}" y2="{}" stroke="#333"/><line x1="{x0}" y1="{y0}" x2="{x0}" y2="{}" stroke="#333"/>"##,
-        y0 + ph,
-        x0 + pw,
-        y0 + ph,
-        y0 + ph
-    );
+    axes(o, x0, y0, pw, ph);
     let bar = pw / nb as f64;
     for i in 0..nb {
         let x = x0 + i as f64 * bar;
@@ -122,14 +115,7 @@ fn histogram(o: &mut String, tasks: &[TaskRecord]) {
         x0 + pw / 2.0,
         y0 + ph + 34.0
     );
-    let _ = writeln!(
-        o,
-        r#"<text x="{}" y="{}" text-anchor="end">{top}</text><text x="{}" y="{}" text-anchor="end">0</text>"#,
-        x0 - 6.0,
-        y0 + 10.0,
-        x0 - 6.0,
-        y0 + ph
-    );
+    y_ends(o, x0, y0, ph, &top.to_string(), "0");
     let _ = writeln!(
         o,
         r#"<text x="18" y="{}" transform="rotate(-90 18 {})" text-anchor="middle">tasks</text>"#,
@@ -199,6 +185,30 @@ fn confusion_matrix(o: &mut String, confusion: &Confusion) {
 }
 
 /// Bin width for a histogram of values up to `max` in at most ~30 bins.
+/// The x and y axes of a plot whose top left corner is (`x0`, `y0`), `pw` wide and `ph` high.
+fn axes(o: &mut String, x0: f64, y0: f64, pw: f64, ph: f64) {
+    let _ = writeln!(
+        o,
+        r##"<line x1="{x0}" y1="{}" x2="{}" y2="{}" stroke="#333"/><line x1="{x0}" y1="{y0}" x2="{x0}" y2="{}" stroke="#333"/>"##,
+        y0 + ph,
+        x0 + pw,
+        y0 + ph,
+        y0 + ph
+    );
+}
+
+/// The labels at the top and the bottom of the y axis of that plot.
+fn y_ends(o: &mut String, x0: f64, y0: f64, ph: f64, top: &str, bottom: &str) {
+    let _ = writeln!(
+        o,
+        r#"<text x="{}" y="{}" text-anchor="end">{top}</text><text x="{}" y="{}" text-anchor="end">{bottom}</text>"#,
+        x0 - 6.0,
+        y0 + 10.0,
+        x0 - 6.0,
+        y0 + ph
+    );
+}
+
 fn bin_width(max: f64) -> f64 {
     [0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0]
         .into_iter()
@@ -288,14 +298,7 @@ fn close_courses(o: &mut String, tasks: &[TaskRecord], dt: f64) {
         x0 + pw / 2.0,
         y0 - 8.0
     );
-    let _ = writeln!(
-        o,
-        r##"<line x1="{x0}" y1="{}" x2="{}" y2="{}" stroke="#333"/><line x1="{x0}" y1="{y0}" x2="{x0}" y2="{}" stroke="#333"/>"##,
-        y0 + ph,
-        x0 + pw,
-        y0 + ph,
-        y0 + ph
-    );
+    axes(o, x0, y0, pw, ph);
     if curves.is_empty() {
         let _ = writeln!(
             o,
@@ -341,14 +344,7 @@ fn close_courses(o: &mut String, tasks: &[TaskRecord], dt: f64) {
             class.letter()
         );
     }
-    let _ = writeln!(
-        o,
-        r#"<text x="{}" y="{}" text-anchor="end">{hi:.2}</text><text x="{}" y="{}" text-anchor="end">{lo:.2}</text>"#,
-        x0 - 6.0,
-        y0 + 10.0,
-        x0 - 6.0,
-        y0 + ph
-    );
+    y_ends(o, x0, y0, ph, &format!("{hi:.2}"), &format!("{lo:.2}"));
     let _ = writeln!(
         o,
         r#"<text x="{x0}" y="{}" text-anchor="middle">0</text><text x="{}" y="{}" text-anchor="middle">{t_max:.2}</text><text x="{}" y="{}" text-anchor="middle">time since the close began [s]</text>"#,

@@ -181,7 +181,7 @@ pub fn train(
     }
 
     let all: Vec<usize> = (0..y.len()).collect();
-    let cv_accuracy = cross_validate(&x, &y, &all, folds, est.split_seed, c, gamma)?;
+    let cv_accuracy = cross_validate(&x, &y, &all, folds, est.split_seed, c, gamma, &|_| true)?;
 
     let train_spectra: Vec<&[Vec<f64>]> =
         train_idx.iter().map(|&i| spectra[i].as_slice()).collect();
@@ -281,23 +281,11 @@ fn stratified_folds(y: &[u32], idx: &[usize], k: u32, seed: u64) -> Vec<(usize, 
     out
 }
 
-/// Stratified k-fold accuracy over the samples `idx` (scaler refitted inside every fold).
-pub(crate) fn cross_validate(
-    x: &[Vec<f64>],
-    y: &[u32],
-    idx: &[usize],
-    k: u32,
-    seed: u64,
-    c: f64,
-    gamma: f64,
-) -> Result<f64, EstimateError> {
-    cross_validate_on(x, y, idx, k, seed, c, gamma, &|_| true)
-}
-
-/// Stratified k-fold accuracy over the samples `idx`, counting only the held-out samples for
-/// which `scored` is true (all of `idx` still train the folds).
+/// Stratified k-fold accuracy over the samples `idx` (scaler refitted inside every fold),
+/// counting only the held-out samples for which `scored` is true (all of `idx` still train the
+/// folds).
 #[allow(clippy::too_many_arguments)]
-fn cross_validate_on(
+fn cross_validate(
     x: &[Vec<f64>],
     y: &[u32],
     idx: &[usize],
@@ -345,7 +333,7 @@ fn grid_search(
     let mut scored = Vec::new();
     for c in C_GRID {
         for gamma in GAMMA_GRID {
-            let acc = cross_validate_on(x, y, train_idx, folds, seed, c, gamma, score)?;
+            let acc = cross_validate(x, y, train_idx, folds, seed, c, gamma, score)?;
             tracing::debug!(c, gamma, acc, "grid point");
             scored.push((acc, c, gamma));
         }
