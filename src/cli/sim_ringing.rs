@@ -2,11 +2,10 @@
 //! bolt count — dominant t2 frequency over the first 0.6 s after the stop, 2–20 Hz energy and the
 //! t2 peak of a move-and-stop staged in the paper's nominal poses (no placement jitter).
 
-use ffpick::estimate::ringing::{band_energy, dominant_hz};
+use ffpick::estimate::ringing::{after_stop, band_energy, dominant_hz, t2};
 use ffpick::movestop::move_and_stop;
 use ffpick::profile::SheetShape;
 use ffpick::rig::{Arm, GraspPose, Rig};
-use ffpick::trapezoid::Trapezoid;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -23,7 +22,6 @@ pub fn run(profiles: &[PathBuf], bolts: u32) -> anyhow::Result<ExitCode> {
                 }
             })?;
             let m = p.move_stop();
-            let stop = Trapezoid::new(m.distance_mm, m.speed_mm_s, m.accel_mm_s2).duration() + 0.03;
             let dt = p.period_s();
             for pose in GraspPose::ALL {
                 let mut line = format!("| {} | {sheet:?} | {} |", p.object().name, pose.number());
@@ -34,20 +32,10 @@ pub fn run(profiles: &[PathBuf], bolts: u32) -> anyhow::Result<ExitCode> {
                     let start = rig.pose();
                     let (tr, _) = move_and_stop(&mut rig, m, start, dt, &mut |_| {})?;
                     let held = rig.ground_truth().map_or(0, |t| t.held);
-                    let t0 = tr.t[0] + stop;
-                    let x: Vec<f64> = tr
-                        .rows
-                        .iter()
-                        .zip(&tr.t)
-                        .filter(|(_, t)| **t >= t0 && **t < t0 + 0.6)
-                        .map(|(r, _)| 0.5 * (r[2] + r[3]))
-                        .collect();
+                    let x = after_stop(m, &tr);
                     let f = dominant_hz(&x, dt, 0.5, 60.0);
                     let e = band_energy(&x, dt, 2.0, 20.0);
-                    let peak = tr
-                        .rows
-                        .iter()
-                        .fold(0f64, |a, r| a.max((0.5 * (r[2] + r[3])).abs()));
+                    let peak = t2(&tr).iter().fold(0f64, |a, v| a.max(v.abs()));
                     let mark = if held == count { "" } else { " (dropped)" };
                     line += &format!(" {f:.2} Hz, E {e:.0}, peak {peak:.1}°{mark} |");
                 }

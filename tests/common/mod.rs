@@ -50,30 +50,16 @@ pub fn staged_movestop(
     (trace, rig.ground_truth().expect("truth"))
 }
 
-/// Time from the trace start at which the hand has stopped (trapezoid end plus tracking lag).
-pub fn stop_time(p: &Profile) -> f64 {
-    let m = p.move_stop();
-    ffpick::trapezoid::Trapezoid::new(m.distance_mm, m.speed_mm_s, m.accel_mm_s2).duration() + 0.03
-}
-
-/// Mean of t21 and t22 (both fingers ring together on the move).
-pub fn t2(trace: &Trace) -> Vec<f64> {
-    trace.rows.iter().map(|r| 0.5 * (r[2] + r[3])).collect()
-}
-
 #[allow(unused_imports)] // each test binary uses a different subset
-pub use ffpick::estimate::ringing::{band_energy, dominant_hz};
+pub use ffpick::estimate::ringing::{RINGING_S, band_energy, dominant_hz, t2};
 
-/// The ringing after the stop: the first [`RINGING_S`] of it.
+/// The ringing after the stop of the profile's move-and-stop (see
+/// [`ffpick::estimate::ringing::after_stop`]).
 pub fn after_stop(p: &Profile, trace: &Trace) -> Vec<f64> {
-    let t0 = trace.t[0] + stop_time(p);
-    t2(trace)
-        .into_iter()
-        .zip(&trace.t)
-        .filter(|(_, t)| **t >= t0 && **t < t0 + RINGING_S)
-        .map(|(v, _)| v)
-        .collect()
+    ffpick::estimate::ringing::after_stop(p.move_stop(), trace)
 }
 
-/// Length of the analysed ringing, s.
-pub const RINGING_S: f64 = 0.6;
+/// Time from the trace start at which the hand has stopped.
+pub fn stop_time(p: &Profile) -> f64 {
+    ffpick::estimate::ringing::stop_time(p.move_stop())
+}
