@@ -2,6 +2,8 @@
 //! at the same dataset index with the same seed, so they write the same bytes (sample file and
 //! manifest line). `SOURCE_DATE_EPOCH` fixes the label timestamp for both.
 
+mod common;
+
 use ffpick::app::Workspace;
 use ffpick::profile::Profile;
 use ffpick::rig::{GraspPose, SensorStream};
@@ -39,17 +41,12 @@ fn cli_and_tui_capture_write_identical_samples() {
     let profile_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("profiles/m6-sim.toml");
 
     let cli = tmp("cli");
-    let out = Command::new(env!("CARGO_BIN_EXE_ffpick"))
-        .args(["capture", "--count", "1", "--pose", "2", "--profile"])
-        .arg(&profile_path)
-        .current_dir(&cli)
-        .env("SOURCE_DATE_EPOCH", EPOCH)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    common::run_ok(
+        Command::new(env!("CARGO_BIN_EXE_ffpick"))
+            .args(["capture", "--count", "1", "--pose", "2", "--profile"])
+            .arg(&profile_path)
+            .current_dir(&cli)
+            .env("SOURCE_DATE_EPOCH", EPOCH),
     );
 
     // The TUI's way: the rig behind its tap and shared handle, a few idle samples read first

@@ -1,6 +1,8 @@
 //! `ffpick report` on a hand-made record: the attempts by outcome in the text and the SVG (bars
 //! with counts, close courses by class), with the numbers worked out by hand.
 
+mod common;
+
 use ffpick::campaign::plot::{CURVES_PER_CLASS, report_svg};
 use ffpick::campaign::{TaskRecord, summarize};
 use ffpick::pipeline::{Attempt, AttemptOutcome, PhaseTimes, TaskEnd, TaskOutcome};
@@ -195,21 +197,14 @@ fn the_command_prints_and_draws_the_breakdown() {
         w.write(&t).unwrap();
     }
     let svg = root.join("report.svg");
-    let out = Command::new(env!("CARGO_BIN_EXE_ffpick"))
-        .args([
-            "report",
-            dir.to_str().unwrap(),
-            "--svg",
-            svg.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = common::run_ok(
+        Command::new(env!("CARGO_BIN_EXE_ffpick"))
+            .arg("report")
+            .arg(&dir)
+            .arg("--svg")
+            .arg(&svg),
     );
+    let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         stdout.contains("attempts: 8 (7 with contact), held after the lift 28.6 %"),
         "{stdout}"

@@ -142,22 +142,13 @@ fn real_rig_attempts_are_labelled_by_the_cli_and_listed_until_they_are() {
     assert_eq!(listed, measured);
 
     let (task, attempt, _) = want[1];
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_ffpick"))
-        .args(["dataset", "label", "--from-campaign"])
-        .arg(&dir)
-        .args([
-            "--task",
-            &task.to_string(),
-            "--attempt",
-            &attempt.to_string(),
-        ])
-        .args(["--count", "1"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    common::run_ok(
+        std::process::Command::new(env!("CARGO_BIN_EXE_ffpick"))
+            .args(["dataset", "label", "--from-campaign"])
+            .arg(&dir)
+            .args(["--task", &task.to_string()])
+            .args(["--attempt", &attempt.to_string()])
+            .args(["--count", "1"]),
     );
     assert_eq!(
         traces::read_labels(&dir)

@@ -60,15 +60,10 @@ fn the_campaign_pane_shows_what_report_json_prints() {
     assert_eq!(pane.trials, 4);
     assert!(pane.confusion.total() > 0, "{pane:?}");
 
-    let out = Command::new(env!("CARGO_BIN_EXE_ffpick"))
-        .args(["report", "--json"])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = common::run_ok(
+        Command::new(env!("CARGO_BIN_EXE_ffpick"))
+            .args(["report", "--json"])
+            .arg(&dir),
     );
     let report = String::from_utf8(out.stdout).unwrap();
     assert_eq!(pane.to_json_line(), report.trim_end());

@@ -14,6 +14,18 @@ use ffpick::rig::{Arm, GraspPose, GroundTruth, Rig};
 use ffpick::sim::SimRig;
 use ffpick::trace::Trace;
 
+/// Run `cmd` (an `ffpick` invocation) and return its output; fails the test with its stderr
+/// if it did not succeed.
+pub fn run_ok(cmd: &mut std::process::Command) -> std::process::Output {
+    let out = cmd.output().expect("run ffpick");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
 pub fn profile(name: &str) -> Profile {
     Profile::load(format!(
         "{}/profiles/{name}.toml",
