@@ -5,6 +5,21 @@
 use serde::Serialize;
 use std::time::Instant;
 
+/// Why a measurement could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    #[error(transparent)]
+    OpenRig(#[from] crate::rigs::OpenRigError),
+    #[error(transparent)]
+    Pipeline(#[from] crate::pipeline::PipelineError),
+    #[error(transparent)]
+    Sim(#[from] crate::sim::SimError),
+    #[error(transparent)]
+    Profile(#[from] crate::profile::ProfileError),
+    #[error(transparent)]
+    Campaign(#[from] crate::campaign::CampaignError),
+}
+
 /// One measured figure.
 #[derive(Debug, Clone, Serialize)]
 pub struct Entry {
@@ -196,8 +211,8 @@ pub fn task_speed(
     profile: &crate::profile::Profile,
     estimator: Option<&dyn crate::counting::CountEstimator>,
     tasks: u64,
-) -> Result<TaskSpeed, String> {
-    let mut rig = crate::rigs::open(profile).map_err(|e| e.to_string())?;
+) -> Result<TaskSpeed, BenchError> {
+    let mut rig = crate::rigs::open(profile)?;
     let stop = std::sync::atomic::AtomicBool::new(false);
     let (mut wall_rtf, mut cpu_rtf) = (Vec::new(), Vec::new());
     let mut sim_total = 0.0;
@@ -206,8 +221,7 @@ pub fn task_speed(
         let t = Instant::now();
         let c0 = crate::sim::speed::thread_cpu_s();
         let out =
-            crate::pipeline::run_task(rig.as_mut(), profile, estimator, seed, &stop, &mut |_| {})
-                .map_err(|e| e.to_string())?;
+            crate::pipeline::run_task(rig.as_mut(), profile, estimator, seed, &stop, &mut |_| {})?;
         let wall = t.elapsed().as_secs_f64();
         let cpu = crate::sim::speed::cpu_since(c0);
         sim_total += out.time_s;
@@ -226,8 +240,8 @@ pub fn task_speed(
 }
 
 /// Wall seconds to settle the profile's pile from scratch (no cache), and the simulated seconds.
-pub fn settle_secs(profile: &crate::profile::Profile) -> Result<(f64, f64), String> {
-    let s = crate::sim::speed::time_settle(profile).map_err(|e| e.to_string())?;
+pub fn settle_secs(profile: &crate::profile::Profile) -> Result<(f64, f64), BenchError> {
+    let s = crate::sim::speed::time_settle(profile)?;
     Ok((s.wall_s, s.sim_s))
 }
 
@@ -237,13 +251,11 @@ pub fn campaign_tasks_per_min(
     estimator: Option<&dyn crate::counting::CountEstimator>,
     tasks: u32,
     jobs: usize,
-) -> Result<f64, String> {
-    let p = profile
-        .edited(|r| r.campaign.trials = tasks)
-        .map_err(|e| e.to_string())?;
+) -> Result<f64, BenchError> {
+    let p = profile.edited(|r| r.campaign.trials = tasks)?;
     let factory = crate::rigs::factory(&p);
     // Settle (and cache) the pile first so the figure is steady-state throughput.
-    crate::rigs::open(&p).map_err(|e| e.to_string())?;
+    crate::rigs::open(&p)?;
     let control = crate::campaign::CampaignControl::new();
     let mut sink: Vec<crate::campaign::TaskRecord> = Vec::new();
     let t = Instant::now();
@@ -258,8 +270,7 @@ pub fn campaign_tasks_per_min(
         &control,
         &mut sink,
         &|_, _| {},
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     Ok(sink.len() as f64 / (t.elapsed().as_secs_f64() / 60.0))
 }
 
@@ -268,7 +279,7 @@ pub fn campaign_tasks_per_min(
 pub fn with_bolts(
     profile: &crate::profile::Profile,
     bolts: u32,
-) -> Result<crate::profile::Profile, String> {
+) -> Result<crate::profile::Profile, crate::profile::ProfileError> {
     let base = profile
         .rig()
         .sim
@@ -277,13 +288,11 @@ pub fn with_bolts(
         .unwrap_or(60)
         .max(1);
     let scale = (bolts as f64 / base as f64).sqrt().max(1.0);
-    profile
-        .edited(|r| {
-            if let Some(s) = r.rig.sim.as_mut() {
-                s.bolts = bolts;
-            }
-            r.rig.bin.size_mm[0] *= scale;
-            r.rig.bin.size_mm[1] *= scale;
-        })
-        .map_err(|e| e.to_string())
+    profile.edited(|r| {
+        if let Some(s) = r.rig.sim.as_mut() {
+            s.bolts = bolts;
+        }
+        r.rig.bin.size_mm[0] *= scale;
+        r.rig.bin.size_mm[1] *= scale;
+    })
 }

@@ -35,7 +35,6 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         quick: q,
         ..Report::default()
     };
-    let e = |s: String| anyhow::anyhow!(s);
 
     let steps = if q { 20_000 } else { 1_000_000 };
     let mut ns: Vec<f64> = (0..reps).map(|_| control_step_ns(&m6, steps)).collect();
@@ -65,13 +64,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         true,
     );
 
-    let (settle_wall, settle_sim) = settle_secs(&m6).map_err(e)?;
+    let (settle_wall, settle_sim) = settle_secs(&m6)?;
     r.push("settle 60 M6 bolts (wall)", settle_wall, "s");
     r.push("settle 60 M6 bolts (simulated)", settle_sim, "s");
 
     let tasks = if q { 1 } else { 5 };
     for (name, p, m) in [("M6", &m6, &model6), ("M3", &m3, &model3)] {
-        let s = task_speed(p, Some(m), tasks).map_err(e)?;
+        let s = task_speed(p, Some(m), tasks)?;
         let label = format!("full task real-time factor, {name}, 60 bolts");
         r.push_goal(&format!("{label} (CPU)"), s.rtf_cpu, "x", 30.0, false);
         r.push(&format!("{label} (wall)"), s.rtf_wall, "x");
@@ -84,7 +83,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
 
     let camp_tasks = if q { 2 } else { 20 };
     for jobs in [1, 2] {
-        let tpm = campaign_tasks_per_min(&m6, Some(&model6), camp_tasks, jobs).map_err(e)?;
+        let tpm = campaign_tasks_per_min(&m6, Some(&model6), camp_tasks, jobs)?;
         r.push(
             &format!("campaign throughput, M6, {jobs} job(s)"),
             tpm,
@@ -103,10 +102,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
 
     let sizes: &[u32] = if q { &[20] } else { &[20, 60, 120, 240] };
     for &n in sizes {
-        let p = with_bolts(&m6, n).map_err(e)?;
-        let (wall, _) = settle_secs(&p).map_err(e)?;
+        let p = with_bolts(&m6, n)?;
+        let (wall, _) = settle_secs(&p)?;
         r.push(&format!("settle {n} bolts (wall)"), wall, "s");
-        let s = task_speed(&p, Some(&model6), tasks.min(3)).map_err(e)?;
+        let s = task_speed(&p, Some(&model6), tasks.min(3))?;
         r.push(
             &format!("task real-time factor, {n} bolts (CPU)"),
             s.rtf_cpu,
