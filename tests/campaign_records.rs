@@ -278,3 +278,27 @@ fn a_rig_that_cannot_be_opened_ends_the_campaign_with_its_typed_error() {
     // The record was created and holds no task.
     assert_eq!(records::open(&dir).unwrap().tasks.len(), 0);
 }
+
+#[test]
+fn a_sink_that_fails_stops_the_campaign_with_the_sinks_own_error() {
+    let p = small_campaign("m6-sim", 3, false);
+    let mut sink = ffpick::campaign::FnSink(|_: &TaskRecord| -> Result<(), _> {
+        Err(RecordError::Invalid("disk full".into()).into())
+    });
+    let r = ffpick::campaign::run(
+        &p,
+        None,
+        &factory(&p),
+        ffpick::campaign::Options::default(),
+        &CampaignControl::new(),
+        &mut sink,
+        &|_, _| {},
+    );
+    match r {
+        Err(CampaignError::Sink(e)) => assert!(
+            matches!(e.downcast_ref::<RecordError>(), Some(RecordError::Invalid(m)) if m == "disk full"),
+            "{e:?}"
+        ),
+        other => panic!("not the sink's error: {other:?}"),
+    }
+}

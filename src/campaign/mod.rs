@@ -93,18 +93,21 @@ pub enum CampaignError {
     #[error("cannot make a rig: {0}")]
     Rig(OpenRigError),
     #[error("worker pool: {0}")]
-    Pool(String),
+    Pool(#[from] rayon::ThreadPoolBuildError),
     #[error("record: {0}")]
-    Sink(String),
+    Sink(#[source] SinkError),
 }
+
+/// Why a sink could not take a task (the sink's own error, e.g. a `records::RecordError`).
+pub type SinkError = Box<dyn std::error::Error + Send + Sync>;
 
 /// Receives finished tasks in index order.
 pub trait TaskSink {
-    fn task(&mut self, rec: &TaskRecord) -> Result<(), String>;
+    fn task(&mut self, rec: &TaskRecord) -> Result<(), SinkError>;
 }
 
 impl TaskSink for Vec<TaskRecord> {
-    fn task(&mut self, rec: &TaskRecord) -> Result<(), String> {
+    fn task(&mut self, rec: &TaskRecord) -> Result<(), SinkError> {
         self.push(rec.clone());
         Ok(())
     }
@@ -113,8 +116,8 @@ impl TaskSink for Vec<TaskRecord> {
 /// A sink made of a closure.
 pub struct FnSink<F>(pub F);
 
-impl<F: FnMut(&TaskRecord) -> Result<(), String>> TaskSink for FnSink<F> {
-    fn task(&mut self, rec: &TaskRecord) -> Result<(), String> {
+impl<F: FnMut(&TaskRecord) -> Result<(), SinkError>> TaskSink for FnSink<F> {
+    fn task(&mut self, rec: &TaskRecord) -> Result<(), SinkError> {
         (self.0)(rec)
     }
 }
@@ -155,8 +158,7 @@ pub fn run(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .thread_name(|i| format!("campaign-{i}"))
-        .build()
-        .map_err(|e| CampaignError::Pool(e.to_string()))?;
+        .build()?;
     let next_index = AtomicU64::new(opts.first);
     let (tx, rx) = mpsc::channel::<(u64, Result<TaskOutcome, CampaignError>)>();
     let mut failure: Option<CampaignError> = None;

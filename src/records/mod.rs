@@ -272,8 +272,8 @@ impl Writer {
 }
 
 impl TaskSink for Writer {
-    fn task(&mut self, rec: &TaskRecord) -> Result<(), String> {
-        self.write(rec).map_err(|e| e.to_string())
+    fn task(&mut self, rec: &TaskRecord) -> Result<(), crate::campaign::SinkError> {
+        Ok(self.write(rec)?)
     }
 }
 
@@ -392,7 +392,7 @@ pub fn run_campaign(
         })
     };
     let mut sink = crate::campaign::FnSink(|rec: &TaskRecord| {
-        writer.write(rec).map_err(|e| e.to_string())?;
+        writer.write(rec)?;
         on_task(rec);
         Ok(())
     });
