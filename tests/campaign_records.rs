@@ -23,13 +23,14 @@ fn factory(p: &Profile) -> impl Fn() -> Result<Box<dyn Rig>, OpenRigError> + Syn
     move || Ok(Box::new(PileRig::new(p)) as Box<dyn Rig>)
 }
 
-/// Run (or resume) a recorded campaign; `stop_after` stops it once that many tasks are written.
+/// Run (or resume) a recorded campaign; `stop_at` stops it as task `stop_at` begins, so with one
+/// worker exactly the tasks before it are written (the one in flight ends stopped and is dropped).
 fn campaign(
     dir: &Path,
     p: &Profile,
     jobs: usize,
     resume: bool,
-    stop_after: Option<usize>,
+    stop_at: Option<u64>,
 ) -> records::Record {
     let est = FreqEstimator::new(p);
     let est: Option<&dyn CountEstimator> = p.campaign().estimation.then_some(&est as _);
@@ -42,7 +43,6 @@ fn campaign(
             manifest: Manifest::new(p, est.map(|e| e.model_hash()), "pile test rig".into()),
         }
     };
-    let mut written = 0;
     let (rec, _stopped) = records::run_campaign(
         dir,
         start,
@@ -50,13 +50,12 @@ fn campaign(
         &factory(p),
         jobs,
         &control,
-        &mut |_: &TaskRecord| {
-            written += 1;
-            if Some(written) == stop_after {
+        &mut |_: &TaskRecord| {},
+        &|index, _| {
+            if stop_at.is_some_and(|n| index >= n) {
                 control.stop();
             }
         },
-        &|_, _| {},
     )
     .unwrap();
     rec
@@ -121,12 +120,8 @@ fn a_killed_campaign_resumes_to_the_same_result() {
     campaign(&full, &p, 1, false, None);
 
     let cut = tmp("resume-cut");
-    let partial = campaign(&cut, &p, 2, false, Some(2));
-    assert!(
-        partial.tasks.len() >= 2 && partial.tasks.len() < 6,
-        "{}",
-        partial.tasks.len()
-    );
+    let partial = campaign(&cut, &p, 1, false, Some(2));
+    assert_eq!(partial.tasks.len(), 2);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(cut.join(records::SUMMARY_FILE)).unwrap())
             .unwrap();
@@ -206,7 +201,7 @@ fn resume_keeps_a_whole_unterminated_line_and_drops_only_a_torn_one() {
     let dir = tmp("resume-edges");
     let stopped = campaign(&dir, &p, 1, false, Some(2));
     let n = stopped.tasks.len();
-    assert!((2..4).contains(&n), "{n}");
+    assert_eq!(n, 2);
     let path = dir.join(records::TASKS_FILE);
     let full = std::fs::read(&path).unwrap();
 
