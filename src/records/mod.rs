@@ -409,9 +409,7 @@ pub fn run_campaign(
             && let Err(err) =
                 traces::write_trace(dir, index, *attempt, *remeasure, trace, *true_held)
         {
-            if let Ok(mut slot) = trace_error.lock() {
-                slot.get_or_insert(err);
-            }
+            crate::sync::lock(&trace_error).get_or_insert(err);
             control.stop();
         }
         on_event(index, e);
@@ -428,7 +426,10 @@ pub fn run_campaign(
     // Whatever happened, the summary matches the tasks on disk.
     let after = open(dir)?;
     write_summary(dir, &after.summary(), after.is_complete())?;
-    if let Some(e) = trace_error.into_inner().ok().flatten() {
+    if let Some(e) = trace_error
+        .into_inner()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+    {
         return Err(e);
     }
     let end = result?;
