@@ -262,7 +262,7 @@ pub fn campaign_tasks_per_min(
     crate::campaign::run(
         &p,
         estimator,
-        &factory,
+        factory.as_ref(),
         crate::campaign::Options {
             jobs,
             ..Default::default()

@@ -68,11 +68,9 @@ pub fn open_backing(profile: &Profile, backing: Backing) -> Result<Box<dyn Rig>,
     })
 }
 
-/// A factory for campaign workers (a `campaign::RigFactory`): one rig per worker, each opened
-/// like [`open`].
-pub fn factory(
-    profile: &Profile,
-) -> impl Fn() -> Result<Box<dyn Rig>, OpenRigError> + Sync + 'static {
+/// A factory for campaign workers: one rig per worker, each opened like [`open`]; its error is
+/// an [`OpenRigError`].
+pub fn factory(profile: &Profile) -> Box<crate::campaign::RigFactory<'static>> {
     let p = profile.clone();
-    move || open(&p)
+    Box::new(move || Ok(open(&p)?))
 }

@@ -165,7 +165,7 @@ pub fn evaluate(profile: &Profile, opts: &Options) -> Result<Evaluation, TuneErr
         campaign::run(
             &p,
             None,
-            &factory,
+            factory.as_ref(),
             RunOptions {
                 jobs: opts.jobs.max(1),
                 ..RunOptions::default()

@@ -4,7 +4,7 @@
 mod common;
 
 use common::pile_rig::{FreqEstimator, PileRig, small_campaign};
-use ffpick::campaign::{CampaignControl, CampaignError, TaskRecord};
+use ffpick::campaign::{CampaignControl, CampaignError, RigFactoryError, TaskRecord};
 use ffpick::counting::CountEstimator;
 use ffpick::profile::Profile;
 use ffpick::records::{self, Manifest, RecordError, Start};
@@ -19,7 +19,7 @@ fn tmp(name: &str) -> PathBuf {
     dir
 }
 
-fn factory(p: &Profile) -> impl Fn() -> Result<Box<dyn Rig>, OpenRigError> + Sync + '_ {
+fn factory(p: &Profile) -> impl Fn() -> Result<Box<dyn Rig>, RigFactoryError> + Sync + '_ {
     move || Ok(Box::new(PileRig::new(p)) as Box<dyn Rig>)
 }
 
@@ -244,11 +244,12 @@ fn resume_keeps_a_whole_unterminated_line_and_drops_only_a_torn_one() {
 fn a_rig_that_cannot_be_opened_ends_the_campaign_with_its_typed_error() {
     let p = small_campaign("m6-sim", 2, false);
     let dir = tmp("no-rig");
-    let no_rig = || -> Result<Box<dyn Rig>, OpenRigError> {
+    let no_rig = || -> Result<Box<dyn Rig>, RigFactoryError> {
         Err(OpenRigError::Sim {
             file: "x.toml".into(),
             source: SimError::NoSimSection("x.toml".into()),
-        })
+        }
+        .into())
     };
     let r = records::run_campaign(
         &dir,
@@ -264,11 +265,14 @@ fn a_rig_that_cannot_be_opened_ends_the_campaign_with_its_typed_error() {
         &|_, _| {},
     );
     match r {
-        Err(RecordError::Campaign(CampaignError::Rig(OpenRigError::Sim { file, source }))) => {
-            assert_eq!(file, "x.toml");
-            assert_eq!(source.to_string(), "profile x.toml has no [rig.sim] table");
-        }
-        other => panic!("not the factory's error: {other:?}"),
+        Err(RecordError::Campaign(CampaignError::Rig(e))) => match e.downcast_ref() {
+            Some(OpenRigError::Sim { file, source }) => {
+                assert_eq!(file, "x.toml");
+                assert_eq!(source.to_string(), "profile x.toml has no [rig.sim] table");
+            }
+            _ => panic!("not the factory's error: {e:?}"),
+        },
+        other => panic!("not a rig error: {other:?}"),
     }
     // The record was created and holds no task.
     assert_eq!(records::open(&dir).unwrap().tasks.len(), 0);

@@ -5,7 +5,7 @@
 mod common;
 
 use common::cobotta::{SLACK_WATCHDOG_MS, cobotta_profile, serve};
-use ffpick::campaign::{self, CampaignControl, TaskRecord};
+use ffpick::campaign::{self, CampaignControl, RigFactoryError, TaskRecord};
 use ffpick::hw::CobottaRig;
 use ffpick::hw::virtual_cobotta::Options;
 use ffpick::pipeline::TaskEnd;
@@ -28,7 +28,7 @@ fn three_tasks_through_the_virtual_cobotta() {
     });
     let factory = {
         let profile = profile.clone();
-        move || -> Result<Box<dyn Rig>, OpenRigError> {
+        move || -> Result<Box<dyn Rig>, RigFactoryError> {
             let rig = CobottaRig::connect_with(&profile, SLACK_WATCHDOG_MS).map_err(|source| {
                 OpenRigError::Cobotta {
                     file: profile.source.display().to_string(),

@@ -164,7 +164,7 @@ fn capture_then_a_three_task_campaign_in_a_pty() {
     let mut first = rec.clone();
     first.tasks.truncate(1);
     first.lines.truncate(1);
-    let fresh = || ffpick::rigs::open(&rec.profile);
+    let fresh = ffpick::rigs::factory(&rec.profile);
     let verdict = records::replay(
         &first,
         Some(&model),

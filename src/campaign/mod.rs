@@ -12,7 +12,6 @@ use crate::counting::CountEstimator;
 use crate::pipeline::{Event, PipelineError, TaskOutcome, run_task};
 use crate::profile::Profile;
 use crate::rig::Rig;
-use crate::rigs::OpenRigError;
 use crate::rng::Rng;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -64,7 +63,12 @@ pub fn task_seed(seed: u64, index: u64) -> u64 {
 }
 
 /// Makes one rig per worker.
-pub type RigFactory<'a> = dyn Fn() -> Result<Box<dyn Rig>, OpenRigError> + Sync + 'a;
+pub type RigFactory<'a> = dyn Fn() -> Result<Box<dyn Rig>, RigFactoryError> + Sync + 'a;
+
+/// Why a factory could not make a rig: the opener's own error (`rigs::factory` gives a
+/// `rigs::OpenRigError`). Boxed so that the campaign runner, in the core, does not depend on the
+/// rigs, simulation and hardware modules that open rigs.
+pub type RigFactoryError = Box<dyn std::error::Error + Send + Sync>;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Options {
@@ -91,7 +95,7 @@ pub enum CampaignError {
     #[error("task {index}: {error}")]
     Task { index: u64, error: PipelineError },
     #[error("cannot make a rig: {0}")]
-    Rig(OpenRigError),
+    Rig(#[source] RigFactoryError),
     #[error("worker pool: {0}")]
     Pool(#[from] rayon::ThreadPoolBuildError),
     #[error("record: {0}")]

@@ -70,7 +70,7 @@ pub fn rig_factory(profile: &Profile) -> anyhow::Result<Box<RigFactory<'static>>
         // caches the pile the workers share).
         ffpick::rigs::open(profile)?;
     }
-    Ok(Box::new(ffpick::rigs::factory(profile)))
+    Ok(ffpick::rigs::factory(profile))
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {

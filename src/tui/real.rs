@@ -8,14 +8,13 @@ use super::services::{CampaignCtx, Services};
 use super::shared::RunControl;
 use super::view::{CapturedView, DatasetView, PlanRow, TaskLine, TrainView, plan_rows};
 use crate::app::{self, AppError, Workspace, capture, train::Trained};
-use crate::campaign::{CampaignControl, RigFactory, TaskRecord};
+use crate::campaign::{CampaignControl, RigFactory, RigFactoryError, TaskRecord};
 use crate::counting::CountEstimator;
 use crate::dataset::{self, Dataset};
 use crate::pipeline::{Event, run_task};
 use crate::profile::Profile;
 use crate::records;
 use crate::rig::{GraspPose, Rig};
-use crate::rigs::OpenRigError;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::Sender;
@@ -87,7 +86,7 @@ fn live_event(task: Option<u64>, e: &Event) -> Option<AppEvent> {
 struct OneRig(SharedRig);
 
 impl OneRig {
-    fn factory(&self) -> Result<Box<dyn Rig>, OpenRigError> {
+    fn factory(&self) -> Result<Box<dyn Rig>, RigFactoryError> {
         Ok(Box::new(self.0.clone()))
     }
 }
