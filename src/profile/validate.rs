@@ -114,6 +114,12 @@ impl Checker<'_> {
             self.fail(key, fmt_f(v), "must be >= 0");
         }
     }
+    /// `key` (= `v`) must be larger than `other_key` (= `other`).
+    fn larger(&mut self, key: &str, v: f64, other_key: &str, other: f64) {
+        if v <= other {
+            self.fail(key, fmt_f(v), format!("must be larger than {other_key}"));
+        }
+    }
     fn within(&mut self, key: &str, v: f64, lo: f64, hi: f64) {
         if self.finite(key, v) && !(lo..=hi).contains(&v) {
             self.fail(key, fmt_f(v), format!("must be within {lo}..={hi}"));
@@ -170,13 +176,12 @@ impl RawProfile {
         }
         c.positive("object.screw_diameter_mm", o.screw_diameter_mm);
         c.positive("object.head_diameter_mm", o.head_diameter_mm);
-        if o.head_diameter_mm <= o.screw_diameter_mm {
-            c.fail(
-                "object.head_diameter_mm",
-                fmt_f(o.head_diameter_mm),
-                "must be larger than object.screw_diameter_mm",
-            );
-        }
+        c.larger(
+            "object.head_diameter_mm",
+            o.head_diameter_mm,
+            "object.screw_diameter_mm",
+            o.screw_diameter_mm,
+        );
         c.positive("object.head_height_mm", o.head_height_mm);
         c.positive("object.length_mm", o.length_mm);
         c.within("object.mass_g", o.mass_g, 0.01, 1000.0);
@@ -223,13 +228,12 @@ impl RawProfile {
         c.positive("sensor.tilt_step_deg", s.tilt_step_deg);
         c.non_negative("sensor.depression_min_mm", s.depression_min_mm);
         c.positive("sensor.depression_step_mm", s.depression_step_mm);
-        if s.depression_max_mm <= s.depression_min_mm {
-            c.fail(
-                "sensor.depression_max_mm",
-                fmt_f(s.depression_max_mm),
-                "must be larger than sensor.depression_min_mm",
-            );
-        }
+        c.larger(
+            "sensor.depression_max_mm",
+            s.depression_max_mm,
+            "sensor.depression_min_mm",
+            s.depression_min_mm,
+        );
         c.within(
             "sensor.depression_rest_mm",
             s.depression_rest_mm,
@@ -460,13 +464,12 @@ impl RawProfile {
                 lo,
                 hi,
             );
-            if sf.workspace_min_mm[i] >= sf.workspace_max_mm[i] {
-                c.fail(
-                    &format!("safety.workspace_max_mm[{i}]"),
-                    fmt_f(sf.workspace_max_mm[i]),
-                    "must be larger than safety.workspace_min_mm",
-                );
-            }
+            c.larger(
+                &format!("safety.workspace_max_mm[{i}]"),
+                sf.workspace_max_mm[i],
+                "safety.workspace_min_mm",
+                sf.workspace_min_mm[i],
+            );
         }
         c.within(
             "safety.max_speed_mm_s",
