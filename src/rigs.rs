@@ -68,8 +68,9 @@ pub fn open_backing(profile: &Profile, backing: Backing) -> Result<Box<dyn Rig>,
     })
 }
 
-/// A factory for campaign workers: one rig per worker, each opened like [`open`].
+/// A factory for campaign workers: one rig per worker, each opened like [`open`]; its error is
+/// an [`OpenRigError`].
 pub fn factory(profile: &Profile) -> Box<crate::campaign::RigFactory<'static>> {
     let p = profile.clone();
-    Box::new(move || open(&p).map_err(|e| e.to_string()))
+    Box::new(move || Ok(open(&p)?))
 }

@@ -4,11 +4,13 @@
 mod common;
 
 use common::pile_rig::{FreqEstimator, PileRig, small_campaign};
-use ffpick::campaign::{CampaignControl, TaskRecord};
+use ffpick::campaign::{CampaignControl, CampaignError, RigFactoryError, TaskRecord};
 use ffpick::counting::CountEstimator;
 use ffpick::profile::Profile;
 use ffpick::records::{self, Manifest, RecordError, Start};
 use ffpick::rig::Rig;
+use ffpick::rigs::OpenRigError;
+use ffpick::sim::SimError;
 use std::path::{Path, PathBuf};
 
 fn tmp(name: &str) -> PathBuf {
@@ -17,17 +19,18 @@ fn tmp(name: &str) -> PathBuf {
     dir
 }
 
-fn factory(p: &Profile) -> impl Fn() -> Result<Box<dyn Rig>, String> + Sync + '_ {
+fn factory(p: &Profile) -> impl Fn() -> Result<Box<dyn Rig>, RigFactoryError> + Sync + '_ {
     move || Ok(Box::new(PileRig::new(p)) as Box<dyn Rig>)
 }
 
-/// Run (or resume) a recorded campaign; `stop_after` stops it once that many tasks are written.
+/// Run (or resume) a recorded campaign; `stop_at` stops it as task `stop_at` begins, so with one
+/// worker exactly the tasks before it are written (the one in flight ends stopped and is dropped).
 fn campaign(
     dir: &Path,
     p: &Profile,
     jobs: usize,
     resume: bool,
-    stop_after: Option<usize>,
+    stop_at: Option<u64>,
 ) -> records::Record {
     let est = FreqEstimator::new(p);
     let est: Option<&dyn CountEstimator> = p.campaign().estimation.then_some(&est as _);
@@ -37,10 +40,9 @@ fn campaign(
     } else {
         Start::New {
             profile: p,
-            manifest: Manifest::new(p, est.map(|e| e.model_hash()), "kinematic".into()),
+            manifest: Manifest::new(p, est.map(|e| e.model_hash()), "pile test rig".into()),
         }
     };
-    let mut written = 0;
     let (rec, _stopped) = records::run_campaign(
         dir,
         start,
@@ -48,13 +50,12 @@ fn campaign(
         &factory(p),
         jobs,
         &control,
-        &mut |_: &TaskRecord| {
-            written += 1;
-            if Some(written) == stop_after {
+        &mut |_: &TaskRecord| {},
+        &|index, _| {
+            if stop_at.is_some_and(|n| index >= n) {
                 control.stop();
             }
         },
-        &|_, _| {},
     )
     .unwrap();
     rec
@@ -119,12 +120,8 @@ fn a_killed_campaign_resumes_to_the_same_result() {
     campaign(&full, &p, 1, false, None);
 
     let cut = tmp("resume-cut");
-    let partial = campaign(&cut, &p, 2, false, Some(2));
-    assert!(
-        partial.tasks.len() >= 2 && partial.tasks.len() < 6,
-        "{}",
-        partial.tasks.len()
-    );
+    let partial = campaign(&cut, &p, 1, false, Some(2));
+    assert_eq!(partial.tasks.len(), 2);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(cut.join(records::SUMMARY_FILE)).unwrap())
             .unwrap();
@@ -204,7 +201,7 @@ fn resume_keeps_a_whole_unterminated_line_and_drops_only_a_torn_one() {
     let dir = tmp("resume-edges");
     let stopped = campaign(&dir, &p, 1, false, Some(2));
     let n = stopped.tasks.len();
-    assert!((2..4).contains(&n), "{n}");
+    assert_eq!(n, 2);
     let path = dir.join(records::TASKS_FILE);
     let full = std::fs::read(&path).unwrap();
 
@@ -241,4 +238,66 @@ fn resume_keeps_a_whole_unterminated_line_and_drops_only_a_torn_one() {
         e.contains("5 task lines, but the campaign has 4 trials"),
         "{e}"
     );
+}
+
+#[test]
+fn a_rig_that_cannot_be_opened_ends_the_campaign_with_its_typed_error() {
+    let p = small_campaign("m6-sim", 2, false);
+    let dir = tmp("no-rig");
+    let no_rig = || -> Result<Box<dyn Rig>, RigFactoryError> {
+        Err(OpenRigError::Sim {
+            file: "x.toml".into(),
+            source: SimError::NoSimSection("x.toml".into()),
+        }
+        .into())
+    };
+    let r = records::run_campaign(
+        &dir,
+        Start::New {
+            profile: &p,
+            manifest: Manifest::new(&p, None, "no rig".into()),
+        },
+        None,
+        &no_rig,
+        1,
+        &CampaignControl::new(),
+        &mut |_: &TaskRecord| {},
+        &|_, _| {},
+    );
+    match r {
+        Err(RecordError::Campaign(CampaignError::Rig(e))) => match e.downcast_ref() {
+            Some(OpenRigError::Sim { file, source }) => {
+                assert_eq!(file, "x.toml");
+                assert_eq!(source.to_string(), "profile x.toml has no [rig.sim] table");
+            }
+            _ => panic!("not the factory's error: {e:?}"),
+        },
+        other => panic!("not a rig error: {other:?}"),
+    }
+    // The record was created and holds no task.
+    assert_eq!(records::open(&dir).unwrap().tasks.len(), 0);
+}
+
+#[test]
+fn a_sink_that_fails_stops_the_campaign_with_the_sinks_own_error() {
+    let p = small_campaign("m6-sim", 3, false);
+    let mut sink = ffpick::campaign::FnSink(|_: &TaskRecord| -> Result<(), _> {
+        Err(RecordError::Invalid("disk full".into()).into())
+    });
+    let r = ffpick::campaign::run(
+        &p,
+        None,
+        &factory(&p),
+        ffpick::campaign::Options::default(),
+        &CampaignControl::new(),
+        &mut sink,
+        &|_, _| {},
+    );
+    match r {
+        Err(CampaignError::Sink(e)) => assert!(
+            matches!(e.downcast_ref::<RecordError>(), Some(RecordError::Invalid(m)) if m == "disk full"),
+            "{e:?}"
+        ),
+        other => panic!("not the sink's error: {other:?}"),
+    }
 }

@@ -63,7 +63,12 @@ pub fn task_seed(seed: u64, index: u64) -> u64 {
 }
 
 /// Makes one rig per worker.
-pub type RigFactory<'a> = dyn Fn() -> Result<Box<dyn Rig>, String> + Sync + 'a;
+pub type RigFactory<'a> = dyn Fn() -> Result<Box<dyn Rig>, RigFactoryError> + Sync + 'a;
+
+/// Why a factory could not make a rig: the opener's own error (`rigs::factory` gives a
+/// `rigs::OpenRigError`). Boxed so that the campaign runner, in the core, does not depend on the
+/// rigs, simulation and hardware modules that open rigs.
+pub type RigFactoryError = Box<dyn std::error::Error + Send + Sync>;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Options {
@@ -90,20 +95,23 @@ pub enum CampaignError {
     #[error("task {index}: {error}")]
     Task { index: u64, error: PipelineError },
     #[error("cannot make a rig: {0}")]
-    Rig(String),
+    Rig(#[source] RigFactoryError),
     #[error("worker pool: {0}")]
-    Pool(String),
+    Pool(#[from] rayon::ThreadPoolBuildError),
     #[error("record: {0}")]
-    Sink(String),
+    Sink(#[source] SinkError),
 }
+
+/// Why a sink could not take a task (the sink's own error, e.g. a `records::RecordError`).
+pub type SinkError = Box<dyn std::error::Error + Send + Sync>;
 
 /// Receives finished tasks in index order.
 pub trait TaskSink {
-    fn task(&mut self, rec: &TaskRecord) -> Result<(), String>;
+    fn task(&mut self, rec: &TaskRecord) -> Result<(), SinkError>;
 }
 
 impl TaskSink for Vec<TaskRecord> {
-    fn task(&mut self, rec: &TaskRecord) -> Result<(), String> {
+    fn task(&mut self, rec: &TaskRecord) -> Result<(), SinkError> {
         self.push(rec.clone());
         Ok(())
     }
@@ -112,8 +120,8 @@ impl TaskSink for Vec<TaskRecord> {
 /// A sink made of a closure.
 pub struct FnSink<F>(pub F);
 
-impl<F: FnMut(&TaskRecord) -> Result<(), String>> TaskSink for FnSink<F> {
-    fn task(&mut self, rec: &TaskRecord) -> Result<(), String> {
+impl<F: FnMut(&TaskRecord) -> Result<(), SinkError>> TaskSink for FnSink<F> {
+    fn task(&mut self, rec: &TaskRecord) -> Result<(), SinkError> {
         (self.0)(rec)
     }
 }
@@ -154,8 +162,7 @@ pub fn run(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .thread_name(|i| format!("campaign-{i}"))
-        .build()
-        .map_err(|e| CampaignError::Pool(e.to_string()))?;
+        .build()?;
     let next_index = AtomicU64::new(opts.first);
     let (tx, rx) = mpsc::channel::<(u64, Result<TaskOutcome, CampaignError>)>();
     let mut failure: Option<CampaignError> = None;

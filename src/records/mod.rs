@@ -16,6 +16,7 @@ pub mod traces;
 pub use replay::{Mismatch, ReplayVerdict, compare_line, replay};
 
 use crate::campaign::{Summary, TaskRecord, TaskSink, summarize};
+use crate::clock::{unix_now, utc_timestamp};
 use crate::profile::{Profile, ProfileError};
 use serde::{Deserialize, Serialize};
 use std::fs::{File, OpenOptions};
@@ -43,6 +44,8 @@ pub enum RecordError {
     Profile(#[from] ProfileError),
     #[error("{0}")]
     Invalid(String),
+    #[error(transparent)]
+    Campaign(#[from] crate::campaign::CampaignError),
 }
 
 fn io(path: &Path, e: impl std::fmt::Display) -> RecordError {
@@ -85,7 +88,7 @@ impl Manifest {
             profile_source: profile.source.display().to_string(),
             rig,
             created_unix_s: now,
-            created_utc: utc_string(now),
+            created_utc: utc_timestamp(now),
         }
     }
 }
@@ -269,8 +272,8 @@ impl Writer {
 }
 
 impl TaskSink for Writer {
-    fn task(&mut self, rec: &TaskRecord) -> Result<(), String> {
-        self.write(rec).map_err(|e| e.to_string())
+    fn task(&mut self, rec: &TaskRecord) -> Result<(), crate::campaign::SinkError> {
+        Ok(self.write(rec)?)
     }
 }
 
@@ -291,13 +294,6 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RecordError> {
     std::fs::rename(&tmp, path).map_err(|e| io(path, e))
 }
 
-pub use crate::clock::unix_now;
-
-/// ISO 8601 UTC, second resolution.
-pub fn utc_string(unix_s: u64) -> String {
-    crate::clock::utc_timestamp(unix_s)
-}
-
 /// A default folder name: `m6-sim-est-s1-n200-20261212T171500Z`.
 pub fn default_name(profile: &Profile) -> String {
     let stem = profile
@@ -308,7 +304,7 @@ pub fn default_name(profile: &Profile) -> String {
         .to_string();
     let c = profile.campaign();
     let cond = if c.estimation { "est" } else { "5dof" };
-    let when = utc_string(unix_now()).replace(['-', ':'], "");
+    let when = utc_timestamp(unix_now()).replace(['-', ':'], "");
     format!("{stem}-{cond}-s{}-n{}-{when}", c.seed, c.trials)
 }
 
@@ -396,7 +392,7 @@ pub fn run_campaign(
         })
     };
     let mut sink = crate::campaign::FnSink(|rec: &TaskRecord| {
-        writer.write(rec).map_err(|e| e.to_string())?;
+        writer.write(rec)?;
         on_task(rec);
         Ok(())
     });
@@ -413,9 +409,7 @@ pub fn run_campaign(
             && let Err(err) =
                 traces::write_trace(dir, index, *attempt, *remeasure, trace, *true_held)
         {
-            if let Ok(mut slot) = trace_error.lock() {
-                slot.get_or_insert(err);
-            }
+            crate::sync::lock(&trace_error).get_or_insert(err);
             control.stop();
         }
         on_event(index, e);
@@ -432,23 +426,19 @@ pub fn run_campaign(
     // Whatever happened, the summary matches the tasks on disk.
     let after = open(dir)?;
     write_summary(dir, &after.summary(), after.is_complete())?;
-    if let Some(e) = trace_error.into_inner().ok().flatten() {
+    if let Some(e) = trace_error
+        .into_inner()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+    {
         return Err(e);
     }
-    let end = result.map_err(|e| RecordError::Invalid(e.to_string()))?;
+    let end = result?;
     Ok((after, end.stopped))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn utc_dates() {
-        assert_eq!(utc_string(0), "1970-01-01T00:00:00Z");
-        assert_eq!(utc_string(951_782_400), "2000-02-29T00:00:00Z");
-        assert_eq!(utc_string(1_797_000_000), "2026-12-11T14:40:00Z");
-    }
 
     #[test]
     fn torn_tail_is_not_a_task() {

@@ -8,7 +8,7 @@ use super::services::{CampaignCtx, Services};
 use super::shared::RunControl;
 use super::view::{CapturedView, DatasetView, PlanRow, TaskLine, TrainView, plan_rows};
 use crate::app::{self, AppError, Workspace, capture, train::Trained};
-use crate::campaign::{CampaignControl, RigFactory, TaskRecord};
+use crate::campaign::{CampaignControl, RigFactory, RigFactoryError, TaskRecord};
 use crate::counting::CountEstimator;
 use crate::dataset::{self, Dataset};
 use crate::pipeline::{Event, run_task};
@@ -86,7 +86,7 @@ fn live_event(task: Option<u64>, e: &Event) -> Option<AppEvent> {
 struct OneRig(SharedRig);
 
 impl OneRig {
-    fn factory(&self) -> Result<Box<dyn Rig>, String> {
+    fn factory(&self) -> Result<Box<dyn Rig>, RigFactoryError> {
         Ok(Box::new(self.0.clone()))
     }
 }
