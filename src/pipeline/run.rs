@@ -342,9 +342,7 @@ impl Runner<'_> {
             ..self.cmd
         };
         self.line(clear, g.check_lift_speed_mm_s)?;
-        let s = self.hold(SETTLE_S)?;
-        let after_close = l2_norm(&s);
-        self.check(1, after_close);
+        let after_close = self.check(1)?;
         let lifted = Pose {
             z: self.cmd.z + (g.lift_mm - g.check_lift_mm),
             ..self.cmd
@@ -354,13 +352,11 @@ impl Runner<'_> {
         self.line(lifted, g.lift_speed_mm_s)?;
         // Check 2 at the top of the lift, where the move-and-stop would begin: a grasp already
         // lost is dropped back here instead of being carried to the move-and-stop start.
-        let s = self.hold(SETTLE_S)?;
         let checks = GraspChecks {
             after_close,
-            before_move: l2_norm(&s),
+            before_move: self.check(2)?,
             after_move_stop: None,
         };
-        self.check(2, checks.before_move);
         let grasped = checks.decide(g.rule, g.l2_threshold);
         let held_after_lift = self.m.ground_truth().map(|t| t.held);
         let outcome = if checks.before_move > g.l2_threshold {
@@ -425,9 +421,7 @@ impl Runner<'_> {
             }
             // Eq. 6 once more, on the still hand: whatever the spectrum says, an empty grip
             // holds nothing.
-            let s = self.hold(SETTLE_S)?;
-            let after_move_stop = l2_norm(&s);
-            self.check(3, after_move_stop);
+            let after_move_stop = self.check(3)?;
             let a = self.current();
             a.estimate = Some(estimate);
             a.true_held = true_held;
@@ -489,13 +483,17 @@ impl Runner<'_> {
         });
     }
 
-    fn check(&mut self, which: u8, l2: f64) {
+    /// Eq. 6 grasp check `which` on the hand held still for [`SETTLE_S`]: its l2 norm, also sent
+    /// as an event.
+    fn check(&mut self, which: u8) -> Result<f64, Halt> {
+        let l2 = l2_norm(&self.hold(SETTLE_S)?);
         let threshold = self.p.grasp().l2_threshold;
         self.m.emit(Event::GraspCheck {
             which,
             l2,
             threshold,
         });
+        Ok(l2)
     }
 
     /// One cycle of Eqs. 1–5 on the newest sample: correct the set-point, send it, read the next.
