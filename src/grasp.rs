@@ -1,5 +1,6 @@
 //! Grasp detection (paper Eq. 6 and §III-D): the l2 norm of the grasp-direction deformations
-//! against a threshold, checked right after closing and right before the move-and-stop.
+//! against a threshold, checked right after closing and right before the move-and-stop (the paper's two), after
+//! the move-and-stop when the count is estimated, and over the output bin before opening.
 
 use crate::sensor::Sample;
 
@@ -24,6 +25,9 @@ pub struct GraspChecks {
     /// move shook out leaves the grip empty, which the spectrum alone can read as one bolt.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub after_move_stop: Option<f64>,
+    /// l2 over the output bin before opening: a grip emptied in transport is not placed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub before_place: Option<f64>,
 }
 
 impl GraspChecks {

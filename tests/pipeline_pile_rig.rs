@@ -94,6 +94,7 @@ fn a_placed_task_runs_fig1_in_order_and_times_add_up() {
             assert!(matches!(
                 tail[..],
                 [
+                    Event::GraspCheck { which: 4, .. },
                     Event::Estimate { .. },
                     Event::GraspCheck { which: 3, .. },
                     Event::GraspCheck { which: 2, .. },
@@ -353,4 +354,84 @@ fn a_grip_emptied_by_the_move_and_stop_is_not_placed() {
         );
     }
     assert!(estimated > 0, "no attempt reached the move-and-stop");
+}
+
+/// A rig whose grip empties on the way to the output bin: once the hand is past the middle of
+/// the two bins' centres, both sheets read no squeeze until the jaws open. Records where the
+/// jaws opened.
+struct DroppedInTransport {
+    rig: PileRig,
+    mid_y: f64,
+    empty: bool,
+    opened_at_y: Vec<f64>,
+}
+
+impl SensorStream for DroppedInTransport {
+    fn next_sample(&mut self) -> Result<Sample, RigError> {
+        let mut s = self.rig.next_sample()?;
+        if self.empty {
+            for f in &mut s.fingers {
+                f.t1 = 0.0;
+            }
+        }
+        Ok(s)
+    }
+    ffpick::forward_rig!(self.rig => link_health);
+}
+impl Arm for DroppedInTransport {
+    fn servo(&mut self, target: Pose) -> Result<(), RigError> {
+        self.empty |= target.y > self.mid_y;
+        self.rig.servo(target)
+    }
+    ffpick::forward_rig!(self.rig => pose, halt);
+}
+impl Gripper for DroppedInTransport {
+    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        self.empty = false;
+        self.opened_at_y.push(self.rig.pose().y);
+        self.rig.open_to(width_mm, speed_mm_s)
+    }
+    ffpick::forward_rig!(self.rig => grip, jaw_width, jaws_busy);
+}
+impl Rig for DroppedInTransport {
+    ffpick::forward_rig!(self.rig => Rig);
+}
+
+#[test]
+fn a_grip_emptied_in_transport_opens_over_the_pick_bin_and_retries() {
+    let p = small_campaign("m6-sim", 1, false);
+    let (pick, out) = (p.rig().bin.center_mm[1], p.rig().output_bin.center_mm[1]);
+    assert!(pick < out);
+    let mut reached = 0;
+    for seed in 0..4 {
+        let mut rig = DroppedInTransport {
+            rig: PileRig::new(&p),
+            mid_y: (pick + out) / 2.0,
+            empty: false,
+            opened_at_y: vec![],
+        };
+        let (outcome, events) = run(&mut rig, &p, seed);
+        assert_eq!(outcome.end, TaskEnd::AttemptsExhausted, "seed {seed}");
+        for a in outcome.attempts.iter().filter(|a| a.grasped) {
+            reached += 1;
+            let c = a.checks.unwrap();
+            assert!(c.before_place.unwrap() < p.grasp().l2_threshold);
+            assert_eq!(a.retry, Some(RetryReason::LostInTransport));
+        }
+        // Nothing is ever released over the output bin.
+        assert!(
+            rig.opened_at_y.iter().all(|&y| y < (pick + out) / 2.0),
+            "seed {seed}: {:?}",
+            rig.opened_at_y
+        );
+        assert_eq!(
+            events
+                .iter()
+                .filter(|e| matches!(e, Event::GraspCheck { which: 4, .. }))
+                .count(),
+            outcome.attempts.iter().filter(|a| a.grasped).count()
+        );
+        assert!(!events.iter().any(|e| matches!(e, Event::Placed { .. })));
+    }
+    assert!(reached > 0, "no attempt reached the output bin");
 }

@@ -88,6 +88,8 @@ pub enum RetryReason {
     RodeOver,
     /// Eq. 6 read the grip empty after the move-and-stop: the move shook the bolt out.
     LostInMoveStop,
+    /// Eq. 6 read the grip empty over the output bin: nothing was left to place.
+    LostInTransport,
 }
 
 /// Why an attempt ended the way it did, from what the pipeline measured (plus, in the sim, what

@@ -356,6 +356,7 @@ impl Runner<'_> {
             after_close,
             before_move: self.check(2)?,
             after_move_stop: None,
+            before_place: None,
         };
         let grasped = checks.decide(g.rule, g.l2_threshold);
         let held_after_lift = self.m.ground_truth().map(|t| t.held);
@@ -439,13 +440,28 @@ impl Runner<'_> {
             }
         }
 
-        self.emit_end(outcome);
         self.enter(Phase::Transport);
         let out = &self.p.rig().output_bin;
         let z = out.center_mm[2] + out.size_mm[2] + PLACE_CLEARANCE_MM;
         let over = over_bin(out, z);
         self.transit(over)?;
         self.enter(Phase::Place);
+        // Eq. 6 once more over the output bin: a bolt that slipped out on the way (or a grasp
+        // that only check 1 saw) would otherwise count as placed with nothing placed.
+        let before_place = self.check(4)?;
+        if let Some(c) = self.current().checks.as_mut() {
+            c.before_place = Some(before_place);
+        }
+        if before_place <= g.l2_threshold {
+            // Open back over the pick bin, not here: whatever Eq. 6 missed must not land in the
+            // output bin unseen.
+            let bin = &self.p.rig().bin;
+            let back = over_bin(bin, bin.center_mm[2] + self.p.control().approach_height_mm);
+            self.transit(back)?;
+            self.drop_back(false)?;
+            return self.end(outcome, RetryReason::LostInTransport);
+        }
+        self.emit_end(outcome);
         self.open()?;
         self.hold(RELEASE_S)?;
         Ok(AttemptEnd::Placed)
