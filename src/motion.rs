@@ -20,21 +20,54 @@ pub fn move_linear(
     period_s: f64,
     on_sample: &mut dyn FnMut(&Sample),
 ) -> Result<Pose, RigError> {
+    let until = &mut |s: &Sample, _: &dyn Rig| {
+        on_sample(s);
+        false
+    };
+    Ok(move_linear_until(rig, from, to, v_max, accel, period_s, until)?.0)
+}
+
+/// [`move_linear`] that `stop` may cut short: `stop` sees every sample (and the rig, to read
+/// its jaws), and once it returns true
+/// the move brakes at `accel` from its current speed and ends where it halts. Returns the last commanded pose
+/// and whether `stop` ended the move.
+pub fn move_linear_until(
+    rig: &mut dyn Rig,
+    from: Pose,
+    to: Pose,
+    v_max: f64,
+    accel: f64,
+    period_s: f64,
+    stop: &mut dyn FnMut(&Sample, &dyn Rig) -> bool,
+) -> Result<(Pose, bool), RigError> {
     let dist = from.step_mm(&to);
     let profile = Trapezoid::new(dist, v_max, accel);
     let steps = (profile.duration() / period_s).ceil() as u64;
-    for k in 1..=steps {
-        let s = if dist > 0.0 {
-            profile.position(k as f64 * period_s) / dist
+    let at = |x: f64| {
+        if dist > 0.0 {
+            from.lerp(&to, (x / dist).min(1.0))
         } else {
-            1.0
-        };
-        rig.servo(from.lerp(&to, s.min(1.0)))?;
+            to
+        }
+    };
+    for k in 1..=steps {
+        let t = k as f64 * period_s;
+        rig.servo(at(profile.position(t)))?;
         let sample = rig.next_sample()?;
-        on_sample(&sample);
+        if stop(&sample, &*rig) && k < steps {
+            let (mut x, mut v) = (profile.position(t), profile.velocity(t));
+            while v > 0.0 && x < dist {
+                v = (v - accel * period_s).max(0.0);
+                x = (x + v * period_s).min(dist);
+                rig.servo(at(x))?;
+                let sample = rig.next_sample()?;
+                stop(&sample, &*rig);
+            }
+            return Ok((at(x), true));
+        }
     }
     rig.servo(to)?;
-    Ok(to)
+    Ok((to, false))
 }
 
 /// Hold the current set-point for `seconds`, passing every sample to `on_sample`.

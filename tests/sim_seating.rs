@@ -1,12 +1,13 @@
 //! Seating and check 1 on the physics: a descent that leaves one tip resting on a bolt and the
 //! other hanging ends, under Eqs. 1–5 (with the Eq. 2 insertion term and Eq. 4), with both sheets
 //! loaded; and fingertips closed on nothing while pressed on a floor read over the Eq. 6
-//! threshold, but no longer once lifted by `grasp.check_lift_mm`.
+//! threshold, but no longer once lifted: the jaws shut a few mm up, where the check lift ends.
 
 mod common;
 use common::seating;
 use common::*;
 use ffpick::grasp::l2_norm;
+use ffpick::motion::move_linear_until;
 use ffpick::pose::Pose;
 use ffpick::rig::{Arm, Gripper, Rig, SensorStream};
 use ffpick::sensor::Sample;
@@ -79,12 +80,31 @@ fn closing_on_air_pressed_on_a_floor_fails_check_1_once_lifted() {
         g.l2_threshold,
         rig.jaw_width()
     );
+    // The pipeline's check lift: the force-mode jaws close again once the squeeze fades, so the
+    // tips meet with unloaded sheets within a few mm and the lift ends there.
     let lifted = Pose {
         z: pressed.z + g.check_lift_mm,
         ..pressed
     };
-    let steps = (g.check_lift_mm / g.lift_speed_mm_s / p.period_s()) as usize + 20;
-    let s_lifted = go(&mut rig, lifted, steps);
+    let accel = p.move_stop().accel_mm_s2;
+    let stop = &mut |s: &Sample, r: &dyn Rig| r.jaw_width() <= 0.5 && l2_norm(s) <= g.l2_threshold;
+    let (end, met) = move_linear_until(
+        &mut rig,
+        pressed,
+        lifted,
+        g.check_lift_speed_mm_s,
+        accel,
+        p.period_s(),
+        stop,
+    )
+    .unwrap();
+    assert!(met, "the tips never met on the way up");
+    assert!(
+        end.z - pressed.z < 8.0,
+        "the tips met {:.1} mm above the floor",
+        end.z - pressed.z
+    );
+    let s_lifted = go(&mut rig, lifted, 200);
     assert!(
         l2_norm(&s_lifted) < g.l2_threshold,
         "lifted {} mm, the empty close still reads {:.2} (last sample before the lift {:.2})",

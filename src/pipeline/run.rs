@@ -10,7 +10,7 @@ use super::{
 use crate::control::{Convergence, Correction, Seating, feedback};
 use crate::counting::CountEstimator;
 use crate::grasp::{GraspChecks, l2_norm};
-use crate::motion::{dwell, move_linear};
+use crate::motion::{dwell, move_linear_until};
 use crate::movestop::move_and_stop;
 use crate::pose::Pose;
 use crate::profile::Profile;
@@ -214,9 +214,21 @@ impl Runner<'_> {
 
     /// A straight move at `speed_mm_s` (within the safety limit), every sample metered.
     fn line(&mut self, to: Pose, speed_mm_s: f64) -> Result<(), Halt> {
+        self.line_until(to, speed_mm_s, &mut |_: &Sample, _: f64| false)
+            .map(|_| ())
+    }
+
+    /// [`Self::line`] that `stop(sample, jaw width)` may end early (braking at the move's
+    /// acceleration); true when it did.
+    fn line_until(
+        &mut self,
+        to: Pose,
+        speed_mm_s: f64,
+        stop: &mut dyn FnMut(&Sample, f64) -> bool,
+    ) -> Result<bool, Halt> {
         let to = clamp_to_workspace(self.p, to);
         if to.distance_mm(&self.cmd) < 1e-9 && to.angle_diff_deg(&self.cmd) < 1e-9 {
-            return Ok(());
+            return Ok(false);
         }
         // Transport shares the excitation's gentle ramps: nothing held is shaken harder in transit
         // than by the measured move itself.
@@ -228,13 +240,23 @@ impl Runner<'_> {
         let speed = speed_mm_s.min(self.p.safety().max_speed_mm_s);
         let period = self.p.period_s();
         let mut last = None;
-        self.cmd = move_linear(&mut self.m, self.cmd, to, speed, accel, period, &mut |s| {
-            last = Some(*s)
-        })?;
+        let (end, stopped) = move_linear_until(
+            &mut self.m,
+            self.cmd,
+            to,
+            speed,
+            accel,
+            period,
+            &mut |s, r| {
+                last = Some(*s);
+                stop(s, r.jaw_width())
+            },
+        )?;
+        self.cmd = end;
         if let Some(s) = last {
             self.last = s;
         }
-        Ok(())
+        Ok(stopped)
     }
 
     /// Up to the travel height, across, and down to `to`, at the travel speed.
@@ -341,8 +363,19 @@ impl Runner<'_> {
             z: self.cmd.z + g.check_lift_mm,
             ..self.cmd
         };
-        self.line(clear, g.check_lift_speed_mm_s)?;
+        // The force-mode jaws keep closing on a squeeze that fades, so jaws shut with unloaded
+        // sheets on the way up mean the squeeze was the pile's, not a bolt's.
+        let threshold = g.l2_threshold;
+        let tips_met = self.line_until(clear, g.check_lift_speed_mm_s, &mut |s, width| {
+            width <= SHUT_WIDTH_MM && l2_norm(s) <= threshold
+        })?;
         let after_close = self.check(1)?;
+        if tips_met && after_close <= threshold {
+            // Nothing between the tips: no further lift, no check 2.
+            self.current().held_after_lift = self.m.ground_truth().map(|t| t.held);
+            self.m.open_to(g.open_width_mm, g.open_speed_mm_s)?;
+            return self.end(AttemptOutcome::ClosedOnAir, RetryReason::NotGrasped);
+        }
         let lifted = Pose {
             z: self.cmd.z + (g.lift_mm - g.check_lift_mm),
             ..self.cmd
@@ -516,10 +549,11 @@ impl Runner<'_> {
     fn feedback_step(&mut self, s: &Sample, blind: bool) -> Result<Sample, Halt> {
         let mut c = feedback(s, self.p.control(), self.p.period_s());
         if blind {
-            // Blind descent: Eq. 3 alone, so the ringing left from the approach does not
-            // steer the hand before anything is touched.
+            // Blind descent: straight down at the approach speed until contact. No other DoF, so
+            // the ringing left from the approach does not steer the hand before anything is
+            // touched; not Eq. 3, whose step on unloaded sheets is fixed by kz·(d_ref − rest).
             c = Correction {
-                dz: c.dz,
+                dz: -self.p.control().approach_speed_mm_s * self.p.period_s(),
                 ..Correction::default()
             };
         }

@@ -1,5 +1,5 @@
 use super::*;
-use crate::motion::move_linear;
+use crate::motion::{move_linear, move_linear_until};
 
 /// An arm that jumps to each set-point; samples every 5 ms unless told otherwise.
 struct TestRig {
@@ -236,4 +236,49 @@ fn a_sensor_error_while_moving_halts() {
     let e = (0..10).find_map(|_| g.next_sample().err()).unwrap();
     assert_eq!(e, RigError::Sensor("link died".into()));
     assert_eq!((g.inner().halts, g.stats.error_halts), (1, 1));
+}
+
+#[test]
+fn a_move_cut_short_brakes_at_its_acceleration_and_ends_where_it_halts() {
+    let (v, a, dt) = (100.0, 2000.0, 0.005);
+    let from = Pose::at(200.0, 0.0, 100.0);
+    let to = Pose { z: 130.0, ..from };
+    let mut whole = TestRig::new();
+    move_linear(&mut whole, from, to, v, a, dt, &mut |_| {}).unwrap();
+
+    let mut cut = TestRig::new();
+    let mut n = 0;
+    let (end, stopped) = move_linear_until(&mut cut, from, to, v, a, dt, &mut |_, _| {
+        n += 1;
+        n == 40
+    })
+    .unwrap();
+    assert!(stopped);
+    let z: Vec<f64> = cut.commanded.iter().map(|p| p.z).collect();
+    // The same path as the whole move up to the stop, then braking: at cruise speed
+    // (0.5 mm per cycle) it takes v / (a·dt) = 10 cycles more.
+    assert_eq!(
+        z[..40],
+        whole.commanded.iter().map(|p| p.z).collect::<Vec<_>>()[..40]
+    );
+    assert_eq!(z.len(), 50);
+    let steps: Vec<f64> = z.windows(2).map(|w| w[1] - w[0]).collect();
+    for w in steps[39..].windows(2) {
+        assert!(
+            w[1] <= w[0] + 1e-12 && w[0] - w[1] <= a * dt * dt + 1e-9,
+            "{steps:?}"
+        );
+    }
+    assert_eq!(*steps.last().unwrap(), 0.0);
+    assert_eq!(end, *cut.commanded.last().unwrap());
+    // 100 + 2.5 (ramp) + 30 · 0.5 (cruise) + (90 + 80 + … + 10) mm/s · 5 ms (braking).
+    assert!((end.z - 119.75).abs() < 1e-9, "{}", end.z);
+
+    // A stop that never fires is the plain move.
+    let mut never = TestRig::new();
+    let (end, stopped) =
+        move_linear_until(&mut never, from, to, v, a, dt, &mut |_, _| false).unwrap();
+    assert!(!stopped);
+    assert_eq!(end, to);
+    assert_eq!(never.commanded, whole.commanded);
 }
