@@ -356,9 +356,8 @@ fn a_grip_emptied_by_the_move_and_stop_is_not_placed() {
     assert!(estimated > 0, "no attempt reached the move-and-stop");
 }
 
-/// A rig whose grip empties on the way to the output bin: once the hand is past the middle of
-/// the two bins' centres, both sheets read no squeeze until the jaws open. Records where the
-/// jaws opened.
+/// A rig whose grip empties on the way to the output bin: once the hand is past `mid_y`, both
+/// sheets read no squeeze until the jaws open. Records where the jaws opened.
 struct DroppedInTransport {
     rig: PileRig,
     mid_y: f64,
@@ -434,4 +433,36 @@ fn a_grip_emptied_in_transport_opens_over_the_pick_bin_and_retries() {
         assert!(!events.iter().any(|e| matches!(e, Event::Placed { .. })));
     }
     assert!(reached > 0, "no attempt reached the output bin");
+}
+
+#[test]
+fn a_grip_emptied_over_the_output_bin_counts_as_placed() {
+    let p = small_campaign("m6-sim", 1, false);
+    let out = p.rig().output_bin.center_mm[1];
+    let mut placed = 0;
+    for seed in 0..4 {
+        let mut rig = DroppedInTransport {
+            rig: PileRig::new(&p),
+            mid_y: out - 10.0,
+            empty: false,
+            opened_at_y: vec![],
+        };
+        let (outcome, events) = run(&mut rig, &p, seed);
+        if outcome.end != TaskEnd::Placed {
+            continue;
+        }
+        placed += 1;
+        let last = outcome.attempts.last().unwrap();
+        assert!(last.checks.unwrap().before_place.unwrap() < p.grasp().l2_threshold);
+        let [_, y] = last.emptied_at_xy.unwrap();
+        assert!((out - 10.0..=out).contains(&y), "emptied at y {y}");
+        assert!(
+            outcome
+                .attempts
+                .iter()
+                .all(|a| a.retry != Some(RetryReason::LostInTransport))
+        );
+        assert!(events.iter().any(|e| matches!(e, Event::Placed { .. })));
+    }
+    assert!(placed >= 2, "placed {placed}");
 }

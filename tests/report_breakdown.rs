@@ -27,6 +27,7 @@ fn attempt(outcome: AttemptOutcome, close: &[f64]) -> Attempt {
         held_after_lift: Some(u32::from(outcome == Held)),
         close_sum_mm: close.to_vec(),
         remeasure: None,
+        emptied_at_xy: None,
     }
 }
 

@@ -323,6 +323,7 @@ mod tests {
                     held_after_lift: Some(t),
                     close_sum_mm: Vec::new(),
                     remeasure: None,
+                    emptied_at_xy: None,
                 })
                 .collect(),
             placed_true: Some(placed),

@@ -103,6 +103,12 @@ pub fn move_stop_start(profile: &Profile, z: f64) -> Pose {
 }
 
 /// Over the centre of a bin at height `z`, upright.
+/// Whether base-frame (x, y) lies over `bin`, at least `margin` inside its walls.
+pub fn inside_bin(bin: &BinSection, x: f64, y: f64, margin: f64) -> bool {
+    let (u, v) = to_bin(bin, x, y);
+    u.abs() <= bin.size_mm[0] / 2.0 - margin && v.abs() <= bin.size_mm[1] / 2.0 - margin
+}
+
 pub fn over_bin(bin: &BinSection, z: f64) -> Pose {
     Pose {
         x: bin.center_mm[0],

@@ -270,6 +270,10 @@ pub struct Attempt {
     /// [`CLOSE_TRACE_MAX`] values).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub close_sum_mm: Vec<f64>,
+    /// Hand x, y (base frame, mm) where the grip went empty on the way to the output bin, when
+    /// check 4 found it empty there.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub emptied_at_xy: Option<[f64; 2]>,
 }
 
 /// Decimation of [`Attempt::close_sum_mm`]: every 2nd sample (10 ms at 200 Hz).

@@ -1,7 +1,9 @@
 //! The state machine itself. Every rig call goes through [`Meter`] (rig time, live sample events,
 //! budget and stop).
 
-use super::geometry::{clamp_to_bin, clamp_to_workspace, move_stop_start, over_bin, random_start};
+use super::geometry::{
+    clamp_to_bin, clamp_to_workspace, inside_bin, move_stop_start, over_bin, random_start,
+};
 use super::meter::Meter;
 use super::{
     Attempt, AttemptOutcome, CLOSE_TRACE_EVERY, CLOSE_TRACE_MAX, Event, Phase, PhaseTimes,
@@ -78,6 +80,7 @@ pub fn run_task(
         cmd: Pose::default(),
         last: Sample::default(),
         reseat: false,
+        watch: None,
     };
     let end = match run.run() {
         Ok(end) => end,
@@ -149,6 +152,25 @@ struct Runner<'a> {
     last: Sample,
     /// The next attempt seats again where the hand is (after a ride-over).
     reseat: bool,
+    /// Watches the grip on every metered move while set (the transport).
+    watch: Option<GripWatch>,
+}
+
+/// Where a grip went empty for good: the hand pose at the first sample from which Eq. 6 stayed
+/// at or under the threshold.
+struct GripWatch {
+    threshold: f64,
+    emptied_at: Option<Pose>,
+}
+
+impl GripWatch {
+    fn see(&mut self, s: &Sample, hand: Pose) {
+        if l2_norm(s) > self.threshold {
+            self.emptied_at = None;
+        } else if self.emptied_at.is_none() {
+            self.emptied_at = Some(hand);
+        }
+    }
 }
 
 impl Runner<'_> {
@@ -240,6 +262,7 @@ impl Runner<'_> {
         let speed = speed_mm_s.min(self.p.safety().max_speed_mm_s);
         let period = self.p.period_s();
         let mut last = None;
+        let watch = &mut self.watch;
         let (end, stopped) = move_linear_until(
             &mut self.m,
             self.cmd,
@@ -249,6 +272,9 @@ impl Runner<'_> {
             period,
             &mut |s, r| {
                 last = Some(*s);
+                if let Some(w) = watch.as_mut() {
+                    w.see(s, r.pose());
+                }
                 stop(s, r.jaw_width())
             },
         )?;
@@ -312,6 +338,7 @@ impl Runner<'_> {
             held_after_lift: None,
             close_sum_mm: Vec::new(),
             remeasure: None,
+            emptied_at_xy: None,
         });
         let attempt = self.attempt;
         self.m.emit(Event::AttemptStarted { attempt, start });
@@ -477,7 +504,12 @@ impl Runner<'_> {
         let out = &self.p.rig().output_bin;
         let z = out.center_mm[2] + out.size_mm[2] + PLACE_CLEARANCE_MM;
         let over = over_bin(out, z);
+        self.watch = Some(GripWatch {
+            threshold: g.l2_threshold,
+            emptied_at: None,
+        });
         self.transit(over)?;
+        let watch = self.watch.take();
         self.enter(Phase::Place);
         // Eq. 6 once more over the output bin: a bolt that slipped out on the way (or a grasp
         // that only check 1 saw) would otherwise count as placed with nothing placed.
@@ -486,6 +518,18 @@ impl Runner<'_> {
             c.before_place = Some(before_place);
         }
         if before_place <= g.l2_threshold {
+            // Still held on arrival, it slipped out while the hand stood over the bin.
+            let at = watch.and_then(|w| w.emptied_at).unwrap_or(self.cmd);
+            self.current().emptied_at_xy = Some([at.x, at.y]);
+            // A bolt that slipped out over the output bin (half its length inside the walls)
+            // fell where it was being taken.
+            let margin = self.p.object().length_mm / 2.0;
+            if inside_bin(out, at.x, at.y, margin) {
+                self.emit_end(outcome);
+                self.open()?;
+                self.hold(RELEASE_S)?;
+                return Ok(AttemptEnd::Placed);
+            }
             // Open back over the pick bin, not here: whatever Eq. 6 missed must not land in the
             // output bin unseen.
             let bin = &self.p.rig().bin;

@@ -23,6 +23,7 @@ pub fn attempt(xy: [f64; 2], outcome: AttemptOutcome, estimate: Option<(u32, u32
         held_after_lift: Some(u32::from(held)),
         close_sum_mm: Vec::new(),
         remeasure: None,
+        emptied_at_xy: None,
     }
 }
 
