@@ -466,3 +466,106 @@ fn a_grip_emptied_over_the_output_bin_counts_as_placed() {
     }
     assert!(placed >= 2, "placed {placed}");
 }
+
+/// A pile whose friction holds empty jaws 2 mm apart until the tips are 3 mm above where the
+/// close began; nothing is ever caught. Records each grip's start z and the highest set-point z
+/// until the jaws reopen.
+struct FrictionHeldJaws {
+    rig: PileRig,
+    open_width: f64,
+    grip_z: Option<f64>,
+    lifts: Vec<(f64, f64)>,
+}
+
+impl FrictionHeldJaws {
+    fn held_apart(&self) -> bool {
+        self.grip_z.is_some_and(|z| self.rig.pose().z < z + 3.0)
+    }
+}
+impl SensorStream for FrictionHeldJaws {
+    fn next_sample(&mut self) -> Result<Sample, RigError> {
+        let mut s = self.rig.next_sample()?;
+        for f in &mut s.fingers {
+            f.t1 = 0.0;
+        }
+        Ok(s)
+    }
+    ffpick::forward_rig!(self.rig => link_health);
+}
+impl Arm for FrictionHeldJaws {
+    fn servo(&mut self, target: Pose) -> Result<(), RigError> {
+        if self.grip_z.is_some()
+            && let Some((_, top)) = self.lifts.last_mut()
+        {
+            *top = top.max(target.z);
+        }
+        self.rig.servo(target)
+    }
+    ffpick::forward_rig!(self.rig => pose, halt);
+}
+impl Gripper for FrictionHeldJaws {
+    fn grip(&mut self, force_n: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        if self.grip_z.is_none() {
+            let z = self.rig.pose().z;
+            self.grip_z = Some(z);
+            self.lifts.push((z, z));
+        }
+        // Closed without catching anything: the pile rig's jaws just run shut.
+        let _ = force_n;
+        self.rig.open_to(0.0, speed_mm_s)
+    }
+    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        // The close pauses with `open_to(current width)` and `grip` closes with `open_to(0)`;
+        // only a real reopening ends the grip.
+        if width_mm >= self.open_width {
+            self.grip_z = None;
+        }
+        self.rig.open_to(width_mm, speed_mm_s)
+    }
+    fn jaw_width(&self) -> f64 {
+        if self.held_apart() {
+            self.rig.jaw_width().max(2.0)
+        } else {
+            self.rig.jaw_width()
+        }
+    }
+    ffpick::forward_rig!(self.rig => jaws_busy);
+}
+impl Rig for FrictionHeldJaws {
+    ffpick::forward_rig!(self.rig => Rig);
+}
+
+#[test]
+fn jaws_that_shut_on_the_way_up_end_the_check_lift_there() {
+    let p = small_campaign("m6-sim", 1, false);
+    assert!(p.grasp().check_lift_mm > 10.0);
+    let mut lifted = 0;
+    for seed in 0..3 {
+        let mut rig = FrictionHeldJaws {
+            rig: PileRig::new(&p),
+            open_width: p.grasp().open_width_mm,
+            grip_z: None,
+            lifts: vec![],
+        };
+        let (out, events) = run(&mut rig, &p, seed);
+        assert_eq!(out.end, TaskEnd::AttemptsExhausted, "seed {seed}");
+        assert!(
+            !events
+                .iter()
+                .any(|e| matches!(e, Event::GraspCheck { which: 2, .. }))
+        );
+        for a in &out.attempts {
+            assert_eq!(a.checks, None);
+            assert_ne!(a.outcome, Some(ffpick::pipeline::AttemptOutcome::Held));
+        }
+        // The lift ends where the tips meet (3 mm up, plus braking), not after check_lift_mm.
+        for &(z0, top) in &rig.lifts {
+            assert!(top - z0 < 4.0, "seed {seed}: lifted {:.1} mm", top - z0);
+        }
+        lifted += events
+            .iter()
+            .filter(|e| matches!(e, Event::GraspCheck { which: 1, .. }))
+            .count();
+    }
+    assert!(lifted > 0, "no close reached the lift");
+}
