@@ -569,3 +569,46 @@ fn jaws_that_shut_on_the_way_up_end_the_check_lift_there() {
     }
     assert!(lifted > 0, "no close reached the lift");
 }
+
+#[test]
+fn retries_start_their_descent_just_above_the_highest_contact() {
+    let base = small_campaign("m6-sim", 1, false);
+    let approach = base.rig().bin.center_mm[2] + base.control().approach_height_mm;
+    let starts = |p: &Profile| {
+        let mut out = vec![];
+        for seed in 0..6 {
+            let (_, events) = run(&mut PileRig::new(p), p, seed);
+            let mut top: Option<f64> = None;
+            for e in &events {
+                match e {
+                    Event::AttemptStarted { attempt, start } if *attempt > 1 => {
+                        out.push((start.z, top))
+                    }
+                    Event::Contact { pose, .. } => {
+                        top = Some(top.map_or(pose.z, |z| z.max(pose.z)))
+                    }
+                    _ => {}
+                }
+            }
+        }
+        out
+    };
+    // Without the key every retry feels for the pile from the approach height.
+    assert!(base.control().retry_clearance_mm.is_none());
+    let plain = starts(&base);
+    assert!(plain.iter().any(|(z, top)| *z == approach && top.is_some()));
+    let p = base
+        .edited(|r| r.control.retry_clearance_mm = Some(5.0))
+        .unwrap();
+    let mut lowered = 0;
+    for (z, top) in starts(&p) {
+        // A re-seat after a ride-over starts where the hand is, inside the pile.
+        if let Some(top) = top
+            && z > top
+        {
+            assert!(z <= top + 5.0 + 1e-9, "start {z} above {top} + 5");
+            lowered += (z < approach) as u32;
+        }
+    }
+    assert!(lowered > 0, "no retry started below the approach height");
+}

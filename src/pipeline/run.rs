@@ -81,6 +81,7 @@ pub fn run_task(
         last: Sample::default(),
         reseat: false,
         watch: None,
+        top_contact_z: None,
     };
     let end = match run.run() {
         Ok(end) => end,
@@ -154,6 +155,8 @@ struct Runner<'a> {
     reseat: bool,
     /// Watches the grip on every metered move while set (the transport).
     watch: Option<GripWatch>,
+    /// Highest hand z at a first contact so far in this task: the pile's top, as far as known.
+    top_contact_z: Option<f64>,
 }
 
 /// Where a grip went empty for good: the hand pose at the first sample from which Eq. 6 stayed
@@ -323,7 +326,13 @@ impl Runner<'_> {
         let start = if reseat {
             self.cmd
         } else {
-            random_start(self.p, &mut self.rng)
+            let mut start = random_start(self.p, &mut self.rng);
+            if let (Some(c), Some(top)) = (self.p.control().retry_clearance_mm, self.top_contact_z)
+            {
+                // The pile's top is known now: no need to feel for it from the approach height.
+                start.z = start.z.min(top + c);
+            }
+            start
         };
         self.attempts.push(Attempt {
             start_xy: [start.x, start.y],
@@ -622,6 +631,7 @@ impl Runner<'_> {
                 contact = true;
                 let t = self.now();
                 let pose = self.cmd;
+                self.top_contact_z = Some(self.top_contact_z.map_or(pose.z, |z| z.max(pose.z)));
                 self.current().contact_s = Some(t);
                 self.m.emit(Event::Contact { t, pose });
                 self.enter(Phase::Feedback);

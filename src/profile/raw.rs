@@ -175,6 +175,11 @@ pub struct ControlSection {
     pub feedback_timeout_s: f64,
     /// Start height of the descent above the bin floor, mm.
     pub approach_height_mm: f64,
+    /// A retry's blind descent starts this far above the highest contact of the task so far
+    /// (never above `approach_height_mm`), mm; absent, every descent starts at the approach
+    /// height.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub retry_clearance_mm: Option<f64>,
 }
 
 /// Closing, grasp detection (Eq. 6) and lifting.

@@ -304,6 +304,9 @@ impl RawProfile {
         c.positive("control.feedback_timeout_s", k.feedback_timeout_s);
         c.within("control.max_tilt_deg", k.max_tilt_deg, 0.0, 45.0);
         c.positive("control.approach_height_mm", k.approach_height_mm);
+        if let Some(r) = k.retry_clearance_mm {
+            c.positive("control.retry_clearance_mm", r);
+        }
 
         let g = &self.grasp;
         c.positive("grasp.l2_threshold", g.l2_threshold);
