@@ -145,6 +145,7 @@ mod tests {
             max_tilt_deg: 12.0,
             feedback_timeout_s: 5.0,
             approach_height_mm: 40.0,
+            retry_clearance_mm: None,
         }
     }
 
