@@ -284,19 +284,32 @@ fn a_one_finger_start_ends_with_both_sheets_loaded() {
     }
 }
 
-/// A rig that loses its grip on every move-and-stop: from the first set-point step longer than
-/// any transit's (the move runs at 240 mm/s, transits at 200) until the jaws open, both sheets
-/// read no squeeze. The fingertips still ring, so the estimator alone would count one bolt.
-struct Shaken {
+/// A rig whose grip empties: from the set-point at which `trigger(previous, target)` first says
+/// so until the jaws open, both sheets read no squeeze (the fingertips still ring, so an estimator
+/// alone would still count one bolt). Records the hand's y wherever the jaws opened.
+struct EmptiedGrip {
     rig: PileRig,
+    trigger: fn(Option<Pose>, Pose) -> bool,
     last: Option<Pose>,
-    shaken: bool,
+    empty: bool,
+    opened_at_y: Vec<f64>,
 }
 
-impl SensorStream for Shaken {
+impl EmptiedGrip {
+    fn new(p: &Profile, trigger: fn(Option<Pose>, Pose) -> bool) -> EmptiedGrip {
+        EmptiedGrip {
+            rig: PileRig::new(p),
+            trigger,
+            last: None,
+            empty: false,
+            opened_at_y: vec![],
+        }
+    }
+}
+impl SensorStream for EmptiedGrip {
     fn next_sample(&mut self) -> Result<Sample, RigError> {
         let mut s = self.rig.next_sample()?;
-        if self.shaken {
+        if self.empty {
             for f in &mut s.fingers {
                 f.t1 = 0.0;
             }
@@ -305,25 +318,30 @@ impl SensorStream for Shaken {
     }
     ffpick::forward_rig!(self.rig => link_health);
 }
-impl Arm for Shaken {
+impl Arm for EmptiedGrip {
     fn servo(&mut self, target: Pose) -> Result<(), RigError> {
-        if let Some(l) = self.last {
-            self.shaken |= (target.x - l.x).abs() > 1.1;
-        }
+        self.empty |= (self.trigger)(self.last, target);
         self.last = Some(target);
         self.rig.servo(target)
     }
     ffpick::forward_rig!(self.rig => pose, halt);
 }
-impl Gripper for Shaken {
+impl Gripper for EmptiedGrip {
     fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
-        self.shaken = false;
+        self.empty = false;
+        self.opened_at_y.push(self.rig.pose().y);
         self.rig.open_to(width_mm, speed_mm_s)
     }
     ffpick::forward_rig!(self.rig => grip, jaw_width, jaws_busy);
 }
-impl Rig for Shaken {
+impl Rig for EmptiedGrip {
     ffpick::forward_rig!(self.rig => Rig);
+}
+
+/// Empties on every move-and-stop: the first set-point step longer than any transit's (the move
+/// runs at 240 mm/s, transits at 200).
+fn on_the_move_and_stop(last: Option<Pose>, target: Pose) -> bool {
+    last.is_some_and(|l| (target.x - l.x).abs() > 1.1)
 }
 
 #[test]
@@ -333,11 +351,7 @@ fn a_grip_emptied_by_the_move_and_stop_is_not_placed() {
     assert!(period_mm > 1.1 && p.grasp().travel_speed_mm_s * p.period_s() < 1.1);
     let mut estimated = 0;
     for seed in 0..4 {
-        let mut rig = Shaken {
-            rig: PileRig::new(&p),
-            last: None,
-            shaken: false,
-        };
+        let mut rig = EmptiedGrip::new(&p, on_the_move_and_stop);
         let (out, events) = run(&mut rig, &p, seed);
         assert_eq!(out.end, TaskEnd::AttemptsExhausted, "seed {seed}");
         for a in out.attempts.iter().filter(|a| a.estimate.is_some()) {
@@ -356,59 +370,24 @@ fn a_grip_emptied_by_the_move_and_stop_is_not_placed() {
     assert!(estimated > 0, "no attempt reached the move-and-stop");
 }
 
-/// A rig whose grip empties on the way to the output bin: once the hand is past `mid_y`, both
-/// sheets read no squeeze until the jaws open. Records where the jaws opened.
-struct DroppedInTransport {
-    rig: PileRig,
-    mid_y: f64,
-    empty: bool,
-    opened_at_y: Vec<f64>,
+/// Empties halfway between the bins' centres (y −60 and 70 in the sim profiles).
+fn halfway_to_the_output_bin(_: Option<Pose>, target: Pose) -> bool {
+    target.y > 5.0
 }
 
-impl SensorStream for DroppedInTransport {
-    fn next_sample(&mut self) -> Result<Sample, RigError> {
-        let mut s = self.rig.next_sample()?;
-        if self.empty {
-            for f in &mut s.fingers {
-                f.t1 = 0.0;
-            }
-        }
-        Ok(s)
-    }
-    ffpick::forward_rig!(self.rig => link_health);
-}
-impl Arm for DroppedInTransport {
-    fn servo(&mut self, target: Pose) -> Result<(), RigError> {
-        self.empty |= target.y > self.mid_y;
-        self.rig.servo(target)
-    }
-    ffpick::forward_rig!(self.rig => pose, halt);
-}
-impl Gripper for DroppedInTransport {
-    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
-        self.empty = false;
-        self.opened_at_y.push(self.rig.pose().y);
-        self.rig.open_to(width_mm, speed_mm_s)
-    }
-    ffpick::forward_rig!(self.rig => grip, jaw_width, jaws_busy);
-}
-impl Rig for DroppedInTransport {
-    ffpick::forward_rig!(self.rig => Rig);
+/// Empties 10 mm before the output bin's centre.
+fn just_over_the_output_bin(_: Option<Pose>, target: Pose) -> bool {
+    target.y > 60.0
 }
 
 #[test]
 fn a_grip_emptied_in_transport_opens_over_the_pick_bin_and_retries() {
     let p = small_campaign("m6-sim", 1, false);
     let (pick, out) = (p.rig().bin.center_mm[1], p.rig().output_bin.center_mm[1]);
-    assert!(pick < out);
+    assert_eq!((pick + out) / 2.0, 5.0);
     let mut reached = 0;
     for seed in 0..4 {
-        let mut rig = DroppedInTransport {
-            rig: PileRig::new(&p),
-            mid_y: (pick + out) / 2.0,
-            empty: false,
-            opened_at_y: vec![],
-        };
+        let mut rig = EmptiedGrip::new(&p, halfway_to_the_output_bin);
         let (outcome, events) = run(&mut rig, &p, seed);
         assert_eq!(outcome.end, TaskEnd::AttemptsExhausted, "seed {seed}");
         for a in outcome.attempts.iter().filter(|a| a.grasped) {
@@ -439,14 +418,10 @@ fn a_grip_emptied_in_transport_opens_over_the_pick_bin_and_retries() {
 fn a_grip_emptied_over_the_output_bin_counts_as_placed() {
     let p = small_campaign("m6-sim", 1, false);
     let out = p.rig().output_bin.center_mm[1];
+    assert_eq!(out, 70.0);
     let mut placed = 0;
     for seed in 0..4 {
-        let mut rig = DroppedInTransport {
-            rig: PileRig::new(&p),
-            mid_y: out - 10.0,
-            empty: false,
-            opened_at_y: vec![],
-        };
+        let mut rig = EmptiedGrip::new(&p, just_over_the_output_bin);
         let (outcome, events) = run(&mut rig, &p, seed);
         if outcome.end != TaskEnd::Placed {
             continue;
