@@ -145,7 +145,7 @@ pub struct ControlSection {
     /// Per-cycle limits on the commanded change.
     pub max_step_mm: f64,
     pub max_step_deg: f64,
-    /// Blind descent speed limit, mm/s (caps ΔDz per cycle).
+    /// Blind descent speed, mm/s; it also caps the feedback's downward ΔDz per cycle.
     pub approach_speed_mm_s: f64,
     /// Feedback has converged when every residual of Eqs. 1–5 is inside its tolerance and both
     /// sheets are loaded for `converge_cycles` consecutive cycles. Eq. 3: |d1 + d2 − d_ref|, mm.
