@@ -1,25 +1,28 @@
 //! The state machine itself. Every rig call goes through [`Meter`] (rig time, live sample events,
 //! budget and stop).
 
-use super::geometry::{
-    clamp_to_bin, clamp_to_workspace, inside_bin, move_stop_start, over_bin, random_start,
-};
+use super::geometry::{clamp_to_workspace, random_start};
 use super::meter::Meter;
 use super::{
-    Attempt, AttemptOutcome, CLOSE_TRACE_EVERY, CLOSE_TRACE_MAX, Event, Phase, PhaseTimes,
-    PipelineError, RetryReason, TaskEnd, TaskOutcome,
+    Attempt, AttemptOutcome, Event, Phase, PhaseTimes, PipelineError, RetryReason, TaskEnd,
+    TaskOutcome,
 };
-use crate::control::{Convergence, Correction, Seating, feedback};
 use crate::counting::CountEstimator;
 use crate::grasp::{GraspChecks, l2_norm};
 use crate::motion::{dwell, move_linear_until};
-use crate::movestop::move_and_stop;
 use crate::pose::Pose;
 use crate::profile::Profile;
-use crate::rig::{Arm, Gripper, Rig, RigError, SensorStream};
+use crate::rig::{Gripper, Rig, RigError, SensorStream};
 use crate::rng::Rng;
 use crate::sensor::Sample;
 use std::sync::atomic::AtomicBool;
+
+mod count;
+mod place;
+mod seat;
+
+use place::GripWatch;
+use seat::{Closed, Seated};
 
 /// Stream index of the pipeline's own random numbers (start points) under the task seed, so they
 /// never coincide with the rig's noise stream seeded from the same task seed.
@@ -30,10 +33,6 @@ const SETTLE_S: f64 = 0.1;
 const RELEASE_S: f64 = 0.4;
 /// Fingertip gap at which the jaws count as shut on nothing, mm (well under any bolt's width).
 const SHUT_WIDTH_MM: f64 = 0.5;
-/// |t1| above which a fingertip is side-loaded (squeezing something) during the close.
-const GRIP_TILT_DEG: f64 = 0.5;
-/// Clearance of the fingertips above the output bin's rim when opening.
-const PLACE_CLEARANCE_MM: f64 = 5.0;
 
 /// Run one task from `rig.begin_task(task_seed)` to a placement or a give-up.
 ///
@@ -157,23 +156,6 @@ struct Runner<'a> {
     watch: Option<GripWatch>,
     /// Highest hand z at a first contact so far in this task: the pile's top, as far as known.
     top_contact_z: Option<f64>,
-}
-
-/// Where a grip went empty for good: the hand pose at the first sample from which Eq. 6 stayed
-/// at or under the threshold.
-struct GripWatch {
-    threshold: f64,
-    emptied_at: Option<Pose>,
-}
-
-impl GripWatch {
-    fn see(&mut self, s: &Sample, hand: Pose) {
-        if l2_norm(s) > self.threshold {
-            self.emptied_at = None;
-        } else if self.emptied_at.is_none() {
-            self.emptied_at = Some(hand);
-        }
-    }
 }
 
 impl Runner<'_> {
@@ -446,127 +428,12 @@ impl Runner<'_> {
             return self.end(outcome, RetryReason::NotGrasped);
         }
 
-        if let Some(est) = self.est {
-            self.enter(Phase::MoveStop);
-            let z = self.cmd.z;
-            self.transit(move_stop_start(self.p, z))?;
-            self.hold(SETTLE_S)?;
-            let start = self.cmd;
-            let (trace, mut true_held) = self.move_and_stop()?;
-            let (first, decisions) = est.decide(&trace).map_err(Halt::Estimator)?;
-            self.m.emit(Event::MoveStopTrace {
-                attempt: self.attempt,
-                trace,
-                true_held,
-                remeasure: false,
-            });
-            let mut estimate = first;
-            let unsure = match (self.p.estimator().remeasure_margin(), &decisions) {
-                (Some(m), Some(d)) => crate::counting::is_unsure(&first, d, m),
-                _ => false,
-            };
-            if unsure {
-                // Once more from where the first move began, then decide on both.
-                let t0 = self.now();
-                self.line(start, self.p.move_stop().speed_mm_s)?;
-                self.hold(SETTLE_S)?;
-                let (trace, held) = self.move_and_stop()?;
-                true_held = held;
-                let (second, again) = est.decide(&trace).map_err(Halt::Estimator)?;
-                self.m.emit(Event::MoveStopTrace {
-                    attempt: self.attempt,
-                    trace,
-                    true_held,
-                    remeasure: true,
-                });
-                if let (Some(a), Some(b)) = (&decisions, &again) {
-                    estimate = crate::counting::combine(a, b);
-                }
-                let time_s = self.now() - t0;
-                self.current().remeasure = Some(crate::counting::Remeasure {
-                    first,
-                    second,
-                    time_s,
-                });
-            }
-            // Eq. 6 once more, on the still hand: whatever the spectrum says, an empty grip
-            // holds nothing.
-            let after_move_stop = self.check(3)?;
-            let a = self.current();
-            a.estimate = Some(estimate);
-            a.true_held = true_held;
-            if let Some(c) = a.checks.as_mut() {
-                c.after_move_stop = Some(after_move_stop);
-            }
-            self.m.emit(Event::Estimate { estimate });
-            if after_move_stop <= g.l2_threshold {
-                self.drop_back(false)?;
-                return self.end(outcome, RetryReason::LostInMoveStop);
-            }
-            if estimate.count != 1 {
-                self.drop_back(true)?;
-                return self.end(outcome, RetryReason::CountNotOne);
-            }
+        if let Some(est) = self.est
+            && let Some(retry) = self.count_held(est, outcome)?
+        {
+            return Ok(retry);
         }
-
-        self.enter(Phase::Transport);
-        let out = &self.p.rig().output_bin;
-        let z = out.center_mm[2] + out.size_mm[2] + PLACE_CLEARANCE_MM;
-        let over = over_bin(out, z);
-        self.watch = Some(GripWatch {
-            threshold: g.l2_threshold,
-            emptied_at: None,
-        });
-        self.transit(over)?;
-        let watch = self.watch.take();
-        self.enter(Phase::Place);
-        // Eq. 6 once more over the output bin: a bolt that slipped out on the way (or a grasp
-        // that only check 1 saw) would otherwise count as placed with nothing placed.
-        let before_place = self.check(4)?;
-        if let Some(c) = self.current().checks.as_mut() {
-            c.before_place = Some(before_place);
-        }
-        if before_place <= g.l2_threshold {
-            // Still held on arrival, it slipped out while the hand stood over the bin.
-            let at = watch.and_then(|w| w.emptied_at).unwrap_or(self.cmd);
-            self.current().emptied_at_xy = Some([at.x, at.y]);
-            // A bolt that slipped out over the output bin (half its length inside the walls)
-            // fell where it was being taken.
-            let margin = self.p.object().length_mm / 2.0;
-            if inside_bin(out, at.x, at.y, margin) {
-                self.emit_end(outcome);
-                self.open()?;
-                self.hold(RELEASE_S)?;
-                return Ok(AttemptEnd::Placed);
-            }
-            // Open back over the pick bin, not here: whatever Eq. 6 missed must not land in the
-            // output bin unseen.
-            let bin = &self.p.rig().bin;
-            let back = over_bin(bin, bin.center_mm[2] + self.p.control().approach_height_mm);
-            self.transit(back)?;
-            self.drop_back(false)?;
-            return self.end(outcome, RetryReason::LostInTransport);
-        }
-        self.emit_end(outcome);
-        self.open()?;
-        self.hold(RELEASE_S)?;
-        Ok(AttemptEnd::Placed)
-    }
-
-    /// One move-and-stop from where the hand is; its trace and the bolts really held at its end
-    /// (sim only).
-    fn move_and_stop(&mut self) -> Result<(crate::trace::Trace, Option<u32>), Halt> {
-        let period = self.p.period_s();
-        let cfg = self.p.move_stop().clone();
-        let mut last = None;
-        let (trace, end) = move_and_stop(&mut self.m, &cfg, self.cmd, period, &mut |s| {
-            last = Some(*s)
-        })?;
-        self.cmd = end;
-        if let Some(s) = last {
-            self.last = s;
-        }
-        Ok((trace, self.m.ground_truth().map(|t| t.held)))
+        self.transport_and_place(outcome)
     }
 
     /// Record the attempt's class, tell the listeners, and ask for a retry.
@@ -598,121 +465,6 @@ impl Runner<'_> {
         Ok(l2)
     }
 
-    /// One cycle of Eqs. 1–5 on the newest sample: correct the set-point, send it, read the next.
-    fn feedback_step(&mut self, s: &Sample, blind: bool) -> Result<Sample, Halt> {
-        let mut c = feedback(s, self.p.control(), self.p.period_s());
-        if blind {
-            // Blind descent: straight down at the approach speed until contact. No other DoF, so
-            // the ringing left from the approach does not steer the hand before anything is
-            // touched; not Eq. 3, whose step on unloaded sheets is fixed by kz·(d_ref − rest).
-            c = Correction {
-                dz: -self.p.control().approach_speed_mm_s * self.p.period_s(),
-                ..Correction::default()
-            };
-        }
-        self.cmd = clamp_to_bin(self.p, c.apply(&self.cmd));
-        self.m.servo(self.cmd)?;
-        self.tick()
-    }
-
-    /// Blind descent then 5-DoF feedback until the tips sit in the pile (every residual of
-    /// Eqs. 1–5 inside its tolerance, both sheets loaded) or `control.feedback_timeout_s`.
-    fn descend(&mut self) -> Result<Seated, Halt> {
-        self.enter(Phase::Descent);
-        let k = self.p.control().clone();
-        let sensor = self.p.sensor().clone();
-        let t0 = self.now();
-        let mut conv = Convergence::default();
-        let mut contact = false;
-        let mut s = self.last;
-        loop {
-            s = self.feedback_step(&s, !contact)?;
-            if !contact && touches(&s, &sensor) {
-                contact = true;
-                let t = self.now();
-                let pose = self.cmd;
-                self.top_contact_z = Some(self.top_contact_z.map_or(pose.z, |z| z.max(pose.z)));
-                self.current().contact_s = Some(t);
-                self.m.emit(Event::Contact { t, pose });
-                self.enter(Phase::Feedback);
-            }
-            if contact && conv.update(&s, &k, sensor.depression_rest_mm) {
-                self.current().converged = true;
-                break;
-            }
-            if self.now() - t0 > k.feedback_timeout_s {
-                break;
-            }
-        }
-        let (converged, pose) = (self.current().converged, self.cmd);
-        if !contact {
-            return Ok(Seated::NoContact);
-        }
-        self.m.emit(Event::Settled { converged, pose });
-        if converged {
-            Ok(Seated::Yes)
-        } else {
-            let one_finger = Seating::of(&s, &k, sensor.depression_rest_mm).one_finger();
-            Ok(Seated::Timeout { one_finger })
-        }
-    }
-
-    /// Close in force mode with Eqs. 1–5 still running, so the tips follow the pile surface down
-    /// into the gap as they slide inward instead of sliding off the bolts they rest on. Returns
-    /// true when d1 + d2 rose past `grasp.ride_margin_mm` over its value at the start (the tip
-    /// edges ride up over a bolt and press it down) — the close is abandoned there.
-    fn close_under_feedback(&mut self) -> Result<Closed, Halt> {
-        let g = self.p.grasp().clone();
-        let k = self.p.control().clone();
-        let rest = self.p.sensor().depression_rest_mm;
-        self.m.grip(g.close_force_n, g.close_speed_mm_s)?;
-        let limit = g.open_width_mm / g.close_speed_mm_s * 4.0 + 1.0;
-        let sum = |s: &Sample| s.fingers[0].d + s.fingers[1].d;
-        let base = sum(&self.last);
-        let t0 = self.now();
-        let mut s = self.last;
-        let mut n = 0u64;
-        let mut trace = Vec::new();
-        let mut rode = false;
-        let mut paused = false;
-        loop {
-            s = self.feedback_step(&s, false)?;
-            if n.is_multiple_of(CLOSE_TRACE_EVERY) && trace.len() < CLOSE_TRACE_MAX {
-                trace.push((sum(&s) * 1000.0).round() / 1000.0);
-            }
-            n += 1;
-            if sum(&s) - base > g.ride_margin_mm {
-                rode = true;
-                break;
-            }
-            // A tip that slid off the bolt it rested on and touches nothing (no press, no side
-            // load) waits for Eqs. 3–4 to lower it back onto the pile before the jaws go on.
-            let free = |i: usize| {
-                s.fingers[i].d <= rest + k.load_margin_mm && s.fingers[i].t1.abs() < GRIP_TILT_DEG
-            };
-            let want_pause = free(0) || free(1);
-            if want_pause && !paused && self.m.jaws_busy() {
-                let w = self.m.jaw_width();
-                self.m.open_to(w, g.close_speed_mm_s)?;
-                paused = true;
-            } else if !want_pause && paused {
-                self.m.grip(g.close_force_n, g.close_speed_mm_s)?;
-                paused = false;
-            }
-            if (!paused && !self.m.jaws_busy()) || self.now() - t0 > limit {
-                break;
-            }
-        }
-        self.current().close_sum_mm = trace;
-        Ok(if rode {
-            Closed::RodeOver
-        } else if self.m.jaw_width() <= SHUT_WIDTH_MM {
-            Closed::Shut
-        } else {
-            Closed::Gripping
-        })
-    }
-
     /// Open over the pick bin (the hand is above it whenever a grasp is rejected). A grasp
     /// that the checks found empty opens without waiting for anything to fall.
     fn drop_back(&mut self, release: bool) -> Result<(), Halt> {
@@ -723,29 +475,4 @@ impl Runner<'_> {
         }
         Ok(())
     }
-}
-
-/// How the close ended.
-enum Closed {
-    /// d1 + d2 rose past the ride margin.
-    RodeOver,
-    /// The fingertips met.
-    Shut,
-    /// The jaws stopped on something (or the close timed out) with a gap between the tips.
-    Gripping,
-}
-
-/// How the descent ended.
-enum Seated {
-    NoContact,
-    Timeout { one_finger: bool },
-    Yes,
-}
-
-/// A fingertip touches something: both sheets together pressed more than four depression steps
-/// past rest. Tilts are no sign of contact here: an empty fingertip rings by several tilt steps
-/// (≈ 0.5°) after every stop of the hand.
-fn touches(s: &Sample, sensor: &crate::profile::SensorSection) -> bool {
-    let [a, b] = s.fingers;
-    a.d + b.d - 2.0 * sensor.depression_rest_mm > 4.0 * sensor.depression_step_mm + 1e-9
 }

@@ -1,0 +1,154 @@
+//! Seating the fingertips in the pile (§III-C): blind descent, 5-DoF feedback until every residual
+//! of Eqs. 1–5 has settled with both sheets loaded, and the close under feedback.
+
+use super::{Halt, Runner, SHUT_WIDTH_MM};
+use crate::control::{Convergence, Correction, Seating, feedback};
+use crate::pipeline::geometry::clamp_to_bin;
+use crate::pipeline::{CLOSE_TRACE_EVERY, CLOSE_TRACE_MAX, Event, Phase};
+use crate::rig::{Arm, Gripper};
+use crate::sensor::Sample;
+
+/// |t1| above which a fingertip is side-loaded (squeezing something) during the close.
+const GRIP_TILT_DEG: f64 = 0.5;
+
+impl Runner<'_> {
+    /// One cycle of Eqs. 1–5 on the newest sample: correct the set-point, send it, read the next.
+    pub(super) fn feedback_step(&mut self, s: &Sample, blind: bool) -> Result<Sample, Halt> {
+        let mut c = feedback(s, self.p.control(), self.p.period_s());
+        if blind {
+            // Blind descent: straight down at the approach speed until contact. No other DoF, so
+            // the ringing left from the approach does not steer the hand before anything is
+            // touched; not Eq. 3, whose step on unloaded sheets is fixed by kz·(d_ref − rest).
+            c = Correction {
+                dz: -self.p.control().approach_speed_mm_s * self.p.period_s(),
+                ..Correction::default()
+            };
+        }
+        self.cmd = clamp_to_bin(self.p, c.apply(&self.cmd));
+        self.m.servo(self.cmd)?;
+        self.tick()
+    }
+
+    /// Blind descent then 5-DoF feedback until the tips sit in the pile (every residual of
+    /// Eqs. 1–5 inside its tolerance, both sheets loaded) or `control.feedback_timeout_s`.
+    pub(super) fn descend(&mut self) -> Result<Seated, Halt> {
+        self.enter(Phase::Descent);
+        let k = self.p.control().clone();
+        let sensor = self.p.sensor().clone();
+        let t0 = self.now();
+        let mut conv = Convergence::default();
+        let mut contact = false;
+        let mut s = self.last;
+        loop {
+            s = self.feedback_step(&s, !contact)?;
+            if !contact && touches(&s, &sensor) {
+                contact = true;
+                let t = self.now();
+                let pose = self.cmd;
+                self.top_contact_z = Some(self.top_contact_z.map_or(pose.z, |z| z.max(pose.z)));
+                self.current().contact_s = Some(t);
+                self.m.emit(Event::Contact { t, pose });
+                self.enter(Phase::Feedback);
+            }
+            if contact && conv.update(&s, &k, sensor.depression_rest_mm) {
+                self.current().converged = true;
+                break;
+            }
+            if self.now() - t0 > k.feedback_timeout_s {
+                break;
+            }
+        }
+        let (converged, pose) = (self.current().converged, self.cmd);
+        if !contact {
+            return Ok(Seated::NoContact);
+        }
+        self.m.emit(Event::Settled { converged, pose });
+        if converged {
+            Ok(Seated::Yes)
+        } else {
+            let one_finger = Seating::of(&s, &k, sensor.depression_rest_mm).one_finger();
+            Ok(Seated::Timeout { one_finger })
+        }
+    }
+
+    /// Close in force mode with Eqs. 1–5 still running, so the tips follow the pile surface down
+    /// into the gap as they slide inward instead of sliding off the bolts they rest on. Returns
+    /// true when d1 + d2 rose past `grasp.ride_margin_mm` over its value at the start (the tip
+    /// edges ride up over a bolt and press it down) — the close is abandoned there.
+    pub(super) fn close_under_feedback(&mut self) -> Result<Closed, Halt> {
+        let g = self.p.grasp().clone();
+        let k = self.p.control().clone();
+        let rest = self.p.sensor().depression_rest_mm;
+        self.m.grip(g.close_force_n, g.close_speed_mm_s)?;
+        let limit = g.open_width_mm / g.close_speed_mm_s * 4.0 + 1.0;
+        let sum = |s: &Sample| s.fingers[0].d + s.fingers[1].d;
+        let base = sum(&self.last);
+        let t0 = self.now();
+        let mut s = self.last;
+        let mut n = 0u64;
+        let mut trace = Vec::new();
+        let mut rode = false;
+        let mut paused = false;
+        loop {
+            s = self.feedback_step(&s, false)?;
+            if n.is_multiple_of(CLOSE_TRACE_EVERY) && trace.len() < CLOSE_TRACE_MAX {
+                trace.push((sum(&s) * 1000.0).round() / 1000.0);
+            }
+            n += 1;
+            if sum(&s) - base > g.ride_margin_mm {
+                rode = true;
+                break;
+            }
+            // A tip that slid off the bolt it rested on and touches nothing (no press, no side
+            // load) waits for Eqs. 3–4 to lower it back onto the pile before the jaws go on.
+            let free = |i: usize| {
+                s.fingers[i].d <= rest + k.load_margin_mm && s.fingers[i].t1.abs() < GRIP_TILT_DEG
+            };
+            let want_pause = free(0) || free(1);
+            if want_pause && !paused && self.m.jaws_busy() {
+                let w = self.m.jaw_width();
+                self.m.open_to(w, g.close_speed_mm_s)?;
+                paused = true;
+            } else if !want_pause && paused {
+                self.m.grip(g.close_force_n, g.close_speed_mm_s)?;
+                paused = false;
+            }
+            if (!paused && !self.m.jaws_busy()) || self.now() - t0 > limit {
+                break;
+            }
+        }
+        self.current().close_sum_mm = trace;
+        Ok(if rode {
+            Closed::RodeOver
+        } else if self.m.jaw_width() <= SHUT_WIDTH_MM {
+            Closed::Shut
+        } else {
+            Closed::Gripping
+        })
+    }
+}
+
+/// How the close ended.
+pub(super) enum Closed {
+    /// d1 + d2 rose past the ride margin.
+    RodeOver,
+    /// The fingertips met.
+    Shut,
+    /// The jaws stopped on something (or the close timed out) with a gap between the tips.
+    Gripping,
+}
+
+/// How the descent ended.
+pub(super) enum Seated {
+    NoContact,
+    Timeout { one_finger: bool },
+    Yes,
+}
+
+/// A fingertip touches something: both sheets together pressed more than four depression steps
+/// past rest. Tilts are no sign of contact here: an empty fingertip rings by several tilt steps
+/// (≈ 0.5°) after every stop of the hand.
+fn touches(s: &Sample, sensor: &crate::profile::SensorSection) -> bool {
+    let [a, b] = s.fingers;
+    a.d + b.d - 2.0 * sensor.depression_rest_mm > 4.0 * sensor.depression_step_mm + 1e-9
+}
