@@ -104,7 +104,10 @@ impl FeatureSpec {
 pub fn bins_in(band: [f64; 2], df: f64, len: usize) -> std::ops::Range<usize> {
     // A small tolerance so a band edge that equals a bin centre keeps that bin.
     let lo = ((band[0] / df) - 1e-9).ceil().max(0.0) as usize;
-    let hi = (((band[1] / df) + 1e-9).floor() as usize + 1).min(len);
+    // `as usize` saturates, so a huge (or infinite) band edge from a model file must not +1 past it.
+    let hi = (((band[1] / df) + 1e-9).floor() as usize)
+        .saturating_add(1)
+        .min(len);
     lo.min(hi)..hi
 }
 
@@ -264,6 +267,9 @@ mod tests {
         assert_eq!(s.n_features(), 2 * 29);
         assert_eq!(bins_in([0.0, 1000.0], 1.0, 10), 0..10);
         assert!(bins_in([3.1, 3.2], 1.0, 10).is_empty());
+        // A band edge read from a file may be as large as an f64 gets.
+        assert_eq!(bins_in([2.0, 1e300], 1.0, 10), 2..10);
+        assert_eq!(bins_in([2.0, f64::INFINITY], 1.0, 10), 2..10);
     }
 
     #[test]
