@@ -547,7 +547,9 @@ fn jaws_that_shut_on_the_way_up_end_the_check_lift_there() {
 
 #[test]
 fn retries_start_their_descent_just_above_the_highest_contact() {
-    let base = small_campaign("m6-sim", 1, false);
+    let base = small_campaign("m6-sim", 1, false)
+        .edited(|r| r.control.retry_clearance_mm = None)
+        .unwrap();
     let approach = base.rig().bin.center_mm[2] + base.control().approach_height_mm;
     let starts = |p: &Profile| {
         let mut out = vec![];
@@ -569,7 +571,6 @@ fn retries_start_their_descent_just_above_the_highest_contact() {
         out
     };
     // Without the key every retry feels for the pile from the approach height.
-    assert!(base.control().retry_clearance_mm.is_none());
     let plain = starts(&base);
     assert!(plain.iter().any(|(z, top)| *z == approach && top.is_some()));
     let p = base
