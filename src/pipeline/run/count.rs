@@ -2,7 +2,7 @@
 //! unsure), and Eq. 6 once more on the still hand.
 
 use super::{AttemptEnd, Halt, Runner, SETTLE_S};
-use crate::counting::CountEstimator;
+use crate::counting::{CountEstimate, CountEstimator, Decisions};
 use crate::movestop::move_and_stop;
 use crate::pipeline::geometry::move_stop_start;
 use crate::pipeline::{AttemptOutcome, Event, Phase, RetryReason};
@@ -21,14 +21,7 @@ impl Runner<'_> {
         self.transit(move_stop_start(self.p, z))?;
         self.hold(SETTLE_S)?;
         let start = self.cmd;
-        let (trace, mut true_held) = self.move_and_stop()?;
-        let (first, decisions) = est.decide(&trace).map_err(Halt::Estimator)?;
-        self.m.emit(Event::MoveStopTrace {
-            attempt: self.attempt,
-            trace,
-            true_held,
-            remeasure: false,
-        });
+        let (first, decisions, mut true_held) = self.measure(est, false)?;
         let mut estimate = first;
         let unsure = match (self.p.estimator().remeasure_margin(), &decisions) {
             (Some(m), Some(d)) => crate::counting::is_unsure(&first, d, m),
@@ -39,15 +32,8 @@ impl Runner<'_> {
             let t0 = self.now();
             self.line(start, self.p.move_stop().speed_mm_s)?;
             self.hold(SETTLE_S)?;
-            let (trace, held) = self.move_and_stop()?;
+            let (second, again, held) = self.measure(est, true)?;
             true_held = held;
-            let (second, again) = est.decide(&trace).map_err(Halt::Estimator)?;
-            self.m.emit(Event::MoveStopTrace {
-                attempt: self.attempt,
-                trace,
-                true_held,
-                remeasure: true,
-            });
             if let (Some(a), Some(b)) = (&decisions, &again) {
                 estimate = crate::counting::combine(a, b);
             }
@@ -77,6 +63,24 @@ impl Runner<'_> {
             return self.end(outcome, RetryReason::CountNotOne).map(Some);
         }
         Ok(None)
+    }
+
+    /// One move-and-stop, its estimate (with decision values) and the bolts really held at its end
+    /// (sim only); the trace goes to the listeners (and so into a campaign record).
+    fn measure(
+        &mut self,
+        est: &dyn CountEstimator,
+        remeasure: bool,
+    ) -> Result<(CountEstimate, Option<Decisions>, Option<u32>), Halt> {
+        let (trace, true_held) = self.move_and_stop()?;
+        let (estimate, decisions) = est.decide(&trace).map_err(Halt::Estimator)?;
+        self.m.emit(Event::MoveStopTrace {
+            attempt: self.attempt,
+            trace,
+            true_held,
+            remeasure,
+        });
+        Ok((estimate, decisions, true_held))
     }
 
     /// One move-and-stop from where the hand is; its trace and the bolts really held at its end
