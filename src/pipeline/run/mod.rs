@@ -295,11 +295,22 @@ impl Runner<'_> {
         Ok(())
     }
 
-    fn open(&mut self) -> Result<(), Halt> {
+    /// Command the jaws to the opening width and go on while they move.
+    fn start_opening(&mut self) -> Result<(), Halt> {
         let g = self.p.grasp();
-        let (w, v) = (g.open_width_mm, g.open_speed_mm_s);
-        self.m.open_to(w, v)?;
-        self.wait_jaws(v)
+        self.m.open_to(g.open_width_mm, g.open_speed_mm_s)?;
+        Ok(())
+    }
+
+    fn open(&mut self) -> Result<(), Halt> {
+        self.start_opening()?;
+        self.wait_jaws(self.p.grasp().open_speed_mm_s)
+    }
+
+    /// The jaws held nothing: they reopen on the way to the next start.
+    fn closed_on_air(&mut self) -> Result<AttemptEnd, Halt> {
+        self.start_opening()?;
+        self.end(AttemptOutcome::ClosedOnAir, RetryReason::NotGrasped)
     }
 
     fn attempt_once(&mut self) -> Result<AttemptEnd, Halt> {
@@ -336,7 +347,7 @@ impl Runner<'_> {
 
         self.enter(Phase::Approach);
         let g = self.p.grasp().clone();
-        self.m.open_to(g.open_width_mm, g.open_speed_mm_s)?;
+        self.start_opening()?;
         if !reseat {
             self.transit(start)?;
         }
@@ -360,16 +371,14 @@ impl Runner<'_> {
         self.enter(Phase::Close);
         match self.close_under_feedback()? {
             Closed::RodeOver => {
-                self.m.open_to(g.open_width_mm, g.open_speed_mm_s)?;
-                self.wait_jaws(g.open_speed_mm_s)?;
+                self.open()?;
                 self.reseat = !reseat;
                 return self.end(AttemptOutcome::RodeOver, RetryReason::RodeOver);
             }
             Closed::Shut => {
                 // The fingertips met: nothing can be between them, so there is nothing to lift
                 // or check. Reopen and start over elsewhere.
-                self.m.open_to(g.open_width_mm, g.open_speed_mm_s)?;
-                return self.end(AttemptOutcome::ClosedOnAir, RetryReason::NotGrasped);
+                return self.closed_on_air();
             }
             Closed::Gripping => {}
         }
@@ -391,8 +400,7 @@ impl Runner<'_> {
         if tips_met && after_close <= threshold {
             // Nothing between the tips: no further lift, no check 2.
             self.current().held_after_lift = self.m.ground_truth().map(|t| t.held);
-            self.m.open_to(g.open_width_mm, g.open_speed_mm_s)?;
-            return self.end(AttemptOutcome::ClosedOnAir, RetryReason::NotGrasped);
+            return self.closed_on_air();
         }
         let lifted = Pose {
             z: self.cmd.z + (g.lift_mm - g.check_lift_mm),

@@ -54,29 +54,29 @@ impl Runner<'_> {
             c.before_place = Some(before_place);
         }
         if before_place <= threshold {
-            // Still held on arrival, it slipped out while the hand stood over the bin.
+            // Not emptied on the way: it slipped out while the hand stood over the bin.
             let at = watch.and_then(|w| w.emptied_at).unwrap_or(self.cmd);
             self.current().emptied_at_xy = Some([at.x, at.y]);
             // A bolt that slipped out over the output bin (half its length inside the walls)
-            // fell where it was being taken.
+            // fell where it was being taken; anywhere else, open back over the pick bin, not
+            // here: whatever Eq. 6 missed must not land in the output bin unseen.
             let margin = self.p.object().length_mm / 2.0;
-            if inside_bin(out, at.x, at.y, margin) {
-                self.emit_end(outcome);
-                self.open()?;
-                self.hold(RELEASE_S)?;
-                return Ok(AttemptEnd::Placed);
+            if !inside_bin(out, at.x, at.y, margin) {
+                return self.retry_from_the_pick_bin(outcome);
             }
-            // Open back over the pick bin, not here: whatever Eq. 6 missed must not land in the
-            // output bin unseen.
-            let bin = &self.p.rig().bin;
-            let back = over_bin(bin, bin.center_mm[2] + self.p.control().approach_height_mm);
-            self.transit(back)?;
-            self.drop_back(false)?;
-            return self.end(outcome, RetryReason::LostInTransport);
         }
         self.emit_end(outcome);
         self.open()?;
         self.hold(RELEASE_S)?;
         Ok(AttemptEnd::Placed)
+    }
+
+    /// Back over the pick bin with the jaws as they are, open there, and retry.
+    fn retry_from_the_pick_bin(&mut self, outcome: AttemptOutcome) -> Result<AttemptEnd, Halt> {
+        let bin = &self.p.rig().bin;
+        let back = over_bin(bin, bin.center_mm[2] + self.p.control().approach_height_mm);
+        self.transit(back)?;
+        self.drop_back(false)?;
+        self.end(outcome, RetryReason::LostInTransport)
     }
 }
