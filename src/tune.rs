@@ -69,6 +69,8 @@ pub const KNOBS: &[Knob] = &[
     knob!("control.load_margin_mm", control.load_margin_mm, 0.01, 0.5),
     knob!("grasp.l2_threshold", grasp.l2_threshold, 0.6, 4.0),
     knob!("grasp.ride_margin_mm", grasp.ride_margin_mm, 0.05, 2.0),
+    // Too weak and Eq. 6 misses the grip, too strong and bolts are squeezed out from the tip edges.
+    knob!("grasp.close_force_n", grasp.close_force_n, 0.2, 1.0),
 ];
 
 /// Scale factors of the rounds, coarse to fine.

@@ -9,8 +9,24 @@ use ffpick::rig::GraspPose;
 const DT: f64 = 0.005;
 
 fn ringing(name: &str, sheet: SheetShape, count: u32, pose: GraspPose) -> Vec<f64> {
+    ringing_at(name, sheet, count, pose, None)
+}
+
+/// [`ringing`] with the grip force set to `grip_n` (the profile's when `None`).
+fn ringing_at(
+    name: &str,
+    sheet: SheetShape,
+    count: u32,
+    pose: GraspPose,
+    grip_n: Option<f64>,
+) -> Vec<f64> {
     let p = small(name, 4)
-        .edited(|r| r.finger.sheet = sheet)
+        .edited(|r| {
+            r.finger.sheet = sheet;
+            if let Some(f) = grip_n {
+                r.grasp.close_force_n = f;
+            }
+        })
         .expect("profile");
     let (trace, truth) = staged_movestop(&p, count, pose, 1);
     assert_eq!(truth.held, count, "{name} {count} in {pose:?} not held");
@@ -46,9 +62,11 @@ fn the_bar_sheet_rings_more_than_the_cross_sheet() {
     }
 }
 
+/// Ringing frequencies with 0, 1 and 2 bolts, all at a 0.5 N grip: the grip couples the bolts to
+/// the tips, so comparing objects by mass needs the same grip (the M3 profile grips at 0.4 N).
 fn frequencies(name: &str, pose: GraspPose) -> [f64; 3] {
     [0, 1, 2].map(|n| {
-        let x = ringing(name, SheetShape::Bar, n, pose);
+        let x = ringing_at(name, SheetShape::Bar, n, pose, Some(0.5));
         dominant_hz(&x, DT, 0.5, 60.0)
     })
 }
