@@ -26,7 +26,7 @@ fn survives(name: &str, count: u32, pose: GraspPose) {
 /// held, in place within 2 mm).
 fn held_after_move_stop(p: &ffpick::profile::Profile, count: u32, pose: GraspPose) -> u32 {
     let name = &p.object().name;
-    let mut rig = SimRig::new(&p).expect("rig");
+    let mut rig = SimRig::new(p).expect("rig");
     rig.begin_task(3).expect("task");
     rig.stage_grasp(count, pose).expect("stage");
     assert_eq!(
