@@ -445,6 +445,37 @@ fn a_grip_emptied_over_the_output_bin_counts_as_placed() {
     assert!(placed >= 2, "placed {placed}");
 }
 
+/// Empties 5 mm before the output bin's near wall (y 45), at transport speed.
+fn just_short_of_the_output_bin(_: Option<Pose>, target: Pose) -> bool {
+    target.y > 40.0
+}
+
+#[test]
+fn a_grip_emptied_at_speed_just_short_of_the_output_bin_lands_in_it_and_counts_as_placed() {
+    let p = small_campaign("m6-sim", 1, false);
+    let near_wall = p.rig().output_bin.center_mm[1] - p.rig().output_bin.size_mm[1] / 2.0;
+    assert_eq!(near_wall, 45.0);
+    let mut placed = 0;
+    for seed in 0..4 {
+        let mut rig = EmptiedGrip::new(&p, just_short_of_the_output_bin);
+        let (outcome, _) = run(&mut rig, &p, seed);
+        if outcome.end != TaskEnd::Placed {
+            continue;
+        }
+        placed += 1;
+        let [_, y] = outcome.attempts.last().unwrap().emptied_at_xy.unwrap();
+        // Let go outside the walls: only the fall carries the bolt in.
+        assert!((40.0..near_wall).contains(&y), "emptied at y {y}");
+        assert!(
+            outcome
+                .attempts
+                .iter()
+                .all(|a| a.retry != Some(RetryReason::LostInTransport))
+        );
+    }
+    assert!(placed >= 2, "placed {placed}");
+}
+
 /// A pile whose friction holds empty jaws 2 mm apart until the tips are 3 mm above where the
 /// close began; nothing is ever caught. Records each grip's start z and the highest set-point z
 /// until the jaws reopen.

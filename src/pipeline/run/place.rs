@@ -11,21 +11,49 @@ use crate::sensor::Sample;
 /// Clearance of the fingertips above the output bin's rim when opening.
 const PLACE_CLEARANCE_MM: f64 = 5.0;
 
+/// Standard gravity, mm/s².
+const GRAVITY_MM_S2: f64 = 9806.65;
+
 /// Where a grip went empty for good: the hand pose at the first sample from which Eq. 6 stayed
-/// at or under the threshold.
+/// at or under the threshold, and the hand's horizontal velocity there (mm/s).
 pub(super) struct GripWatch {
     threshold: f64,
-    emptied_at: Option<Pose>,
+    period_s: f64,
+    last: Option<Pose>,
+    emptied_at: Option<(Pose, [f64; 2])>,
 }
 
 impl GripWatch {
+    fn new(threshold: f64, period_s: f64) -> GripWatch {
+        GripWatch {
+            threshold,
+            period_s,
+            last: None,
+            emptied_at: None,
+        }
+    }
+
     pub(super) fn see(&mut self, s: &Sample, hand: Pose) {
+        let v = self.last.map_or([0.0; 2], |l| {
+            [
+                (hand.x - l.x) / self.period_s,
+                (hand.y - l.y) / self.period_s,
+            ]
+        });
+        self.last = Some(hand);
         if l2_norm(s) > self.threshold {
             self.emptied_at = None;
         } else if self.emptied_at.is_none() {
-            self.emptied_at = Some(hand);
+            self.emptied_at = Some((hand, v));
         }
     }
+}
+
+/// Where a bolt let go at `at` with the hand moving at `v` lands on a floor at `floor_z`: it keeps
+/// the hand's horizontal velocity while it falls (air drag is negligible over a few cm).
+fn landing_xy(at: &Pose, v: [f64; 2], floor_z: f64) -> [f64; 2] {
+    let t = (2.0 * (at.z - floor_z).max(0.0) / GRAVITY_MM_S2).sqrt();
+    [at.x + v[0] * t, at.y + v[1] * t]
 }
 
 impl Runner<'_> {
@@ -40,10 +68,7 @@ impl Runner<'_> {
         let out = &self.p.rig().output_bin;
         let z = out.center_mm[2] + out.size_mm[2] + PLACE_CLEARANCE_MM;
         let over = over_bin(out, z);
-        self.watch = Some(GripWatch {
-            threshold,
-            emptied_at: None,
-        });
+        self.watch = Some(GripWatch::new(threshold, self.p.period_s()));
         self.transit(over)?;
         let watch = self.watch.take();
         self.enter(Phase::Place);
@@ -55,13 +80,17 @@ impl Runner<'_> {
         }
         if before_place <= threshold {
             // Not emptied on the way: it slipped out while the hand stood over the bin.
-            let at = watch.and_then(|w| w.emptied_at).unwrap_or(self.cmd);
+            let (at, v) = watch
+                .and_then(|w| w.emptied_at)
+                .unwrap_or((self.cmd, [0.0; 2]));
             self.current().emptied_at_xy = Some([at.x, at.y]);
-            // A bolt that slipped out over the output bin (half its length inside the walls)
-            // fell where it was being taken; anywhere else, open back over the pick bin, not
-            // here: whatever Eq. 6 missed must not land in the output bin unseen.
+            // A bolt that slipped out and lands in the output bin (half its length inside the
+            // walls) fell where it was being taken — one let go at transport speed just short of
+            // the wall still lands inside; anywhere else, open back over the pick bin, not here:
+            // whatever Eq. 6 missed must not land in the output bin unseen.
             let margin = self.p.object().length_mm / 2.0;
-            if !inside_bin(out, at.x, at.y, margin) {
+            let [x, y] = landing_xy(&at, v, out.center_mm[2]);
+            if !inside_bin(out, x, y, margin) {
                 return self.retry_from_the_pick_bin(outcome);
             }
         }
@@ -78,5 +107,25 @@ impl Runner<'_> {
         self.transit(back)?;
         self.drop_back(false)?;
         self.end(outcome, RetryReason::LostInTransport)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_bolt_let_go_in_motion_lands_ahead_by_its_fall_time() {
+        let at = Pose {
+            z: 45.0,
+            ..Pose::at(250.0, 40.0, 45.0)
+        };
+        // √(2 · 45 mm / g) = 95.8 ms of fall at 200 mm/s along y: 19.2 mm on.
+        let [x, y] = landing_xy(&at, [0.0, 200.0], 0.0);
+        assert!((x - 250.0).abs() < 1e-12);
+        assert!((y - 59.16).abs() < 0.01, "lands at y {y}");
+        assert_eq!(landing_xy(&at, [0.0; 2], 0.0), [250.0, 40.0]);
+        // Below the floor (a bad height) it falls no time, not NaN.
+        assert_eq!(landing_xy(&at, [0.0, 200.0], 60.0), [250.0, 40.0]);
     }
 }
