@@ -571,10 +571,18 @@ fn jaws_that_shut_on_the_way_up_end_the_check_lift_there() {
         for &(z0, top) in &rig.lifts {
             assert!(top - z0 < 4.0, "seed {seed}: lifted {:.1} mm", top - z0);
         }
-        lifted += events
+        let checked = events
             .iter()
             .filter(|e| matches!(e, Event::GraspCheck { which: 1, .. }))
             .count();
+        // Every close that reached check 1 ended as jaws shut on the lift, none as plain air.
+        let shut = out
+            .attempts
+            .iter()
+            .filter(|a| a.outcome == Some(ffpick::pipeline::AttemptOutcome::ShutOnLift))
+            .count();
+        assert_eq!(shut, checked, "seed {seed}");
+        lifted += checked;
     }
     assert!(lifted > 0, "no close reached the lift");
 }

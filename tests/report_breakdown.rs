@@ -47,7 +47,7 @@ fn task(index: u64, end: TaskEnd, placed: u32, attempts: Vec<Attempt>) -> TaskRe
     }
 }
 
-/// 8 attempts: one of each class and two held; 7 touched the pile, so the hold rate is 2/7.
+/// 9 attempts: one of each class and two held; 8 touched the pile, so the hold rate is 2/8.
 fn tasks() -> Vec<TaskRecord> {
     vec![
         task(
@@ -66,6 +66,7 @@ fn tasks() -> Vec<TaskRecord> {
             1,
             vec![
                 attempt(RodeOver, &[1.0, 1.1, 1.3, 1.44]),
+                attempt(ShutOnLift, &[1.0, 1.0, 0.95]),
                 attempt(Held, &[1.0, 0.9, 0.82]),
             ],
         ),
@@ -88,7 +89,7 @@ fn text_and_svg_carry_the_breakdown() {
     let s = summarize(t.iter().map(|r| &r.outcome));
     let text = s.to_text("M6");
     assert!(
-        text.contains("attempts: 8 (7 with contact), held after the lift 28.6 %"),
+        text.contains("attempts: 9 (8 with contact), held after the lift 25.0 %"),
         "{text}"
     );
     for part in [
@@ -97,6 +98,7 @@ fn text_and_svg_carry_the_breakdown() {
         "one finger [1] 1",
         "rode over [R] 1",
         "closed on air [A] 1",
+        "shut on the lift [S] 1",
         "squeezed, lost [L] 1",
         "held [H] 2",
     ] {
@@ -107,13 +109,14 @@ fn text_and_svg_carry_the_breakdown() {
     let svg = report_svg("M6", &t, &s, 0.01);
     assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
     assert!(svg.contains("task time"), "the histogram is still there");
-    assert!(svg.contains("attempts by outcome: 8 (7 with contact), held after the lift 28.6 %"));
+    assert!(svg.contains("attempts by outcome: 9 (8 with contact), held after the lift 25.0 %"));
     for (o, n) in [
         (NoContact, 1),
         (FeedbackTimeout, 1),
         (OneFinger, 1),
         (RodeOver, 1),
         (ClosedOnAir, 1),
+        (ShutOnLift, 1),
         (SqueezedThenLost, 1),
         (Held, 2),
     ] {
@@ -122,8 +125,8 @@ fn text_and_svg_carry_the_breakdown() {
         let label = format!(">{} {}</text>", o.letter(), o.name());
         assert!(svg.contains(&label), "{label} missing");
     }
-    // One curve per attempt that closed: A, R, L and two H.
-    assert_eq!(svg.matches("<polyline").count(), 5);
+    // One curve per attempt that closed: A, R, S, L and two H.
+    assert_eq!(svg.matches("<polyline").count(), 6);
     assert_eq!(svg.matches("<title>held</title>").count(), 2);
     assert_eq!(svg.matches("<title>rode over</title>").count(), 1);
     // The longest close has 5 values: 0.04 s. Values 0.80–1.44 mm, padded by 0.05 mm (5 % of
@@ -149,6 +152,7 @@ fn text_and_svg_carry_the_breakdown() {
         "H held (2)",
         "R rode over (1)",
         "A closed on air (1)",
+        "S shut on the lift (1)",
         "L squeezed, lost (1)",
     ] {
         assert!(svg.contains(legend), "{legend} missing from the legend");
@@ -208,13 +212,13 @@ fn the_command_prints_and_draws_the_breakdown() {
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
-        stdout.contains("attempts: 8 (7 with contact), held after the lift 28.6 %"),
+        stdout.contains("attempts: 9 (8 with contact), held after the lift 25.0 %"),
         "{stdout}"
     );
     assert!(stdout.contains("held [H] 2"), "{stdout}");
     let drawn = std::fs::read_to_string(&svg).unwrap();
     assert!(drawn.contains("<title>held: 2</title>"));
-    assert_eq!(drawn.matches("<polyline").count(), 5);
+    assert_eq!(drawn.matches("<polyline").count(), 6);
     // The profile's 5 ms period, every 2nd sample: the longest close (5 values) is 0.04 s.
     assert!(drawn.contains(">0.04</text>"));
 }

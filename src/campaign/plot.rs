@@ -12,8 +12,9 @@ use std::fmt::Write as _;
 pub const CURVES_PER_CLASS: usize = 3;
 
 /// Classes whose close courses are drawn, in drawing order (the held ones on top).
-const CURVE_CLASSES: [AttemptOutcome; 4] = [
+const CURVE_CLASSES: [AttemptOutcome; 5] = [
     AttemptOutcome::ClosedOnAir,
+    AttemptOutcome::ShutOnLift,
     AttemptOutcome::RodeOver,
     AttemptOutcome::SqueezedThenLost,
     AttemptOutcome::Held,
@@ -27,6 +28,7 @@ pub fn outcome_colour(o: AttemptOutcome) -> &'static str {
         AttemptOutcome::OneFinger => "#2a9d8f",
         AttemptOutcome::RodeOver => "#8e44ad",
         AttemptOutcome::ClosedOnAir => "#b0413e",
+        AttemptOutcome::ShutOnLift => "#e07b39",
         AttemptOutcome::SqueezedThenLost => "#d99a1e",
         AttemptOutcome::Held => "#3a7d44",
     }

@@ -32,7 +32,7 @@ impl Confusion {
 
 /// Attempts by how they ended, in [`AttemptOutcome::ALL`] order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub struct Outcomes(pub [u64; 7]);
+pub struct Outcomes(pub [u64; AttemptOutcome::ALL.len()]);
 
 impl Outcomes {
     pub fn add(&mut self, o: AttemptOutcome) {

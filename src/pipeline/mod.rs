@@ -107,6 +107,10 @@ pub enum AttemptOutcome {
     RodeOver,
     /// Both Eq. 6 checks low: the jaws closed on nothing.
     ClosedOnAir,
+    /// The jaws stopped on something with a gap between the tips, then shut on the check lift with
+    /// Eq. 6 low: what they squeezed stayed in the pile (tip ends caught on it, or a bolt pinched
+    /// above its middle by the tip edges).
+    ShutOnLift,
     /// Check 1 (tips just clear of the pile) high, check 2 (after the lift) low: lost on the lift.
     SqueezedThenLost,
     /// Check 2 high: something is held after the lift.
@@ -114,12 +118,13 @@ pub enum AttemptOutcome {
 }
 
 impl AttemptOutcome {
-    pub const ALL: [AttemptOutcome; 7] = [
+    pub const ALL: [AttemptOutcome; 8] = [
         AttemptOutcome::NoContact,
         AttemptOutcome::FeedbackTimeout,
         AttemptOutcome::OneFinger,
         AttemptOutcome::RodeOver,
         AttemptOutcome::ClosedOnAir,
+        AttemptOutcome::ShutOnLift,
         AttemptOutcome::SqueezedThenLost,
         AttemptOutcome::Held,
     ];
@@ -131,6 +136,7 @@ impl AttemptOutcome {
             AttemptOutcome::OneFinger => "one finger",
             AttemptOutcome::RodeOver => "rode over",
             AttemptOutcome::ClosedOnAir => "closed on air",
+            AttemptOutcome::ShutOnLift => "shut on the lift",
             AttemptOutcome::SqueezedThenLost => "squeezed, lost",
             AttemptOutcome::Held => "held",
         }
@@ -144,6 +150,7 @@ impl AttemptOutcome {
             AttemptOutcome::OneFinger => '1',
             AttemptOutcome::RodeOver => 'R',
             AttemptOutcome::ClosedOnAir => 'A',
+            AttemptOutcome::ShutOnLift => 'S',
             AttemptOutcome::SqueezedThenLost => 'L',
             AttemptOutcome::Held => 'H',
         }

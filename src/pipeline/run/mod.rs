@@ -307,10 +307,11 @@ impl Runner<'_> {
         self.wait_jaws(self.p.grasp().open_speed_mm_s)
     }
 
-    /// The jaws held nothing: they reopen on the way to the next start.
-    fn closed_on_air(&mut self) -> Result<AttemptEnd, Halt> {
+    /// The jaws held nothing (`outcome` says how it showed): they reopen on the way to the next
+    /// start.
+    fn reopen_empty(&mut self, outcome: AttemptOutcome) -> Result<AttemptEnd, Halt> {
         self.start_opening()?;
-        self.end(AttemptOutcome::ClosedOnAir, RetryReason::NotGrasped)
+        self.end(outcome, RetryReason::NotGrasped)
     }
 
     fn attempt_once(&mut self) -> Result<AttemptEnd, Halt> {
@@ -379,7 +380,7 @@ impl Runner<'_> {
             Closed::Shut => {
                 // The fingertips met: nothing can be between them, so there is nothing to lift
                 // or check. Reopen and start over elsewhere.
-                return self.closed_on_air();
+                return self.reopen_empty(AttemptOutcome::ClosedOnAir);
             }
             Closed::Gripping => {}
         }
@@ -402,7 +403,7 @@ impl Runner<'_> {
         if tips_met && after_close <= threshold {
             // Nothing between the tips: no further lift, no check 2.
             self.current().held_after_lift = self.m.ground_truth().map(|t| t.held);
-            return self.closed_on_air();
+            return self.reopen_empty(AttemptOutcome::ShutOnLift);
         }
         let lifted = Pose {
             z: self.cmd.z + (g.lift_mm - g.check_lift_mm),

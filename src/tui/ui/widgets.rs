@@ -80,6 +80,7 @@ pub fn outcome_style(o: AttemptOutcome) -> Style {
         AttemptOutcome::OneFinger => Color::Cyan,
         AttemptOutcome::RodeOver => Color::Magenta,
         AttemptOutcome::ClosedOnAir => Color::Red,
+        AttemptOutcome::ShutOnLift => Color::LightRed,
         AttemptOutcome::SqueezedThenLost => Color::Yellow,
         AttemptOutcome::Held => Color::Green,
     };
