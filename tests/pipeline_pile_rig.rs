@@ -417,23 +417,18 @@ fn a_grip_emptied_in_transport_opens_over_the_pick_bin_and_retries() {
     assert!(reached > 0, "no attempt reached the output bin");
 }
 
-#[test]
-fn a_grip_emptied_over_the_output_bin_counts_as_placed() {
-    let p = small_campaign("m6-sim", 1, false);
-    let out = p.rig().output_bin.center_mm[1];
-    assert_eq!(out, 70.0);
-    let mut placed = 0;
+/// Four tasks on a rig whose grip empties where `trigger` says: for each task that placed (the
+/// grip found empty by check 4, no retry for a loss in transport), the y where it let go.
+fn placed_after_emptying(p: &Profile, trigger: fn(Option<Pose>, Pose) -> bool) -> Vec<f64> {
+    let mut ys = Vec::new();
     for seed in 0..4 {
-        let mut rig = EmptiedGrip::new(&p, just_over_the_output_bin);
-        let (outcome, events) = run(&mut rig, &p, seed);
+        let mut rig = EmptiedGrip::new(p, trigger);
+        let (outcome, events) = run(&mut rig, p, seed);
         if outcome.end != TaskEnd::Placed {
             continue;
         }
-        placed += 1;
         let last = outcome.attempts.last().unwrap();
         assert!(last.checks.unwrap().before_place.unwrap() < p.grasp().l2_threshold);
-        let [_, y] = last.emptied_at_xy.unwrap();
-        assert!((out - 10.0..=out).contains(&y), "emptied at y {y}");
         assert!(
             outcome
                 .attempts
@@ -441,8 +436,19 @@ fn a_grip_emptied_over_the_output_bin_counts_as_placed() {
                 .all(|a| a.retry != Some(RetryReason::LostInTransport))
         );
         assert!(events.iter().any(|e| matches!(e, Event::Placed { .. })));
+        ys.push(last.emptied_at_xy.unwrap()[1]);
     }
-    assert!(placed >= 2, "placed {placed}");
+    ys
+}
+
+#[test]
+fn a_grip_emptied_over_the_output_bin_counts_as_placed() {
+    let p = small_campaign("m6-sim", 1, false);
+    let out = p.rig().output_bin.center_mm[1];
+    assert_eq!(out, 70.0);
+    let ys = placed_after_emptying(&p, just_over_the_output_bin);
+    assert!(ys.len() >= 2, "placed {}", ys.len());
+    assert!(ys.iter().all(|y| (out - 10.0..=out).contains(y)), "{ys:?}");
 }
 
 /// Empties 5 mm before the output bin's near wall (y 45), at transport speed.
@@ -455,25 +461,10 @@ fn a_grip_emptied_at_speed_just_short_of_the_output_bin_lands_in_it_and_counts_a
     let p = small_campaign("m6-sim", 1, false);
     let near_wall = p.rig().output_bin.center_mm[1] - p.rig().output_bin.size_mm[1] / 2.0;
     assert_eq!(near_wall, 45.0);
-    let mut placed = 0;
-    for seed in 0..4 {
-        let mut rig = EmptiedGrip::new(&p, just_short_of_the_output_bin);
-        let (outcome, _) = run(&mut rig, &p, seed);
-        if outcome.end != TaskEnd::Placed {
-            continue;
-        }
-        placed += 1;
-        let [_, y] = outcome.attempts.last().unwrap().emptied_at_xy.unwrap();
-        // Let go outside the walls: only the fall carries the bolt in.
-        assert!((40.0..near_wall).contains(&y), "emptied at y {y}");
-        assert!(
-            outcome
-                .attempts
-                .iter()
-                .all(|a| a.retry != Some(RetryReason::LostInTransport))
-        );
-    }
-    assert!(placed >= 2, "placed {placed}");
+    let ys = placed_after_emptying(&p, just_short_of_the_output_bin);
+    assert!(ys.len() >= 2, "placed {}", ys.len());
+    // Let go outside the walls: only the fall carries the bolt in.
+    assert!(ys.iter().all(|y| (40.0..near_wall).contains(y)), "{ys:?}");
 }
 
 /// A pile whose friction holds empty jaws 2 mm apart until the tips are 3 mm above where the
