@@ -105,7 +105,8 @@ pub enum AttemptOutcome {
     OneFinger,
     /// d1 + d2 rose during the close: the tip edges rode up over a bolt.
     RodeOver,
-    /// Both Eq. 6 checks low: the jaws closed on nothing.
+    /// The jaws closed on nothing: the fingertips met during the close, or both Eq. 6 checks
+    /// stayed low through the whole lift.
     ClosedOnAir,
     /// The jaws stopped on something with a gap between the tips, then shut on the check lift with
     /// Eq. 6 low: what they squeezed stayed in the pile (tip ends caught on it, or a bolt pinched
