@@ -113,6 +113,32 @@ fn campaign_traces_become_picked_samples_once() {
     assert_eq!(again.len(), want.len());
 }
 
+#[test]
+fn a_count_filter_adds_only_those_counts_and_a_later_full_add_the_rest() {
+    let p = small_campaign("m6-sim", 4, true);
+    let dir = tmp("record-counts");
+    let rec = campaign(&dir, &p);
+    let want = measured(&rec);
+    let pick = want[0].2;
+    let matching = want.iter().filter(|w| w.2 == pick).count();
+    assert!(matching < want.len(), "the record needs two counts: {want:?}");
+
+    let root = tmp("ds-counts");
+    let mut ds = Dataset::create_or_open(&root, "picks").unwrap();
+    let r = dataset::add_counts_from_campaign(&mut ds, &dir, &[pick]).unwrap();
+    assert_eq!(
+        (r.added as usize, r.other_count as usize, r.already),
+        (matching, want.len() - matching, 0)
+    );
+    assert!(ds.load_strict().unwrap().iter().all(|s| s.count == pick));
+
+    let r = dataset::add_from_campaign(&mut ds, &dir).unwrap();
+    assert_eq!(
+        (r.added as usize, r.already as usize, r.other_count),
+        (want.len() - matching, matching, 0)
+    );
+}
+
 /// A real rig has no ground truth: strip it from the record's task lines.
 fn strip_truth(dir: &Path) {
     let text = std::fs::read_to_string(dir.join(records::TASKS_FILE)).unwrap();

@@ -159,6 +159,9 @@ pub use crate::dataset::capture_from_picks as capture_picks;
 /// Add the labelled move-and-stops of a campaign record to a dataset, each once.
 pub use crate::dataset::add_from_campaign as add_campaign;
 
+/// [`add_campaign`] for the move-and-stops with one of the given counts only.
+pub use crate::dataset::add_counts_from_campaign as add_campaign_counts;
+
 /// The newest estimation campaign of the profile's object in the workspace.
 pub fn latest_campaign(ws: &Workspace, profile: &Profile) -> Result<PathBuf, AppError> {
     let root = ws.campaigns();

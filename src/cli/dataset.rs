@@ -42,6 +42,10 @@ pub struct AddArgs {
     /// Dataset folder under recordings/datasets/ (default: the campaign profile's).
     #[arg(long)]
     pub dataset: Option<String>,
+    /// Add only the move-and-stops with these counts (0, 1, 2 = two or more; comma-separated),
+    /// e.g. `--counts 2` to mine a long campaign for its rare doubles.
+    #[arg(long, value_delimiter = ',', value_parser = clap::value_parser!(u32).range(0..=2))]
+    pub counts: Vec<u32>,
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
@@ -96,16 +100,21 @@ fn add(args: AddArgs) -> anyhow::Result<ExitCode> {
         }
     };
     let mut ds = Workspace::default().dataset_named(&name)?;
-    let r = capture::add_campaign(&mut ds, &args.from_campaign)?;
+    let r = if args.counts.is_empty() {
+        capture::add_campaign(&mut ds, &args.from_campaign)?
+    } else {
+        capture::add_campaign_counts(&mut ds, &args.from_campaign, &args.counts)?
+    };
     println!(
         "dataset {}: added {} picked samples from {} ({} already there, {} unlabelled, {} \
-         without a kept trace); {} samples now",
+         without a kept trace, {} of other counts); {} samples now",
         ds.dir().display(),
         r.added,
         args.from_campaign.display(),
         r.already,
         r.unlabelled,
         r.missing,
+        r.other_count,
         ds.len()
     );
     Ok(ExitCode::SUCCESS)

@@ -17,7 +17,8 @@ pub use capture::{CaptureError, capture_one, record_move_stop, technician_sample
 pub use discard::DISCARDED_DIR;
 pub use plan::{PickedPlan, Plan, PlanCell};
 pub use teach::{
-    AddReport, PickCapture, PickLabeller, add_from_campaign, campaign_key, capture_from_picks,
+    AddReport, PickCapture, PickLabeller, add_counts_from_campaign, add_from_campaign,
+    campaign_key, capture_from_picks,
 };
 
 use crate::profile::Profile;

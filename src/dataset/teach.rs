@@ -184,6 +184,8 @@ pub struct AddReport {
     pub unlabelled: u32,
     /// Attempts with a move-and-stop but no kept trace (records from before traces were kept).
     pub missing: u32,
+    /// Labelled attempts left out because their count was not asked for.
+    pub other_count: u32,
 }
 
 /// Identifies a campaign record: the hash of its `manifest.json` (program version, seed, model,
@@ -201,6 +203,17 @@ pub fn campaign_key(record: &Path) -> Result<String, DatasetError> {
 /// samples: labelled by the simulation's ground truth or, on a real rig, by the technician's
 /// `traces/labels.jsonl`. Attempts already added (same record key, task and attempt) are skipped.
 pub fn add_from_campaign(ds: &mut Dataset, record: &Path) -> Result<AddReport, DatasetError> {
+    add_counts_from_campaign(ds, record, &[0, 1, 2])
+}
+
+/// [`add_from_campaign`] for the move-and-stops labelled with one of `counts` only (2 = two or
+/// more). Picks seldom hold two bolts, so a long campaign is mined for its doubles without
+/// filling the dataset with the singles that make up nearly all of its traces.
+pub fn add_counts_from_campaign(
+    ds: &mut Dataset,
+    record: &Path,
+    counts: &[u32],
+) -> Result<AddReport, DatasetError> {
     let invalid = |e: records::RecordError| DatasetError::Invalid(e.to_string());
     let rec = records::open(record).map_err(invalid)?;
     let key = campaign_key(record)?;
@@ -251,6 +264,10 @@ pub fn add_from_campaign(ds: &mut Dataset, record: &Path) -> Result<AddReport, D
                     report.unlabelled += 1;
                     continue;
                 };
+                if !counts.contains(&count) {
+                    report.other_count += 1;
+                    continue;
+                }
                 let mut l = Labels::new(&rec.profile, count, None, &rec.manifest.rig)
                     .with_origin(Origin::Picked);
                 l.seed = Some(task.outcome.seed);
