@@ -621,3 +621,40 @@ fn retries_start_their_descent_just_above_the_highest_contact() {
     }
     assert!(lowered > 0, "no retry started below the approach height");
 }
+
+/// Task ends and the largest count held after a lift, over `seeds` 5-DoF tasks on the pile rig.
+fn doubles_and_too_wide(p: &Profile, seeds: u64) -> (u32, u32, u32) {
+    let (mut placed_many, mut held_many, mut too_wide) = (0, 0, 0);
+    for seed in 0..seeds {
+        let mut rig = PileRig::new(p);
+        let (out, _) = run(&mut rig, p, seed);
+        placed_many += u32::from(out.placed_true.unwrap() > 1);
+        for a in &out.attempts {
+            let many = a.held_after_lift.unwrap_or(0) > 1;
+            held_many += u32::from(many);
+            if a.retry == Some(RetryReason::TooWide) {
+                assert!(many, "seed {seed}: a single was called too wide: {a:?}");
+                too_wide += 1;
+            }
+        }
+    }
+    (placed_many, held_many, too_wide)
+}
+
+#[test]
+fn jaws_held_wider_than_one_bolt_drop_back_and_retry() {
+    let off = small_campaign("m6-sim", 1, false);
+    let (placed_many, held_many, too_wide) = doubles_and_too_wide(&off, 40);
+    assert!(placed_many > 0, "the pile rig placed no doubles to catch");
+    assert_eq!(too_wide, 0);
+    assert!(held_many >= placed_many);
+
+    let d = off.object().screw_diameter_mm;
+    let on = off
+        .edited(|r| r.grasp.max_grip_width_mm = Some(1.5 * d))
+        .unwrap();
+    let (placed_many, held_many, too_wide) = doubles_and_too_wide(&on, 40);
+    assert_eq!(placed_many, 0);
+    assert!(too_wide > 0);
+    assert_eq!(too_wide, held_many, "every double is caught at the check");
+}

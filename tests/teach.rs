@@ -121,7 +121,10 @@ fn a_count_filter_adds_only_those_counts_and_a_later_full_add_the_rest() {
     let want = measured(&rec);
     let pick = want[0].2;
     let matching = want.iter().filter(|w| w.2 == pick).count();
-    assert!(matching < want.len(), "the record needs two counts: {want:?}");
+    assert!(
+        matching < want.len(),
+        "the record needs two counts: {want:?}"
+    );
 
     let root = tmp("ds-counts");
     let mut ds = Dataset::create_or_open(&root, "picks").unwrap();

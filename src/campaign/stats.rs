@@ -2,7 +2,7 @@
 //! (Fig. 15) and picks per hour. Computed from task outcomes alone, so a record re-summarises to
 //! the same numbers.
 
-use crate::pipeline::{AttemptOutcome, TaskEnd, TaskOutcome};
+use crate::pipeline::{AttemptOutcome, RetryReason, TaskEnd, TaskOutcome};
 use serde::{Deserialize, Serialize};
 
 /// Tasks by how many bolts really landed in the output bin.
@@ -85,6 +85,7 @@ struct JsonSummary {
     mean_attempts: f64,
     hold_rate: Option<f64>,
     attempt_outcomes: serde_json::Map<String, serde_json::Value>,
+    too_wide: u64,
 }
 
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -121,6 +122,12 @@ pub struct Summary {
     /// Rig time the repeats took, s (return to the start, settle, second move-and-stop).
     #[serde(default)]
     pub remeasure_time_s: f64,
+    /// Grasps dropped back because the jaws stood wider than `grasp.max_grip_width_mm` …
+    #[serde(default)]
+    pub too_wide: u64,
+    /// … of which, by the ground truth after the lift, fewer than two bolts were held.
+    #[serde(default)]
+    pub too_wide_not_many: u64,
 }
 
 pub fn summarize<'a>(outcomes: impl IntoIterator<Item = &'a TaskOutcome>) -> Summary {
@@ -163,6 +170,10 @@ impl Tally {
         for a in &o.attempts {
             if let Some(out) = a.outcome {
                 s.outcomes.add(out);
+            }
+            if a.retry == Some(RetryReason::TooWide) {
+                s.too_wide += 1;
+                s.too_wide_not_many += u64::from(a.held_after_lift.is_some_and(|h| h < 2));
             }
             if let Some(r) = &a.remeasure {
                 s.remeasures += 1;
@@ -226,6 +237,7 @@ impl Summary {
             mean_attempts: self.mean_attempts,
             hold_rate: self.hold_rate,
             attempt_outcomes: self.outcomes.to_json(),
+            too_wide: self.too_wide,
         }
     }
 
@@ -271,6 +283,12 @@ impl Summary {
                 ));
             }
             out.push('\n');
+        }
+        if self.too_wide > 0 {
+            out.push_str(&format!(
+                "  dropped back as too wide for one bolt: {} ({} held fewer than two)\n",
+                self.too_wide, self.too_wide_not_many
+            ));
         }
         if self.confusion.total() > 0 {
             out.push_str(&format!(

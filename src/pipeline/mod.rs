@@ -90,6 +90,8 @@ pub enum RetryReason {
     LostInMoveStop,
     /// Eq. 6 read the grip empty over the output bin: nothing was left to place.
     LostInTransport,
+    /// The jaws stood wider than `grasp.max_grip_width_mm`: more than one bolt between them.
+    TooWide,
 }
 
 /// Why an attempt ended the way it did, from what the pipeline measured (plus, in the sim, what

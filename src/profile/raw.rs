@@ -216,6 +216,10 @@ pub struct GraspSection {
     /// Speed of every move that measures nothing: transits, approach, transport, drop-back, mm/s.
     #[serde(default = "default_travel_speed_mm_s")]
     pub travel_speed_mm_s: f64,
+    /// Jaws wider than this at the checks hold more than one bolt: drop back and retry, mm
+    /// (absent: no width check).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_grip_width_mm: Option<f64>,
 }
 
 // Defaults of the keys added after the first profiles were written, so older profiles (and the

@@ -320,6 +320,9 @@ impl RawProfile {
         c.within("grasp.ride_margin_mm", g.ride_margin_mm, 0.01, 4.0);
         c.positive("grasp.open_speed_mm_s", g.open_speed_mm_s);
         c.positive("grasp.travel_speed_mm_s", g.travel_speed_mm_s);
+        if let Some(w) = g.max_grip_width_mm {
+            c.within("grasp.max_grip_width_mm", w, 0.1, g.open_width_mm);
+        }
 
         let m = &self.move_stop;
         c.within("move_stop.speed_mm_s", m.speed_mm_s, 1.0, 1000.0);

@@ -268,11 +268,8 @@ impl Gripper for PileRig {
             }
         }
         self.gripping = true;
-        self.width_target = if caught > 0 {
-            self.p.object().screw_diameter_mm
-        } else {
-            0.0
-        };
+        // The jaws stop on the shafts side by side.
+        self.width_target = caught as f64 * self.p.object().screw_diameter_mm;
         self.jaw_speed = speed_mm_s;
         Ok(())
     }

@@ -438,6 +438,14 @@ impl Runner<'_> {
             self.drop_back(false)?;
             return self.end(outcome, RetryReason::NotGrasped);
         }
+        // One bolt cannot hold the jaws wider than its own size: whatever spreads them further
+        // is more than one, in either condition and before the time of a move-and-stop.
+        if let (Some(max), Some(w)) = (g.max_grip_width_mm, self.current().grip_width_mm)
+            && w > max
+        {
+            self.drop_back(true)?;
+            return self.end(outcome, RetryReason::TooWide);
+        }
 
         if let Some(est) = self.est
             && let Some(retry) = self.count_held(est, outcome)?
