@@ -406,6 +406,26 @@ mod tests {
     }
 
     #[test]
+    fn too_wide_drop_backs_are_counted_with_the_singles_among_them() {
+        let mut o = [
+            outcome(10.0, 1, &[(1, 2), (1, 1), (1, 1)]),
+            outcome(20.0, 1, &[(1, 3)]),
+        ];
+        o[0].attempts[0].retry = Some(RetryReason::TooWide);
+        o[0].attempts[1].retry = Some(RetryReason::TooWide);
+        o[0].attempts[2].retry = Some(RetryReason::CountNotOne);
+        o[1].attempts[0].retry = Some(RetryReason::TooWide);
+        let s = summarize(&o);
+        assert_eq!((s.too_wide, s.too_wide_not_many), (3, 1));
+        assert!(s.to_json_line().ends_with(r#","too_wide":3}"#));
+        assert!(
+            s.to_text("M3")
+                .contains("too wide for one bolt: 3 (1 held fewer than two)")
+        );
+        assert!(!summarize(&o[1..1]).to_text("M3").contains("too wide"));
+    }
+
+    #[test]
     fn no_estimates_means_no_accuracy() {
         let s = summarize(&[outcome(5.0, 1, &[])]);
         assert_eq!(s.estimation_accuracy, None);
