@@ -658,3 +658,99 @@ fn jaws_held_wider_than_one_bolt_drop_back_and_retry() {
     assert!(too_wide > 0);
     assert_eq!(too_wide, held_many, "every double is caught at the check");
 }
+
+/// Jaws that close in as the hand rises after the first close of an attempt (the squeezed bolt
+/// slides out), and hold steady after a second close.
+struct SlippingGrip {
+    rig: PileRig,
+    open_width: f64,
+    grips: Vec<f64>,
+    lowest_after_first: Option<f64>,
+}
+impl SensorStream for SlippingGrip {
+    ffpick::forward_rig!(self.rig => next_sample, link_health);
+}
+impl Arm for SlippingGrip {
+    fn servo(&mut self, target: Pose) -> Result<(), RigError> {
+        if self.grips.len() == 1 {
+            let low = self.lowest_after_first.get_or_insert(target.z);
+            *low = low.min(target.z);
+        }
+        self.rig.servo(target)
+    }
+    ffpick::forward_rig!(self.rig => pose, halt);
+}
+impl Gripper for SlippingGrip {
+    fn grip(&mut self, force_n: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        self.grips.push(self.rig.pose().z);
+        if self.grips.len() > 1 {
+            // The second close squeezes what the first caught: the jaws stand where they are.
+            return Ok(());
+        }
+        self.rig.grip(force_n, speed_mm_s)
+    }
+    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        if width_mm >= self.open_width {
+            self.grips.clear();
+            self.lowest_after_first = None;
+        }
+        self.rig.open_to(width_mm, speed_mm_s)
+    }
+    fn jaw_width(&self) -> f64 {
+        let w = self.rig.jaw_width();
+        match self.grips.as_slice() {
+            [z] if w > 0.0 && !self.rig.jaws_busy() => (w - 0.2 * (self.rig.pose().z - z)).max(1.0),
+            _ => w,
+        }
+    }
+    ffpick::forward_rig!(self.rig => jaws_busy);
+}
+impl Rig for SlippingGrip {
+    ffpick::forward_rig!(self.rig => Rig);
+}
+
+/// (attempts that closed twice, attempts that held a bolt after the lift) over a few 5-DoF
+/// tasks; asserts that every second close starts where the first one did.
+fn regrips(p: &Profile) -> (usize, usize) {
+    let (mut twice, mut held) = (0, 0);
+    for seed in 0..6 {
+        let mut rig = SlippingGrip {
+            rig: PileRig::new(p),
+            open_width: p.grasp().open_width_mm,
+            grips: vec![],
+            lowest_after_first: None,
+        };
+        let (out, _) = run(&mut rig, p, seed);
+        held += out
+            .attempts
+            .iter()
+            .filter(|a| a.outcome == Some(ffpick::pipeline::AttemptOutcome::Held))
+            .count();
+        twice += out.attempts.iter().filter(|a| a.regripped).count();
+        assert!(
+            rig.grips.len() <= 2,
+            "seed {seed}: {} closes",
+            rig.grips.len()
+        );
+        if let [z1, z2] = rig.grips[..] {
+            assert!(
+                (z1 - z2).abs() < 0.05,
+                "seed {seed}: closed at {z1:.2} then {z2:.2}"
+            );
+        }
+    }
+    (twice, held)
+}
+
+#[test]
+fn jaws_closing_in_on_the_check_lift_go_back_down_and_close_again_once() {
+    let off = small_campaign("m6-sim", 1, false);
+    let (twice, held) = regrips(&off);
+    assert!(held > 0, "nothing held");
+    assert_eq!(twice, 0);
+    let on = off.edited(|r| r.grasp.regrip_mm = Some(0.5)).unwrap();
+    // Every grip slipped on the lift once, was closed on again and then held.
+    let (twice, held) = regrips(&on);
+    assert!(twice > 0);
+    assert_eq!(twice, held);
+}
