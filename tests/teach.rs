@@ -65,12 +65,18 @@ fn measured(rec: &records::Record) -> Vec<(u64, u32, u32)> {
     out
 }
 
-#[test]
-fn campaign_traces_become_picked_samples_once() {
+/// A 4-task M6 estimation campaign recorded at `tmp(name)`: its folder, record and what it measured.
+fn recorded(name: &str) -> (PathBuf, records::Record, Vec<(u64, u32, u32)>) {
     let p = small_campaign("m6-sim", 4, true);
-    let dir = tmp("record");
+    let dir = tmp(name);
     let rec = campaign(&dir, &p);
     let want = measured(&rec);
+    (dir, rec, want)
+}
+
+#[test]
+fn campaign_traces_become_picked_samples_once() {
+    let (dir, rec, want) = recorded("record");
     assert!(!want.is_empty(), "no attempt reached the move-and-stop");
     for &(task, attempt, _) in &want {
         let tr = traces::read_trace(&dir, task, attempt, false)
@@ -115,10 +121,7 @@ fn campaign_traces_become_picked_samples_once() {
 
 #[test]
 fn a_count_filter_adds_only_those_counts_and_a_later_full_add_the_rest() {
-    let p = small_campaign("m6-sim", 4, true);
-    let dir = tmp("record-counts");
-    let rec = campaign(&dir, &p);
-    let want = measured(&rec);
+    let (dir, _, want) = recorded("record-counts");
     let pick = want[0].2;
     let matching = want.iter().filter(|w| w.2 == pick).count();
     assert!(
