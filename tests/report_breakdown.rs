@@ -29,7 +29,6 @@ fn attempt(outcome: AttemptOutcome, close: &[f64]) -> Attempt {
         remeasure: None,
         emptied_at_xy: None,
         grip_width_mm: None,
-        regripped: false,
     }
 }
 

@@ -343,7 +343,6 @@ mod tests {
                     remeasure: None,
                     emptied_at_xy: None,
                     grip_width_mm: None,
-                    regripped: false,
                 })
                 .collect(),
             placed_true: Some(placed),

@@ -288,10 +288,6 @@ pub struct Attempt {
     /// closed on (absent when the jaws shut during the close, so no check 1 was read).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub grip_width_mm: Option<f64>,
-    /// The jaws closed in on the check lift (`grasp.regrip_mm`): the hand went back down and
-    /// closed again (`close_sum_mm` is then the second close's).
-    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
-    pub regripped: bool,
 }
 
 /// Decimation of [`Attempt::close_sum_mm`]: every 2nd sample (10 ms at 200 Hz).

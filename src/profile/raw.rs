@@ -220,10 +220,6 @@ pub struct GraspSection {
     /// (absent: no width check).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_grip_width_mm: Option<f64>,
-    /// Jaws that close in by more than this on the check lift are losing what they squeeze: back
-    /// down to where they closed and close once more, mm (absent: no second close).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub regrip_mm: Option<f64>,
 }
 
 // Defaults of the keys added after the first profiles were written, so older profiles (and the

@@ -343,7 +343,6 @@ impl Runner<'_> {
             remeasure: None,
             emptied_at_xy: None,
             grip_width_mm: None,
-            regripped: false,
         });
         let attempt = self.attempt;
         self.m.emit(Event::AttemptStarted { attempt, start });
@@ -396,39 +395,9 @@ impl Runner<'_> {
         // The force-mode jaws keep closing on a squeeze that fades, so jaws shut with unloaded
         // sheets on the way up mean the squeeze was the pile's, not a bolt's.
         let threshold = g.l2_threshold;
-        // Jaws that close in on the way up (without shutting) are losing a bolt the pile held
-        // up: with `regrip_mm`, back down once to where they closed and close again.
-        let close_z = self.cmd.z;
-        let mut regrip = g.regrip_mm;
-        let tips_met = loop {
-            let w0 = self.m.jaw_width();
-            let mut slipped = false;
-            let met = self.line_until(clear, g.check_lift_speed_mm_s, &mut |s, width| {
-                if regrip.is_some_and(|dw| width < w0 - dw && width > SHUT_WIDTH_MM) {
-                    slipped = true;
-                    return true;
-                }
-                width <= SHUT_WIDTH_MM && l2_norm(s) <= threshold
-            })?;
-            if !slipped {
-                break met;
-            }
-            regrip = None;
-            self.current().regripped = true;
-            let back = Pose {
-                z: close_z,
-                ..self.cmd
-            };
-            self.line(back, g.check_lift_speed_mm_s)?;
-            match self.close_under_feedback()? {
-                Closed::Shut => return self.reopen_empty(AttemptOutcome::ClosedOnAir),
-                Closed::RodeOver => {
-                    self.open()?;
-                    return self.end(AttemptOutcome::RodeOver, RetryReason::RodeOver);
-                }
-                Closed::Gripping => {}
-            }
-        };
+        let tips_met = self.line_until(clear, g.check_lift_speed_mm_s, &mut |s, width| {
+            width <= SHUT_WIDTH_MM && l2_norm(s) <= threshold
+        })?;
         let after_close = self.check(1)?;
         self.current().grip_width_mm = Some((self.m.jaw_width() * 100.0).round() / 100.0);
         if tips_met && after_close <= threshold {
