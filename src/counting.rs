@@ -23,6 +23,11 @@ pub trait CountEstimator: Send + Sync {
     fn decide(&self, trace: &Trace) -> Result<(CountEstimate, Option<Decisions>), String> {
         Ok((self.estimate(trace)?, None))
     }
+    /// How far the trace moved the estimator from what it says for a sample unlike anything it
+    /// was trained on (0 = no evidence either way); `None` for an estimator that cannot tell.
+    fn evidence(&self, _trace: &Trace) -> Result<Option<f64>, String> {
+        Ok(None)
+    }
     /// Content hash of the model, stored in campaign records.
     fn model_hash(&self) -> String;
 }

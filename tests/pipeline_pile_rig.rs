@@ -658,3 +658,62 @@ fn jaws_held_wider_than_one_bolt_drop_back_and_retry() {
     assert!(too_wide > 0);
     assert_eq!(too_wide, held_many, "every double is caught at the check");
 }
+
+/// The pile rig's estimator with a fixed evidence for every trace.
+struct WithEvidence(FreqEstimator, f64);
+impl CountEstimator for WithEvidence {
+    fn estimate(
+        &self,
+        trace: &ffpick::trace::Trace,
+    ) -> Result<ffpick::counting::CountEstimate, String> {
+        self.0.estimate(trace)
+    }
+    fn evidence(&self, _: &ffpick::trace::Trace) -> Result<Option<f64>, String> {
+        Ok(Some(self.1))
+    }
+    fn model_hash(&self) -> String {
+        self.0.model_hash()
+    }
+}
+
+/// (tasks placed, attempts dropped back as unfamiliar, attempts with a recorded evidence).
+fn unfamiliar_runs(p: &Profile, evidence: f64) -> (usize, usize, usize) {
+    let est = WithEvidence(FreqEstimator::new(p), evidence);
+    let (mut placed, mut unfamiliar, mut recorded) = (0, 0, 0);
+    for seed in 0..20 {
+        let mut rig = PileRig::new(p);
+        let out = run_task(
+            &mut rig,
+            p,
+            Some(&est),
+            seed,
+            &AtomicBool::new(false),
+            &mut |_| {},
+        )
+        .unwrap();
+        placed += usize::from(out.end == TaskEnd::Placed);
+        for a in &out.attempts {
+            unfamiliar += usize::from(a.retry == Some(RetryReason::Unfamiliar));
+            recorded += usize::from(a.evidence.is_some());
+        }
+    }
+    (placed, unfamiliar, recorded)
+}
+
+#[test]
+fn a_count_without_evidence_is_dropped_back_never_placed() {
+    let p = small_campaign("m6-sim", 1, true);
+    let off = p.edited(|r| r.estimator.min_evidence = None).unwrap();
+    let on = p.edited(|r| r.estimator.min_evidence = Some(0.05)).unwrap();
+    // Without the key nothing is recorded or dropped; with it, evidence above the bound places
+    // as before and evidence under it places nothing.
+    let (placed, unfamiliar, recorded) = unfamiliar_runs(&off, 0.0);
+    assert!(placed > 0);
+    assert_eq!((unfamiliar, recorded), (0, 0));
+    let (placed_ok, unfamiliar, recorded) = unfamiliar_runs(&on, 0.5);
+    assert_eq!((placed_ok, unfamiliar), (placed, 0));
+    assert!(recorded > 0);
+    let (placed, unfamiliar, _) = unfamiliar_runs(&on, 0.01);
+    assert_eq!(placed, 0);
+    assert!(unfamiliar > 0);
+}

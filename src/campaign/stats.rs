@@ -86,6 +86,7 @@ struct JsonSummary {
     hold_rate: Option<f64>,
     attempt_outcomes: serde_json::Map<String, serde_json::Value>,
     too_wide: u64,
+    unfamiliar: u64,
 }
 
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -128,6 +129,13 @@ pub struct Summary {
     /// … of which, by the ground truth after the lift, fewer than two bolts were held.
     #[serde(default)]
     pub too_wide_not_many: u64,
+    /// Grasps dropped back because the estimator had no evidence for its count
+    /// (`estimator.min_evidence`) …
+    #[serde(default)]
+    pub unfamiliar: u64,
+    /// … of which, by the ground truth at the end of the move, exactly one bolt was held.
+    #[serde(default)]
+    pub unfamiliar_one: u64,
 }
 
 pub fn summarize<'a>(outcomes: impl IntoIterator<Item = &'a TaskOutcome>) -> Summary {
@@ -174,6 +182,10 @@ impl Tally {
             if a.retry == Some(RetryReason::TooWide) {
                 s.too_wide += 1;
                 s.too_wide_not_many += u64::from(a.held_after_lift.is_some_and(|h| h < 2));
+            }
+            if a.retry == Some(RetryReason::Unfamiliar) {
+                s.unfamiliar += 1;
+                s.unfamiliar_one += u64::from(a.true_held == Some(1));
             }
             if let Some(r) = &a.remeasure {
                 s.remeasures += 1;
@@ -238,6 +250,7 @@ impl Summary {
             hold_rate: self.hold_rate,
             attempt_outcomes: self.outcomes.to_json(),
             too_wide: self.too_wide,
+            unfamiliar: self.unfamiliar,
         }
     }
 
@@ -288,6 +301,12 @@ impl Summary {
             out.push_str(&format!(
                 "  dropped back as too wide for one bolt: {} ({} held fewer than two)\n",
                 self.too_wide, self.too_wide_not_many
+            ));
+        }
+        if self.unfamiliar > 0 {
+            out.push_str(&format!(
+                "  dropped back as unlike the training set: {} ({} held exactly one)\n",
+                self.unfamiliar, self.unfamiliar_one
             ));
         }
         if self.confusion.total() > 0 {
@@ -343,6 +362,7 @@ mod tests {
                     remeasure: None,
                     emptied_at_xy: None,
                     grip_width_mm: None,
+                    evidence: None,
                 })
                 .collect(),
             placed_true: Some(placed),
@@ -417,7 +437,10 @@ mod tests {
         o[1].attempts[0].retry = Some(RetryReason::TooWide);
         let s = summarize(&o);
         assert_eq!((s.too_wide, s.too_wide_not_many), (3, 1));
-        assert!(s.to_json_line().ends_with(r#","too_wide":3}"#));
+        assert!(
+            s.to_json_line()
+                .ends_with(r#","too_wide":3,"unfamiliar":0}"#)
+        );
         assert!(
             s.to_text("M3")
                 .contains("too wide for one bolt: 3 (1 held fewer than two)")

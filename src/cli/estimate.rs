@@ -64,6 +64,11 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
     writeln!(
         out,
+        "evidence: {:.3} (largest |decision + rho|; near 0 the trace is unlike the training set)",
+        ex.evidence
+    )?;
+    writeln!(
+        out,
         "model: {} {}, {}–{} Hz on {}",
         model.object,
         args.model.display(),

@@ -161,6 +161,8 @@ pub struct Explained {
     pub vote: Vote,
     /// (classes, decision value) per pairwise machine; ≥ 0 means the first class won.
     pub decisions: Vec<([u32; 2], f64)>,
+    /// The largest [`ovo::PairSvm::evidence`] of the machines.
+    pub evidence: f64,
 }
 
 impl Model {
@@ -479,7 +481,17 @@ impl Model {
         Ok(Explained {
             decisions: self.decisions(&x)?,
             vote: self.svm.vote(&x),
+            evidence: self.evidence_of(&x),
         })
+    }
+
+    /// The largest |f + ρ| over the pairwise machines for standardised features `x`.
+    fn evidence_of(&self, x: &[f64]) -> f64 {
+        self.svm
+            .pairs
+            .iter()
+            .map(|p| p.evidence(x, self.svm.gamma))
+            .fold(0.0, f64::max)
     }
 
     /// FNV-1a of the model's JSON content.
@@ -496,6 +508,11 @@ impl CountEstimator for Model {
 
     fn model_hash(&self) -> String {
         self.content_hash()
+    }
+
+    fn evidence(&self, trace: &Trace) -> Result<Option<f64>, String> {
+        let x = self.features_of(trace).map_err(|e| e.to_string())?;
+        Ok(Some(self.evidence_of(&x)))
     }
 
     fn decide(

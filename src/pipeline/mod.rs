@@ -92,6 +92,9 @@ pub enum RetryReason {
     LostInTransport,
     /// The jaws stood wider than `grasp.max_grip_width_mm`: more than one bolt between them.
     TooWide,
+    /// The move-and-stop was unlike anything the estimator was trained on
+    /// (`estimator.min_evidence`): its count was not believed.
+    Unfamiliar,
 }
 
 /// Why an attempt ended the way it did, from what the pipeline measured (plus, in the sim, what
@@ -288,6 +291,9 @@ pub struct Attempt {
     /// closed on (absent when the jaws shut during the close, so no check 1 was read).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub grip_width_mm: Option<f64>,
+    /// The estimator's evidence for the first move-and-stop, when `estimator.min_evidence` is set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub evidence: Option<f64>,
 }
 
 /// Decimation of [`Attempt::close_sum_mm`]: every 2nd sample (10 ms at 200 Hz).

@@ -325,6 +325,11 @@ pub struct EstimatorSection {
     /// |decision value| under which the winner is unsure (default [`REMEASURE_MARGIN`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub remeasure_margin: Option<f64>,
+    /// A move-and-stop whose every pairwise machine moved less than this from its offset −ρ is
+    /// unlike anything trained on (the offsets alone vote "1"): drop it back instead of
+    /// believing the count. Off when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_evidence: Option<f64>,
 }
 
 /// Default `estimator.remeasure_margin`: a quarter of the ±1 margin an RBF SVM puts its

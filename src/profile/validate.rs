@@ -367,6 +367,9 @@ impl RawProfile {
             }
         }
         c.positive("estimator.c", e.c);
+        if let Some(m) = e.min_evidence {
+            c.within("estimator.min_evidence", m, 1e-6, 10.0);
+        }
         if let Some(m) = e.remeasure_margin {
             c.positive("estimator.remeasure_margin", m);
         }

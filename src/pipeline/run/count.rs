@@ -22,6 +22,7 @@ impl Runner<'_> {
         self.hold(SETTLE_S)?;
         let start = self.cmd;
         let (first, decisions, mut true_held) = self.measure(est, false)?;
+        let evidence = self.current().evidence;
         let mut estimate = first;
         let unsure = match (self.p.estimator().remeasure_margin(), &decisions) {
             (Some(m), Some(d)) => crate::counting::is_unsure(&first, d, m),
@@ -58,6 +59,14 @@ impl Runner<'_> {
             self.drop_back(false)?;
             return self.end(outcome, RetryReason::LostInMoveStop).map(Some);
         }
+        // Far from every training sample the machines fall back to their offsets, which vote
+        // "1": a count with no evidence behind it must not be placed.
+        if let (Some(min), Some(e)) = (self.p.estimator().min_evidence, evidence)
+            && e < min
+        {
+            self.drop_back(true)?;
+            return self.end(outcome, RetryReason::Unfamiliar).map(Some);
+        }
         if estimate.count != 1 {
             self.drop_back(true)?;
             return self.end(outcome, RetryReason::CountNotOne).map(Some);
@@ -74,6 +83,9 @@ impl Runner<'_> {
     ) -> Result<(CountEstimate, Option<Decisions>, Option<u32>), Halt> {
         let (trace, true_held) = self.move_and_stop()?;
         let (estimate, decisions) = est.decide(&trace).map_err(Halt::Estimator)?;
+        if !remeasure && self.p.estimator().min_evidence.is_some() {
+            self.current().evidence = est.evidence(&trace).map_err(Halt::Estimator)?;
+        }
         self.m.emit(Event::MoveStopTrace {
             attempt: self.attempt,
             trace,

@@ -343,6 +343,7 @@ impl Runner<'_> {
             remeasure: None,
             emptied_at_xy: None,
             grip_width_mm: None,
+            evidence: None,
         });
         let attempt = self.attempt;
         self.m.emit(Event::AttemptStarted { attempt, start });
