@@ -16,17 +16,26 @@ pub struct CountEstimate {
 /// meaning `a` won.
 pub type Decisions = Vec<([u32; 2], f64)>;
 
+/// An estimate with what lies behind it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decided {
+    pub estimate: CountEstimate,
+    /// The pairwise decision values; `None` from an estimator without them (never remeasured).
+    pub decisions: Option<Decisions>,
+    /// How far the trace moved the estimator from what it says for a sample unlike anything it
+    /// was trained on (0 = no evidence either way); `None` from an estimator that cannot tell.
+    pub evidence: Option<f64>,
+}
+
 pub trait CountEstimator: Send + Sync {
     fn estimate(&self, trace: &Trace) -> Result<CountEstimate, String>;
-    /// The estimate with its decision values, so a caller can tell how sure it is; an estimator
-    /// without them returns `None` (and is never remeasured).
-    fn decide(&self, trace: &Trace) -> Result<(CountEstimate, Option<Decisions>), String> {
-        Ok((self.estimate(trace)?, None))
-    }
-    /// How far the trace moved the estimator from what it says for a sample unlike anything it
-    /// was trained on (0 = no evidence either way); `None` for an estimator that cannot tell.
-    fn evidence(&self, _trace: &Trace) -> Result<Option<f64>, String> {
-        Ok(None)
+    /// The estimate with its decision values and evidence, so a caller can tell how sure it is.
+    fn decide(&self, trace: &Trace) -> Result<Decided, String> {
+        Ok(Decided {
+            estimate: self.estimate(trace)?,
+            decisions: None,
+            evidence: None,
+        })
     }
     /// Content hash of the model, stored in campaign records.
     fn model_hash(&self) -> String;

@@ -668,8 +668,12 @@ impl CountEstimator for WithEvidence {
     ) -> Result<ffpick::counting::CountEstimate, String> {
         self.0.estimate(trace)
     }
-    fn evidence(&self, _: &ffpick::trace::Trace) -> Result<Option<f64>, String> {
-        Ok(Some(self.1))
+    fn decide(&self, trace: &ffpick::trace::Trace) -> Result<ffpick::counting::Decided, String> {
+        Ok(ffpick::counting::Decided {
+            estimate: self.0.estimate(trace)?,
+            decisions: None,
+            evidence: Some(self.1),
+        })
     }
     fn model_hash(&self) -> String {
         self.0.model_hash()

@@ -383,16 +383,7 @@ impl CountEstimator for Unsure {
     fn model_hash(&self) -> String {
         "unsure".into()
     }
-    fn decide(
-        &self,
-        trace: &ffpick::trace::Trace,
-    ) -> Result<
-        (
-            ffpick::counting::CountEstimate,
-            Option<ffpick::counting::Decisions>,
-        ),
-        String,
-    > {
+    fn decide(&self, trace: &ffpick::trace::Trace) -> Result<ffpick::counting::Decided, String> {
         let e = self.0.estimate(trace)?;
         // Signs that elect e.count, magnitudes under the margin.
         let d = [[0u32, 1], [0, 2], [1, 2]]
@@ -402,7 +393,11 @@ impl CountEstimator for Unsure {
                 (pair, f)
             })
             .collect();
-        Ok((e, Some(d)))
+        Ok(ffpick::counting::Decided {
+            estimate: e,
+            decisions: Some(d),
+            evidence: None,
+        })
     }
 }
 

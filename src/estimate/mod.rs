@@ -161,7 +161,8 @@ pub struct Explained {
     pub vote: Vote,
     /// (classes, decision value) per pairwise machine; ≥ 0 means the first class won.
     pub decisions: Vec<([u32; 2], f64)>,
-    /// The largest [`ovo::PairSvm::evidence`] of the machines.
+    /// The largest |f + ρ| of the machines: what the support vectors contribute. Near 0 when
+    /// the features are far from all of them, where every decision falls back to −ρ.
     pub evidence: f64,
 }
 
@@ -478,20 +479,19 @@ impl Model {
     /// The prediction with each pairwise decision value (for `ffpick estimate`).
     pub fn explain(&self, trace: &Trace) -> Result<Explained, EstimateError> {
         let x = self.features_of(trace)?;
-        Ok(Explained {
-            decisions: self.decisions(&x)?,
-            vote: self.svm.vote(&x),
-            evidence: self.evidence_of(&x),
-        })
-    }
-
-    /// The largest |f + ρ| over the pairwise machines for standardised features `x`.
-    fn evidence_of(&self, x: &[f64]) -> f64 {
-        self.svm
+        let decisions = self.decisions(&x)?;
+        let evidence = self
+            .svm
             .pairs
             .iter()
-            .map(|p| p.evidence(x, self.svm.gamma))
-            .fold(0.0, f64::max)
+            .zip(&decisions)
+            .map(|(p, (_, f))| (f + p.rho).abs())
+            .fold(0.0, f64::max);
+        Ok(Explained {
+            decisions,
+            vote: self.svm.vote(&x),
+            evidence,
+        })
     }
 
     /// FNV-1a of the model's JSON content.
@@ -510,21 +510,16 @@ impl CountEstimator for Model {
         self.content_hash()
     }
 
-    fn evidence(&self, trace: &Trace) -> Result<Option<f64>, String> {
-        let x = self.features_of(trace).map_err(|e| e.to_string())?;
-        Ok(Some(self.evidence_of(&x)))
-    }
-
-    fn decide(
-        &self,
-        trace: &Trace,
-    ) -> Result<(CountEstimate, Option<crate::counting::Decisions>), String> {
+    fn decide(&self, trace: &Trace) -> Result<crate::counting::Decided, String> {
         let e = self.explain(trace).map_err(|e| e.to_string())?;
-        let estimate = CountEstimate {
-            count: e.vote.class,
-            votes: e.vote.votes,
-        };
-        Ok((estimate, Some(e.decisions)))
+        Ok(crate::counting::Decided {
+            estimate: CountEstimate {
+                count: e.vote.class,
+                votes: e.vote.votes,
+            },
+            decisions: Some(e.decisions),
+            evidence: Some(e.evidence),
+        })
     }
 }
 

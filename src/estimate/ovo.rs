@@ -35,12 +35,6 @@ impl PairSvm {
         }
         sum - self.rho
     }
-
-    /// |f(x) + ρ|: what the support vectors contribute. Near 0 when x is far from all of them,
-    /// where the decision falls back to −ρ.
-    pub fn evidence(&self, x: &[f64], gamma: f64) -> f64 {
-        (self.decision(x, gamma) + self.rho).abs()
-    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -82,9 +82,10 @@ impl Runner<'_> {
         remeasure: bool,
     ) -> Result<(CountEstimate, Option<Decisions>, Option<u32>), Halt> {
         let (trace, true_held) = self.move_and_stop()?;
-        let (estimate, decisions) = est.decide(&trace).map_err(Halt::Estimator)?;
+        let d = est.decide(&trace).map_err(Halt::Estimator)?;
+        // Kept only where it is used, so records of profiles without the bound stay as they were.
         if !remeasure && self.p.estimator().min_evidence.is_some() {
-            self.current().evidence = est.evidence(&trace).map_err(Halt::Estimator)?;
+            self.current().evidence = d.evidence;
         }
         self.m.emit(Event::MoveStopTrace {
             attempt: self.attempt,
@@ -92,7 +93,7 @@ impl Runner<'_> {
             true_held,
             remeasure,
         });
-        Ok((estimate, decisions, true_held))
+        Ok((d.estimate, d.decisions, true_held))
     }
 
     /// One move-and-stop from where the hand is; its trace and the bolts really held at its end

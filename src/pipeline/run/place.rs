@@ -116,10 +116,7 @@ mod tests {
 
     #[test]
     fn a_bolt_let_go_in_motion_lands_ahead_by_its_fall_time() {
-        let at = Pose {
-            z: 45.0,
-            ..Pose::at(250.0, 40.0, 45.0)
-        };
+        let at = Pose::at(250.0, 40.0, 45.0);
         // √(2 · 45 mm / g) = 95.8 ms of fall at 200 mm/s along y: 19.2 mm on.
         let [x, y] = landing_xy(&at, [0.0, 200.0], 0.0);
         assert!((x - 250.0).abs() < 1e-12);
