@@ -109,6 +109,17 @@ pub struct GroundTruth {
     pub lost: u32,
 }
 
+/// What lay between the fingertips as a close began, known only to a simulated rig: a
+/// diagnostic of why closes hold or not, never used by the pipeline.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct BetweenTips {
+    /// Bolts whose shaft passes between the fingertips' inner faces (within the tips' width).
+    pub bolts: u32,
+    /// Height of the highest such shaft axis over the lower fingertip bottom, mm; a shaft is
+    /// pinched across its middle only when this is above zero.
+    pub top_axis_mm: Option<f64>,
+}
+
 /// Frame counters and loop timing of a real sensor link.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct LinkHealth {
@@ -147,6 +158,10 @@ pub trait Rig: SensorStream + Arm + Gripper + Send {
         None
     }
 
+    fn between_tips(&self) -> Option<BetweenTips> {
+        None
+    }
+
     /// Orderly end of use: halt, leave slave mode, release the arm. Called on quit and on errors.
     fn shutdown(&mut self) -> Result<(), RigError> {
         self.halt()
@@ -169,7 +184,7 @@ crate::forward_rig!(impl[T: Rig + ?Sized] Box<T> => **self);
 /// | `SensorStream` | `next_sample`, `link_health`                                    |
 /// | `Arm`          | `servo`, `pose`, `halt`                                         |
 /// | `Gripper`      | `open_to`, `grip`, `jaw_width`, `jaws_busy`                     |
-/// | `Rig`          | `describe`, `begin_task`, `stage_grasp`, `ground_truth`, `shutdown` |
+/// | `Rig`          | `describe`, `begin_task`, `stage_grasp`, `ground_truth`, `between_tips`, `shutdown` |
 ///
 /// Inside an impl block it writes methods of that impl:
 ///
@@ -260,6 +275,7 @@ macro_rules! forward_rig {
         $crate::forward_rig!(@name $r begin_task);
         $crate::forward_rig!(@name $r stage_grasp);
         $crate::forward_rig!(@name $r ground_truth);
+        $crate::forward_rig!(@name $r between_tips);
         $crate::forward_rig!(@name $r shutdown);
     };
     // One method each, with the trait's signature.
@@ -356,6 +372,13 @@ macro_rules! forward_rig {
             #[allow(unused_imports)]
             use $crate::rig::Rig as _;
             $crate::forward_rig!(@recv self $r).ground_truth()
+        }
+    };
+    (@name $r:tt between_tips) => {
+        fn between_tips(&self) -> ::core::option::Option<$crate::rig::BetweenTips> {
+            #[allow(unused_imports)]
+            use $crate::rig::Rig as _;
+            $crate::forward_rig!(@recv self $r).between_tips()
         }
     };
     (@name $r:tt shutdown) => {

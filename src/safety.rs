@@ -279,7 +279,7 @@ impl<R: Rig> Rig for Guarded<R> {
         self.resync();
         self.inner.shutdown()
     }
-    crate::forward_rig!(self.inner => describe, ground_truth);
+    crate::forward_rig!(self.inner => describe, ground_truth, between_tips);
 }
 
 #[cfg(test)]

@@ -29,6 +29,7 @@ fn attempt(outcome: AttemptOutcome, close: &[f64]) -> Attempt {
         remeasure: None,
         emptied_at_xy: None,
         grip_width_mm: None,
+        between_tips: None,
         evidence: None,
     }
 }

@@ -3,8 +3,10 @@
 mod common;
 use common::*;
 use ffpick::pose::Pose;
-use ffpick::rig::{Arm, GraspPose, Gripper, Rig, RigError, SensorStream};
+use ffpick::rig::{Arm, BetweenTips, GraspPose, Gripper, Rig, RigError, SensorStream};
 use ffpick::sim::SimRig;
+use ffpick::sim::bolt::BoltShape;
+use ffpick::sim::staging::section_height;
 
 fn assert_send<T: Send>() {}
 
@@ -83,4 +85,34 @@ fn each_task_starts_from_the_same_pile() {
     assert_eq!(rig.bolt_positions(), before);
     assert_eq!(rig.ground_truth().unwrap().held, 0);
     assert_eq!(rig.time_s(), 0.0);
+}
+
+#[test]
+fn the_rig_sees_what_lies_between_the_tips() {
+    let p = small("m3-sim", 12);
+    let mut rig = SimRig::new(&p).expect("rig");
+    rig.begin_task(5).unwrap();
+    // At the approach height, over the pile, nothing is between the tips.
+    let none = BetweenTips {
+        bolts: 0,
+        top_axis_mm: None,
+    };
+    assert_eq!(rig.between_tips(), Some(none));
+    // A shaft held across its middle lies between the tips, its axis at the gripped section's
+    // height over their bottoms.
+    rig.stage_nominal(1, GraspPose::ShaftHorizontal).unwrap();
+    assert_eq!(rig.ground_truth().unwrap().held, 1);
+    let b = rig.between_tips().unwrap();
+    assert_eq!(b.bolts, 1);
+    let want = section_height(&BoltShape::new(p.object()), GraspPose::ShaftHorizontal);
+    let z = b.top_axis_mm.unwrap();
+    assert!(
+        (z - want).abs() < 1.0,
+        "axis {z:.2} mm over the tips, staged at {want:.2}"
+    );
+    // A rig without ground truth sees nothing.
+    assert_eq!(
+        ffpick::rigs::kinematic::KinematicRig::new(&p, Pose::at(250.0, 0.0, 50.0)).between_tips(),
+        None
+    );
 }

@@ -136,6 +136,15 @@ pub struct Summary {
     /// … of which, by the ground truth at the end of the move, exactly one bolt was held.
     #[serde(default)]
     pub unfamiliar_one: u64,
+    /// Per outcome, closes whose start the rig could see into (sim) …
+    #[serde(default)]
+    pub closes_seen: Outcomes,
+    /// … of which a bolt's shaft lay between the fingertips …
+    #[serde(default)]
+    pub bolt_between: Outcomes,
+    /// … with its axis above the lower fingertip bottom (so it could be pinched across its middle).
+    #[serde(default)]
+    pub bolt_above_tips: Outcomes,
 }
 
 pub fn summarize<'a>(outcomes: impl IntoIterator<Item = &'a TaskOutcome>) -> Summary {
@@ -186,6 +195,15 @@ impl Tally {
             if a.retry == Some(RetryReason::Unfamiliar) {
                 s.unfamiliar += 1;
                 s.unfamiliar_one += u64::from(a.true_held == Some(1));
+            }
+            if let (Some(b), Some(out)) = (a.between_tips, a.outcome) {
+                s.closes_seen.add(out);
+                if b.bolts > 0 {
+                    s.bolt_between.add(out);
+                }
+                if b.top_axis_mm.is_some_and(|z| z > 0.0) {
+                    s.bolt_above_tips.add(out);
+                }
             }
             if let Some(r) = &a.remeasure {
                 s.remeasures += 1;
@@ -297,6 +315,23 @@ impl Summary {
             }
             out.push('\n');
         }
+        if self.closes_seen.total() > 0 {
+            out.push_str(
+                "  at the start of the close (sim): closes / a bolt between the tips / its axis above the tips\n   ",
+            );
+            for o in AttemptOutcome::ALL {
+                if self.closes_seen.get(o) > 0 {
+                    out.push_str(&format!(
+                        " {} {}/{}/{}",
+                        o.name(),
+                        self.closes_seen.get(o),
+                        self.bolt_between.get(o),
+                        self.bolt_above_tips.get(o)
+                    ));
+                }
+            }
+            out.push('\n');
+        }
         if self.too_wide > 0 {
             out.push_str(&format!(
                 "  dropped back as too wide for one bolt: {} ({} held fewer than two)\n",
@@ -362,6 +397,7 @@ mod tests {
                     remeasure: None,
                     emptied_at_xy: None,
                     grip_width_mm: None,
+                    between_tips: None,
                     evidence: None,
                 })
                 .collect(),
@@ -423,6 +459,34 @@ mod tests {
         assert_eq!(s.outcomes.get(AttemptOutcome::RodeOver), 1);
         assert_eq!(s.outcomes.with_contact(), 3);
         assert_eq!(s.hold_rate, Some(2.0 / 3.0));
+    }
+
+    #[test]
+    fn what_lay_between_the_tips_is_counted_per_outcome() {
+        use crate::rig::BetweenTips;
+        let mut o = [outcome(10.0, 1, &[(1, 1), (1, 1), (1, 1), (1, 1)])];
+        let a = &mut o[0].attempts;
+        a[0].outcome = Some(AttemptOutcome::ClosedOnAir);
+        a[0].between_tips = Some(BetweenTips {
+            bolts: 2,
+            top_axis_mm: Some(-1.5),
+        });
+        a[1].outcome = Some(AttemptOutcome::ClosedOnAir);
+        a[1].between_tips = Some(BetweenTips::default());
+        a[2].between_tips = Some(BetweenTips {
+            bolts: 1,
+            top_axis_mm: Some(0.4),
+        });
+        // A rig that cannot see (the arm) records nothing, and nothing is counted.
+        a[3].between_tips = None;
+        let s = summarize(&o);
+        assert_eq!(s.closes_seen.get(AttemptOutcome::ClosedOnAir), 2);
+        assert_eq!(s.bolt_between.get(AttemptOutcome::ClosedOnAir), 1);
+        assert_eq!(s.bolt_above_tips.get(AttemptOutcome::ClosedOnAir), 0);
+        assert_eq!(s.closes_seen.get(AttemptOutcome::Held), 1);
+        assert_eq!(s.bolt_above_tips.get(AttemptOutcome::Held), 1);
+        let text = s.to_text("sim");
+        assert!(text.contains("closed on air 2/1/0 held 1/1/1"), "{text}");
     }
 
     #[test]

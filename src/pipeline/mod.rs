@@ -294,6 +294,9 @@ pub struct Attempt {
     /// The estimator's evidence for the first move-and-stop, when `estimator.min_evidence` is set.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub evidence: Option<f64>,
+    /// What lay between the fingertips as the close began (sim only; diagnosis only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub between_tips: Option<crate::rig::BetweenTips>,
 }
 
 /// Decimation of [`Attempt::close_sum_mm`]: every 2nd sample (10 ms at 200 Hz).

@@ -25,7 +25,7 @@ use crate::profile::{
     BinSection, FingerSection, GraspSection, ObjectSection, Profile, SafetySection, SheetSection,
     SimRigSection,
 };
-use crate::rig::{Arm, GraspPose, Gripper, GroundTruth, Rig, RigError, SensorStream};
+use crate::rig::{Arm, BetweenTips, GraspPose, Gripper, GroundTruth, Rig, RigError, SensorStream};
 use crate::rng::Rng;
 use crate::sensor::{Deflection, Sample, Tk01};
 use hand::{Hand, JawMode, STROKE_MM};
@@ -359,5 +359,9 @@ impl Rig for SimRig {
 
     fn ground_truth(&self) -> Option<GroundTruth> {
         Some(truth::ground_truth(self))
+    }
+
+    fn between_tips(&self) -> Option<BetweenTips> {
+        Some(truth::between_tips(self))
     }
 }

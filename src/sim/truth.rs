@@ -3,8 +3,8 @@
 
 use super::SimRig;
 use super::bolt::BoltShape;
-use super::world::{G_STATIC, in_bin, vec_from};
-use crate::rig::GroundTruth;
+use super::world::{G_STATIC, from_rapier, in_bin, vec_from};
+use crate::rig::{BetweenTips, GroundTruth};
 use rapier3d::prelude::*;
 use std::collections::{HashMap, HashSet};
 
@@ -88,6 +88,45 @@ pub fn held_bolts(rig: &SimRig) -> Vec<RigidBodyHandle> {
         .copied()
         .filter(|h| group.contains(h))
         .collect()
+}
+
+/// Points sampled along each shaft for [`between_tips`].
+const SHAFT_SAMPLES: usize = 23;
+
+/// The bolts whose shaft axis passes between the fingertips now (inside the tips' width along
+/// hand x, between their inner faces along y, from 6 mm under to 8 mm over the tip bottoms), and
+/// the height of the highest of those axes over the lower tip bottom.
+pub fn between_tips(rig: &SimRig) -> BetweenTips {
+    let w = rig.world();
+    let hand = rig.hand();
+    let g = hand.geom;
+    let inv = hand.iso().inverse();
+    let shape = BoltShape::new(&rig.object);
+    let tip =
+        |i: usize| inv * nalgebra::Point3::from(vec_from(w.bodies[hand.tips[i]].translation()));
+    let (a, b) = (tip(0), tip(1));
+    let bottom = a.z.min(b.z) - g.tip_half[2];
+    let (lo, hi) = (a.y.min(b.y) + g.tip_half[1], a.y.max(b.y) - g.tip_half[1]);
+    let mut out = BetweenTips::default();
+    for &h in rig.bolt_handles() {
+        let iso = from_rapier(w.bodies[h].position());
+        let top = (0..SHAFT_SAMPLES)
+            .map(|k| {
+                let z = -shape.shaft_len * k as f64 / (SHAFT_SAMPLES - 1) as f64;
+                inv * (iso * nalgebra::Point3::new(0.0, 0.0, z))
+            })
+            .filter(|p| {
+                let up = p.z - bottom;
+                p.x.abs() <= g.tip_half[0] && p.y > lo && p.y < hi && (-6.0..=8.0).contains(&up)
+            })
+            .map(|p| p.z - bottom)
+            .reduce(f64::max);
+        if let Some(top) = top {
+            out.bolts += 1;
+            out.top_axis_mm = Some(out.top_axis_mm.map_or(top, |t: f64| t.max(top)));
+        }
+    }
+    out
 }
 
 pub fn ground_truth(rig: &SimRig) -> GroundTruth {

@@ -25,6 +25,7 @@ pub fn attempt(xy: [f64; 2], outcome: AttemptOutcome, estimate: Option<(u32, u32
         remeasure: None,
         emptied_at_xy: None,
         grip_width_mm: None,
+        between_tips: None,
         evidence: None,
     }
 }

@@ -343,6 +343,7 @@ impl Runner<'_> {
             remeasure: None,
             emptied_at_xy: None,
             grip_width_mm: None,
+            between_tips: None,
             evidence: None,
         });
         let attempt = self.attempt;
@@ -372,6 +373,7 @@ impl Runner<'_> {
         }
 
         self.enter(Phase::Close);
+        self.current().between_tips = self.m.between_tips();
         match self.close_under_feedback()? {
             Closed::RodeOver => {
                 self.open()?;
