@@ -115,11 +115,11 @@ pub fn between_tips(rig: &SimRig) -> BetweenTips {
                 let z = -shape.shaft_len * k as f64 / (SHAFT_SAMPLES - 1) as f64;
                 inv * (iso * nalgebra::Point3::new(0.0, 0.0, z))
             })
-            .filter(|p| {
+            .filter_map(|p| {
                 let up = p.z - bottom;
-                p.x.abs() <= g.tip_half[0] && p.y > lo && p.y < hi && (-6.0..=8.0).contains(&up)
+                let inside = p.x.abs() <= g.tip_half[0] && p.y > lo && p.y < hi;
+                (inside && (-6.0..=8.0).contains(&up)).then_some(up)
             })
-            .map(|p| p.z - bottom)
             .reduce(f64::max);
         if let Some(top) = top {
             out.bolts += 1;
