@@ -206,6 +206,10 @@ pub struct GraspSection {
     /// … at this speed, mm/s (the rest of the lift runs at `lift_speed_mm_s`).
     #[serde(default = "default_check_lift_speed_mm_s")]
     pub check_lift_speed_mm_s: f64,
+    /// Only this first part of the check lift runs at `check_lift_speed_mm_s`, the rest of it at
+    /// `lift_speed_mm_s`, mm (absent: all of it slow).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub check_lift_slow_mm: Option<f64>,
     /// A rise of d1 + d2 during the close by more than this means the tip edges ride up over a
     /// bolt: reopen and seat again at once, mm.
     #[serde(default = "default_ride_margin_mm")]

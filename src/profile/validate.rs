@@ -317,6 +317,9 @@ impl RawProfile {
         c.positive("grasp.lift_speed_mm_s", g.lift_speed_mm_s);
         c.within("grasp.check_lift_mm", g.check_lift_mm, 0.5, g.lift_mm);
         c.positive("grasp.check_lift_speed_mm_s", g.check_lift_speed_mm_s);
+        if let Some(slow) = g.check_lift_slow_mm {
+            c.within("grasp.check_lift_slow_mm", slow, 0.5, g.check_lift_mm);
+        }
         c.within("grasp.ride_margin_mm", g.ride_margin_mm, 0.01, 4.0);
         c.positive("grasp.open_speed_mm_s", g.open_speed_mm_s);
         c.positive("grasp.travel_speed_mm_s", g.travel_speed_mm_s);

@@ -398,9 +398,15 @@ impl Runner<'_> {
         // The force-mode jaws keep closing on a squeeze that fades, so jaws shut with unloaded
         // sheets on the way up mean the squeeze was the pile's, not a bolt's.
         let threshold = g.l2_threshold;
-        let tips_met = self.line_until(clear, g.check_lift_speed_mm_s, &mut |s, width| {
-            width <= SHUT_WIDTH_MM && l2_norm(s) <= threshold
-        })?;
+        let mut shut = |s: &Sample, width: f64| width <= SHUT_WIDTH_MM && l2_norm(s) <= threshold;
+        // The slow part draws the bolt out of the pile; once it is out, the rest may be faster.
+        let slow_mm = g.check_lift_slow_mm.unwrap_or(g.check_lift_mm);
+        let drawn = Pose {
+            z: self.cmd.z + slow_mm,
+            ..self.cmd
+        };
+        let tips_met = self.line_until(drawn, g.check_lift_speed_mm_s, &mut shut)?
+            || self.line_until(clear, g.lift_speed_mm_s, &mut shut)?;
         let after_close = self.check(1)?;
         self.current().grip_width_mm = Some((self.m.jaw_width() * 100.0).round() / 100.0);
         if tips_met && after_close <= threshold {
