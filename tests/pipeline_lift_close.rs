@@ -1,17 +1,62 @@
-//! The check lift on the pile test rig: slow only while it draws the bolt out of the pile.
+//! The close and the check lift on the pile test rig: a close waits only so long for a tip that
+//! slid off the pile, and the check lift is slow only while it draws the bolt out of the pile.
 
 mod common;
 
 use common::pile_rig::{PileRig, small_campaign};
 use ffpick::pipeline::{AttemptOutcome, Event, Phase, run_task};
 use ffpick::profile::Profile;
+use ffpick::rig::{Arm, Gripper, Rig, RigError, SensorStream};
+use ffpick::sensor::Sample;
 use std::sync::atomic::AtomicBool;
 
-/// Per attempt: its outcome and the seconds it spent in the Lift phase.
-fn lift_seconds(p: &Profile, seed: u64) -> Vec<(Option<AttemptOutcome>, f64)> {
-    let mut rig = PileRig::new(p);
+/// The pile rig whose first fingertip reads unloaded (no press, no side load) from each grip
+/// command until the jaws reopen: it slid off into a hole the feedback never reaches.
+struct OverAHole {
+    rig: PileRig,
+    gripping: bool,
+    rest_mm: f64,
+}
+impl SensorStream for OverAHole {
+    fn next_sample(&mut self) -> Result<Sample, RigError> {
+        let mut s = self.rig.next_sample()?;
+        if self.gripping {
+            s.fingers[0].d = self.rest_mm;
+            s.fingers[0].t1 = 0.0;
+        }
+        Ok(s)
+    }
+    ffpick::forward_rig!(self.rig => link_health);
+}
+impl Arm for OverAHole {
+    ffpick::forward_rig!(self.rig => Arm);
+}
+impl Gripper for OverAHole {
+    fn grip(&mut self, force_n: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        self.gripping = true;
+        self.rig.grip(force_n, speed_mm_s)
+    }
+    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        // The close pauses with `open_to(current width)`; only a real reopening ends the grip.
+        if width_mm > self.rig.jaw_width() + 1e-9 {
+            self.gripping = false;
+        }
+        self.rig.open_to(width_mm, speed_mm_s)
+    }
+    ffpick::forward_rig!(self.rig => jaw_width, jaws_busy);
+}
+impl Rig for OverAHole {
+    ffpick::forward_rig!(self.rig => Rig);
+}
+
+/// Per attempt: its outcome and the seconds it spent in the Close and the Lift phases.
+fn phase_seconds(
+    rig: &mut dyn Rig,
+    p: &Profile,
+    seed: u64,
+) -> Vec<(Option<AttemptOutcome>, f64, f64)> {
     let mut events = vec![];
-    let out = run_task(&mut rig, p, None, seed, &AtomicBool::new(false), &mut |e| {
+    let out = run_task(rig, p, None, seed, &AtomicBool::new(false), &mut |e| {
         events.push(e.clone())
     })
     .unwrap();
@@ -33,8 +78,57 @@ fn lift_seconds(p: &Profile, seed: u64) -> Vec<(Option<AttemptOutcome>, f64)> {
     };
     (1..)
         .zip(&out.attempts)
-        .map(|(n, a)| (a.outcome, time_in(n, Phase::Lift)))
+        .map(|(n, a)| (a.outcome, time_in(n, Phase::Close), time_in(n, Phase::Lift)))
         .collect()
+}
+
+fn over_a_hole(p: &Profile, seed: u64) -> Vec<(Option<AttemptOutcome>, f64, f64)> {
+    let mut rig = OverAHole {
+        rig: PileRig::new(p),
+        gripping: false,
+        rest_mm: p.sensor().depression_rest_mm,
+    };
+    phase_seconds(&mut rig, p, seed)
+}
+
+fn lift_seconds(p: &Profile, seed: u64) -> Vec<(Option<AttemptOutcome>, f64)> {
+    let mut rig = PileRig::new(p);
+    phase_seconds(&mut rig, p, seed)
+        .into_iter()
+        .map(|(o, _, lift)| (o, lift))
+        .collect()
+}
+
+#[test]
+fn a_close_waits_for_a_tip_over_a_hole_no_longer_than_its_pause_budget() {
+    let unbounded = small_campaign("m6-sim", 1, false)
+        .edited(|r| r.grasp.close_pause_s = None)
+        .unwrap();
+    let bounded = unbounded
+        .edited(|r| r.grasp.close_pause_s = Some(0.2))
+        .unwrap();
+    let g = unbounded.grasp();
+    let shut = g.open_width_mm / g.close_speed_mm_s;
+    let limit = shut * 4.0 + 1.0;
+    let (mut waited_out, mut closes) = (0, 0);
+    for seed in 0..4 {
+        // Paused from its first sample on, a close that catches nothing waits out its time limit.
+        waited_out += over_a_hole(&unbounded, seed)
+            .iter()
+            .filter(|a| (a.1 - limit).abs() < 0.02)
+            .count();
+        for (_, close, _) in over_a_hole(&bounded, seed) {
+            if close > 0.0 {
+                closes += 1;
+                // At most 0.2 s of pause, then the rest of the opening at the close speed.
+                assert!(close < shut + 0.2 + 0.03, "seed {seed}: {close}");
+            }
+        }
+    }
+    assert!(
+        waited_out > 0 && closes > 0,
+        "waited out {waited_out}, closes {closes}"
+    );
 }
 
 #[test]

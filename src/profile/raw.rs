@@ -214,6 +214,10 @@ pub struct GraspSection {
     /// bolt: reopen and seat again at once, mm.
     #[serde(default = "default_ride_margin_mm")]
     pub ride_margin_mm: f64,
+    /// Longest the close waits, in all, for a fingertip that slid off the pile to find it again;
+    /// after that it closes on regardless, s (absent: until the close's time limit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub close_pause_s: Option<f64>,
     /// Jaw opening speed (reopen, release), mm/s.
     #[serde(default = "default_open_speed_mm_s")]
     pub open_speed_mm_s: f64,

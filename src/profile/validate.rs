@@ -321,6 +321,9 @@ impl RawProfile {
             c.within("grasp.check_lift_slow_mm", slow, 0.5, g.check_lift_mm);
         }
         c.within("grasp.ride_margin_mm", g.ride_margin_mm, 0.01, 4.0);
+        if let Some(t) = g.close_pause_s {
+            c.within("grasp.close_pause_s", t, 0.0, 10.0);
+        }
         c.positive("grasp.open_speed_mm_s", g.open_speed_mm_s);
         c.positive("grasp.travel_speed_mm_s", g.travel_speed_mm_s);
         if let Some(w) = g.max_grip_width_mm {

@@ -89,6 +89,9 @@ impl Runner<'_> {
         let mut trace = Vec::new();
         let mut rode = false;
         let mut paused = false;
+        // Time left for pauses: a tip that finds nothing below it for that long is over a hole.
+        let mut pause_left = g.close_pause_s.unwrap_or(f64::INFINITY);
+        let period = self.p.period_s();
         loop {
             s = self.feedback_step(&s, false)?;
             if n.is_multiple_of(CLOSE_TRACE_EVERY) && trace.len() < CLOSE_TRACE_MAX {
@@ -104,7 +107,10 @@ impl Runner<'_> {
             let free = |i: usize| {
                 s.fingers[i].d <= rest + k.load_margin_mm && s.fingers[i].t1.abs() < GRIP_TILT_DEG
             };
-            let want_pause = free(0) || free(1);
+            if paused {
+                pause_left -= period;
+            }
+            let want_pause = (free(0) || free(1)) && pause_left > 0.0;
             if want_pause && !paused && self.m.jaws_busy() {
                 let w = self.m.jaw_width();
                 self.m.open_to(w, g.close_speed_mm_s)?;
