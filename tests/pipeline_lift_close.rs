@@ -133,7 +133,9 @@ fn a_close_waits_for_a_tip_over_a_hole_no_longer_than_its_pause_budget() {
 
 #[test]
 fn only_the_first_part_of_the_check_lift_is_slow() {
-    let all_slow = small_campaign("m6-sim", 1, false);
+    let all_slow = small_campaign("m6-sim", 1, false)
+        .edited(|r| r.grasp.check_lift_slow_mm = None)
+        .unwrap();
     let part = all_slow
         .edited(|r| r.grasp.check_lift_slow_mm = Some(5.0))
         .unwrap();
