@@ -28,6 +28,8 @@ fn attempt(outcome: AttemptOutcome, close: &[f64]) -> Attempt {
         close_sum_mm: close.to_vec(),
         remeasure: None,
         emptied_at_xy: None,
+        fell_at_xy: None,
+        true_in_output_bin: None,
         grip_width_mm: None,
         between_tips: None,
         evidence: None,

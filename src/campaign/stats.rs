@@ -396,6 +396,8 @@ mod tests {
                     close_sum_mm: Vec::new(),
                     remeasure: None,
                     emptied_at_xy: None,
+                    fell_at_xy: None,
+                    true_in_output_bin: None,
                     grip_width_mm: None,
                     between_tips: None,
                     evidence: None,

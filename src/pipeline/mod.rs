@@ -287,6 +287,13 @@ pub struct Attempt {
     /// check 4 found it empty there.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub emptied_at_xy: Option<[f64; 2]>,
+    /// Where a bolt let go there was as it fell past the output bin's rim (base frame, mm): the
+    /// point that decided whether it counts as placed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fell_at_xy: Option<[f64; 2]>,
+    /// Bolts really in the output bin when that was judged (sim only; scoring only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub true_in_output_bin: Option<u32>,
     /// Jaw width when check 1 was read, the tips lifted clear of the pile, mm: what the gripper
     /// closed on (absent when the jaws shut during the close, so no check 1 was read).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -24,6 +24,8 @@ pub fn attempt(xy: [f64; 2], outcome: AttemptOutcome, estimate: Option<(u32, u32
         close_sum_mm: Vec::new(),
         remeasure: None,
         emptied_at_xy: None,
+        fell_at_xy: None,
+        true_in_output_bin: None,
         grip_width_mm: None,
         between_tips: None,
         evidence: None,

@@ -6,6 +6,8 @@ use crate::grasp::l2_norm;
 use crate::pipeline::geometry::{inside_bin, over_bin};
 use crate::pipeline::{AttemptOutcome, Phase, RetryReason};
 use crate::pose::Pose;
+use crate::profile::BinSection;
+use crate::rig::Rig;
 use crate::sensor::Sample;
 
 /// Clearance of the fingertips above the output bin's rim when opening.
@@ -49,11 +51,23 @@ impl GripWatch {
     }
 }
 
-/// Where a bolt let go at `at` with the hand moving at `v` lands on a floor at `floor_z`: it keeps
+/// Where a bolt let go at `at` with the hand moving at `v` is when it falls past `z`: it keeps
 /// the hand's horizontal velocity while it falls (air drag is negligible over a few cm).
-fn landing_xy(at: &Pose, v: [f64; 2], floor_z: f64) -> [f64; 2] {
-    let t = (2.0 * (at.z - floor_z).max(0.0) / GRAVITY_MM_S2).sqrt();
+fn falling_xy(at: &Pose, v: [f64; 2], z: f64) -> [f64; 2] {
+    let t = (2.0 * (at.z - z).max(0.0) / GRAVITY_MM_S2).sqrt();
     [at.x + v[0] * t, at.y + v[1] * t]
+}
+
+/// Whether a bolt let go at `at` with the hand moving at `v` ends in `bin`, and where it falls
+/// past the rim. Let go over the bin (half its length `half_mm` inside the walls), it stays in
+/// unless it is beyond a wall by rim height (it flew over; short of that it hits the wall and
+/// drops inside). Let go anywhere else, it gets in only if it is half its length inside the walls
+/// by rim height: nearer, it may hit the rim and fall either way, and it is counted out.
+fn falls_into(bin: &BinSection, at: &Pose, v: [f64; 2], half_mm: f64) -> (bool, [f64; 2]) {
+    let [x, y] = falling_xy(at, v, bin.center_mm[2] + bin.size_mm[2]);
+    let over_the_bin = inside_bin(bin, at.x, at.y, half_mm);
+    let inside = inside_bin(bin, x, y, 0.0) && (over_the_bin || inside_bin(bin, x, y, half_mm));
+    (inside, [x, y])
 }
 
 impl Runner<'_> {
@@ -84,13 +98,13 @@ impl Runner<'_> {
                 .and_then(|w| w.emptied_at)
                 .unwrap_or((self.cmd, [0.0; 2]));
             self.current().emptied_at_xy = Some([at.x, at.y]);
-            // A bolt that slipped out and lands in the output bin (half its length inside the
-            // walls) fell where it was being taken — one let go at transport speed just short of
-            // the wall still lands inside; anywhere else, open back over the pick bin, not here:
-            // whatever Eq. 6 missed must not land in the output bin unseen.
-            let margin = self.p.object().length_mm / 2.0;
-            let [x, y] = landing_xy(&at, v, out.center_mm[2]);
-            if !inside_bin(out, x, y, margin) {
+            // A bolt that fell outside the output bin: open back over the pick bin, not here, so
+            // whatever Eq. 6 missed cannot land in the output bin unseen.
+            let half = self.p.object().length_mm / 2.0;
+            let (inside, fell_at) = falls_into(out, &at, v, half);
+            self.current().fell_at_xy = Some(fell_at);
+            self.current().true_in_output_bin = self.m.ground_truth().map(|t| t.in_output_bin);
+            if !inside {
                 return self.retry_from_the_pick_bin(outcome);
             }
         }
@@ -115,14 +129,59 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_bolt_let_go_in_motion_lands_ahead_by_its_fall_time() {
+    fn a_bolt_let_go_in_motion_falls_on_by_its_fall_time() {
         let at = Pose::at(250.0, 40.0, 45.0);
         // √(2 · 45 mm / g) = 95.8 ms of fall at 200 mm/s along y: 19.2 mm on.
-        let [x, y] = landing_xy(&at, [0.0, 200.0], 0.0);
+        let [x, y] = falling_xy(&at, [0.0, 200.0], 0.0);
         assert!((x - 250.0).abs() < 1e-12);
-        assert!((y - 59.16).abs() < 0.01, "lands at y {y}");
-        assert_eq!(landing_xy(&at, [0.0; 2], 0.0), [250.0, 40.0]);
-        // Below the floor (a bad height) it falls no time, not NaN.
-        assert_eq!(landing_xy(&at, [0.0, 200.0], 60.0), [250.0, 40.0]);
+        assert!((y - 59.16).abs() < 0.01, "at y {y}");
+        assert_eq!(falling_xy(&at, [0.0; 2], 0.0), [250.0, 40.0]);
+        // Let go below that height it is already there, not NaN.
+        assert_eq!(falling_xy(&at, [0.0, 200.0], 60.0), [250.0, 40.0]);
+    }
+
+    fn output_bin() -> BinSection {
+        BinSection {
+            center_mm: [250.0, 70.0, 0.0],
+            size_mm: [60.0, 50.0, 30.0],
+            yaw_deg: 0.0,
+        }
+    }
+
+    #[test]
+    fn a_bolt_let_go_over_the_bin_stays_in_unless_it_flies_over_a_wall() {
+        let bin = output_bin();
+        // Let go 75 mm up at y 64.5, still at 200 mm/s toward the far wall (y 95): 95.8 ms to
+        // the rim, 19.2 mm on. It reaches the floor 5.7 mm short of the wall, within half an
+        // M6's length (9 mm) of it, and is in the bin all the same.
+        let at = Pose::at(252.0, 64.5, 75.0);
+        let (inside, [_, y]) = falls_into(&bin, &at, [0.0, 200.0], 9.0);
+        assert!(inside && (y - 83.66).abs() < 0.01, "y {y}");
+        assert!((falling_xy(&at, [0.0, 200.0], 0.0)[1] - 89.23).abs() < 0.01);
+        // At 300 mm/s it meets the far wall below the rim and drops inside; at 320 mm/s it is
+        // past the wall when it reaches rim height: over it, out.
+        assert!(falling_xy(&at, [0.0, 300.0], 0.0)[1] > 95.0);
+        assert!(falls_into(&bin, &at, [0.0, 300.0], 9.0).0);
+        assert!(!falls_into(&bin, &at, [0.0, 320.0], 9.0).0);
+        // Standing still over the bin: in.
+        assert!(falls_into(&bin, &at, [0.0; 2], 9.0).0);
+    }
+
+    #[test]
+    fn a_bolt_let_go_short_of_the_bin_gets_in_only_well_past_the_near_wall() {
+        let bin = output_bin();
+        // 5 mm short of the near wall (y 45), 75 mm up, at 200 mm/s: over the rim by y 59.2,
+        // 14 mm inside: in.
+        assert!(falls_into(&bin, &Pose::at(250.0, 40.0, 75.0), [0.0, 200.0], 9.0).0);
+        // 16 mm short: by rim height at y 48.2, inside the wall but by less than half a bolt
+        // length; it may catch the rim, and is counted out.
+        let (inside, [_, y]) = falls_into(&bin, &Pose::at(250.0, 29.0, 75.0), [0.0, 200.0], 9.0);
+        assert!(!inside && (y - 48.16).abs() < 0.01, "y {y}");
+        // Just above the rim it meets the wall's outside; standing still, or beside the bin, it
+        // never gets in.
+        let (inside, [_, y]) = falls_into(&bin, &Pose::at(250.0, 40.0, 31.0), [0.0, 200.0], 9.0);
+        assert!(!inside && y < 45.0, "y {y}");
+        assert!(!falls_into(&bin, &Pose::at(250.0, 40.0, 75.0), [0.0; 2], 9.0).0);
+        assert!(!falls_into(&bin, &Pose::at(200.0, 70.0, 75.0), [0.0, 200.0], 9.0).0);
     }
 }
