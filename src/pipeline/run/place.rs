@@ -59,14 +59,15 @@ fn falling_xy(at: &Pose, v: [f64; 2], z: f64) -> [f64; 2] {
 }
 
 /// Whether a bolt let go at `at` with the hand moving at `v` ends in `bin`, and where it falls
-/// past the rim. Let go over the bin (half its length `half_mm` inside the walls), it stays in
-/// unless it is beyond a wall by rim height (it flew over; short of that it hits the wall and
-/// drops inside). Let go anywhere else, it gets in only if it is half its length inside the walls
-/// by rim height: nearer, it may hit the rim and fall either way, and it is counted out.
-fn falls_into(bin: &BinSection, at: &Pose, v: [f64; 2], half_mm: f64) -> (bool, [f64; 2]) {
+/// past the rim. A held bolt's centre of mass hangs within a few mm of the fingertip bottoms (the
+/// hand pose). Let go over the bin (`thick_mm`, one bolt thickness, inside its walls), it is in
+/// unless it is beyond a wall by rim height (it flew over; short of the far wall's top it hits the
+/// wall and drops inside). Let go short of the bin, it gets in only when it is a bolt thickness
+/// past the near wall by rim height: nearer, it lands on the rim and may fall either way.
+fn falls_into(bin: &BinSection, at: &Pose, v: [f64; 2], thick_mm: f64) -> (bool, [f64; 2]) {
     let [x, y] = falling_xy(at, v, bin.center_mm[2] + bin.size_mm[2]);
-    let over_the_bin = inside_bin(bin, at.x, at.y, half_mm);
-    let inside = inside_bin(bin, x, y, 0.0) && (over_the_bin || inside_bin(bin, x, y, half_mm));
+    let over_the_bin = inside_bin(bin, at.x, at.y, thick_mm);
+    let inside = inside_bin(bin, x, y, 0.0) && (over_the_bin || inside_bin(bin, x, y, thick_mm));
     (inside, [x, y])
 }
 
@@ -100,8 +101,8 @@ impl Runner<'_> {
             self.current().emptied_at_xy = Some([at.x, at.y]);
             // A bolt that fell outside the output bin: open back over the pick bin, not here, so
             // whatever Eq. 6 missed cannot land in the output bin unseen.
-            let half = self.p.object().length_mm / 2.0;
-            let (inside, fell_at) = falls_into(out, &at, v, half);
+            let thick = self.p.object().screw_diameter_mm;
+            let (inside, fell_at) = falls_into(out, &at, v, thick);
             self.current().fell_at_xy = Some(fell_at);
             self.current().true_in_output_bin = self.m.ground_truth().map(|t| t.in_output_bin);
             if !inside {
@@ -149,39 +150,39 @@ mod tests {
     }
 
     #[test]
-    fn a_bolt_let_go_over_the_bin_stays_in_unless_it_flies_over_a_wall() {
+    fn a_bolt_inside_the_walls_as_it_falls_past_the_rim_is_in_the_bin() {
         let bin = output_bin();
         // Let go 75 mm up at y 64.5, still at 200 mm/s toward the far wall (y 95): 95.8 ms to
         // the rim, 19.2 mm on. It reaches the floor 5.7 mm short of the wall, within half an
         // M6's length (9 mm) of it, and is in the bin all the same.
         let at = Pose::at(252.0, 64.5, 75.0);
-        let (inside, [_, y]) = falls_into(&bin, &at, [0.0, 200.0], 9.0);
+        let (inside, [_, y]) = falls_into(&bin, &at, [0.0, 200.0], 6.0);
         assert!(inside && (y - 83.66).abs() < 0.01, "y {y}");
         assert!((falling_xy(&at, [0.0, 200.0], 0.0)[1] - 89.23).abs() < 0.01);
         // At 300 mm/s it meets the far wall below the rim and drops inside; at 320 mm/s it is
         // past the wall when it reaches rim height: over it, out.
         assert!(falling_xy(&at, [0.0, 300.0], 0.0)[1] > 95.0);
-        assert!(falls_into(&bin, &at, [0.0, 300.0], 9.0).0);
-        assert!(!falls_into(&bin, &at, [0.0, 320.0], 9.0).0);
+        assert!(falls_into(&bin, &at, [0.0, 300.0], 6.0).0);
+        assert!(!falls_into(&bin, &at, [0.0, 320.0], 6.0).0);
         // Standing still over the bin: in.
-        assert!(falls_into(&bin, &at, [0.0; 2], 9.0).0);
+        assert!(falls_into(&bin, &at, [0.0; 2], 6.0).0);
     }
 
     #[test]
-    fn a_bolt_let_go_short_of_the_bin_gets_in_only_well_past_the_near_wall() {
+    fn a_bolt_let_go_short_of_the_bin_is_in_only_a_bolt_thickness_past_the_near_wall_at_rim_height() {
         let bin = output_bin();
-        // 5 mm short of the near wall (y 45), 75 mm up, at 200 mm/s: over the rim by y 59.2,
-        // 14 mm inside: in.
-        assert!(falls_into(&bin, &Pose::at(250.0, 40.0, 75.0), [0.0, 200.0], 9.0).0);
-        // 16 mm short: by rim height at y 48.2, inside the wall but by less than half a bolt
-        // length; it may catch the rim, and is counted out.
-        let (inside, [_, y]) = falls_into(&bin, &Pose::at(250.0, 29.0, 75.0), [0.0, 200.0], 9.0);
-        assert!(!inside && (y - 48.16).abs() < 0.01, "y {y}");
+        // 5 mm short of the near wall (y 45), 75 mm up, at 200 mm/s: over the rim by y 59.2.
+        assert!(falls_into(&bin, &Pose::at(250.0, 40.0, 75.0), [0.0, 200.0], 6.0).0);
+        // 18 mm short: at rim height 1.2 mm past the wall, less than an M6's thickness (6 mm),
+        // so on the rim: out; 12 mm short, 7.2 mm past it: in.
+        let (inside, [_, y]) = falls_into(&bin, &Pose::at(250.0, 27.0, 75.0), [0.0, 200.0], 6.0);
+        assert!(!inside && (y - 46.16).abs() < 0.01, "y {y}");
+        assert!(falls_into(&bin, &Pose::at(250.0, 33.0, 75.0), [0.0, 200.0], 6.0).0);
         // Just above the rim it meets the wall's outside; standing still, or beside the bin, it
         // never gets in.
-        let (inside, [_, y]) = falls_into(&bin, &Pose::at(250.0, 40.0, 31.0), [0.0, 200.0], 9.0);
+        let (inside, [_, y]) = falls_into(&bin, &Pose::at(250.0, 40.0, 31.0), [0.0, 200.0], 6.0);
         assert!(!inside && y < 45.0, "y {y}");
-        assert!(!falls_into(&bin, &Pose::at(250.0, 40.0, 75.0), [0.0; 2], 9.0).0);
-        assert!(!falls_into(&bin, &Pose::at(200.0, 70.0, 75.0), [0.0, 200.0], 9.0).0);
+        assert!(!falls_into(&bin, &Pose::at(250.0, 40.0, 75.0), [0.0; 2], 6.0).0);
+        assert!(!falls_into(&bin, &Pose::at(200.0, 70.0, 75.0), [0.0, 200.0], 6.0).0);
     }
 }
