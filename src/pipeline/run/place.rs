@@ -169,7 +169,7 @@ mod tests {
     }
 
     #[test]
-    fn a_bolt_let_go_short_of_the_bin_is_in_only_a_bolt_thickness_past_the_near_wall_at_rim_height() {
+    fn a_bolt_let_go_short_of_the_bin_needs_a_bolt_thickness_past_the_near_wall() {
         let bin = output_bin();
         // 5 mm short of the near wall (y 45), 75 mm up, at 200 mm/s: over the rim by y 59.2.
         assert!(falls_into(&bin, &Pose::at(250.0, 40.0, 75.0), [0.0, 200.0], 6.0).0);
