@@ -289,14 +289,21 @@ fn a_one_finger_start_ends_with_both_sheets_loaded() {
 
 /// A rig whose grip empties: from the set-point at which `trigger(previous, target)` first says
 /// so until the jaws open, both sheets read no squeeze (the fingertips still ring, so an estimator
-/// alone would still count one bolt). Records the hand's y wherever the jaws opened.
+/// alone would still count one bolt). Records the hand's y wherever the jaws opened. Its ground
+/// truth has the lost bolt in the output bin [`LANDS_AFTER_SAMPLES`] after the grip emptied,
+/// wherever that was.
 struct EmptiedGrip {
     rig: PileRig,
     trigger: fn(Option<Pose>, Pose) -> bool,
     last: Option<Pose>,
     empty: bool,
     opened_at_y: Vec<f64>,
+    samples: u64,
+    emptied_at_sample: Option<u64>,
 }
+
+/// 0.6 s of 5 ms samples: the fall from the rim and the bounces until the bolt lies still.
+const LANDS_AFTER_SAMPLES: u64 = 120;
 
 impl EmptiedGrip {
     fn new(p: &Profile, trigger: fn(Option<Pose>, Pose) -> bool) -> EmptiedGrip {
@@ -306,11 +313,14 @@ impl EmptiedGrip {
             last: None,
             empty: false,
             opened_at_y: vec![],
+            samples: 0,
+            emptied_at_sample: None,
         }
     }
 }
 impl SensorStream for EmptiedGrip {
     fn next_sample(&mut self) -> Result<Sample, RigError> {
+        self.samples += 1;
         let mut s = self.rig.next_sample()?;
         if self.empty {
             for f in &mut s.fingers {
@@ -323,7 +333,10 @@ impl SensorStream for EmptiedGrip {
 }
 impl Arm for EmptiedGrip {
     fn servo(&mut self, target: Pose) -> Result<(), RigError> {
-        self.empty |= (self.trigger)(self.last, target);
+        if !self.empty && (self.trigger)(self.last, target) {
+            self.empty = true;
+            self.emptied_at_sample = Some(self.samples);
+        }
         self.last = Some(target);
         self.rig.servo(target)
     }
@@ -338,7 +351,17 @@ impl Gripper for EmptiedGrip {
     ffpick::forward_rig!(self.rig => grip, jaw_width, jaws_busy);
 }
 impl Rig for EmptiedGrip {
-    ffpick::forward_rig!(self.rig => Rig);
+    ffpick::forward_rig!(self.rig => describe, begin_task, stage_grasp, between_tips, shutdown);
+    fn ground_truth(&self) -> Option<GroundTruth> {
+        let landed = self
+            .emptied_at_sample
+            .is_some_and(|e| self.samples - e >= LANDS_AFTER_SAMPLES);
+        Some(GroundTruth {
+            held: 0,
+            in_output_bin: u32::from(landed),
+            lost: 0,
+        })
+    }
 }
 
 /// Empties on every move-and-stop: the first set-point step longer than any transit's (the move
@@ -449,6 +472,27 @@ fn a_grip_emptied_over_the_output_bin_counts_as_placed() {
     let ys = placed_after_emptying(&p, just_over_the_output_bin);
     assert!(ys.len() >= 2, "placed {}", ys.len());
     assert!(ys.iter().all(|y| (out - 10.0..=out).contains(y)), "{ys:?}");
+}
+
+#[test]
+fn the_record_reads_where_a_lost_bolt_landed_once_it_has_landed() {
+    let p = small_campaign("m6-sim", 1, false);
+    let mut seen = 0;
+    for seed in 0..4 {
+        let mut rig = EmptiedGrip::new(&p, just_over_the_output_bin);
+        let (outcome, _) = run(&mut rig, &p, seed);
+        for a in outcome
+            .attempts
+            .iter()
+            .filter(|a| a.emptied_at_xy.is_some())
+        {
+            seen += 1;
+            // Check 4 ends 0.45 s after the grip emptied 10 mm short of the bin's centre;
+            // the bolt lies still only after that.
+            assert_eq!(a.true_in_output_bin, Some(1), "seed {seed}: {a:?}");
+        }
+    }
+    assert!(seen >= 2, "emptied {seen}");
 }
 
 /// Empties 5 mm before the output bin's near wall (y 45), at transport speed.

@@ -291,7 +291,8 @@ pub struct Attempt {
     /// point that decided whether it counts as placed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fell_at_xy: Option<[f64; 2]>,
-    /// Bolts really in the output bin when that was judged (sim only; scoring only).
+    /// Bolts really in the output bin once that bolt had landed: after the release over the bin,
+    /// or after the drop-back of a retry (sim only; scoring only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub true_in_output_bin: Option<u32>,
     /// Jaw width when check 1 was read, the tips lifted clear of the pile, mm: what the gripper

@@ -104,7 +104,6 @@ impl Runner<'_> {
             let thick = self.p.object().screw_diameter_mm;
             let (inside, fell_at) = falls_into(out, &at, v, thick);
             self.current().fell_at_xy = Some(fell_at);
-            self.current().true_in_output_bin = self.m.ground_truth().map(|t| t.in_output_bin);
             if !inside {
                 return self.retry_from_the_pick_bin(outcome);
             }
@@ -112,6 +111,9 @@ impl Runner<'_> {
         self.emit_end(outcome);
         self.open()?;
         self.hold(RELEASE_S)?;
+        if before_place <= threshold {
+            self.note_where_it_landed();
+        }
         Ok(AttemptEnd::Placed)
     }
 
@@ -121,7 +123,14 @@ impl Runner<'_> {
         let back = over_bin(bin, bin.center_mm[2] + self.p.control().approach_height_mm);
         self.transit(back)?;
         self.drop_back(false)?;
+        self.note_where_it_landed();
         self.end(outcome, RetryReason::LostInTransport)
+    }
+
+    /// The sim's count in the output bin once a lost bolt has had time to land: read at check 4
+    /// itself, a bolt that slipped out during the check was still falling and read as not in.
+    fn note_where_it_landed(&mut self) {
+        self.current().true_in_output_bin = self.m.ground_truth().map(|t| t.in_output_bin);
     }
 }
 
