@@ -23,6 +23,10 @@ pub fn small_campaign(name: &str, trials: u32, estimation: bool) -> Profile {
             r.campaign.estimation = estimation;
             r.campaign.max_attempts = 4;
             r.campaign.task_budget_s = 60.0;
+            // The pile rig's jaws stand one shaft diameter apart per bolt caught, so a shipped
+            // width bound would drop back every double these tests count on; the width test
+            // sets its own.
+            r.grasp.max_grip_width_mm = None;
         })
         .unwrap()
 }
