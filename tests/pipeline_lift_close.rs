@@ -3,12 +3,12 @@
 
 mod common;
 
+use common::phases::PhaseLog;
 use common::pile_rig::{PileRig, small_campaign};
-use ffpick::pipeline::{AttemptOutcome, Event, Phase, run_task};
+use ffpick::pipeline::{AttemptOutcome, Phase};
 use ffpick::profile::Profile;
 use ffpick::rig::{Arm, Gripper, Rig, RigError, SensorStream};
 use ffpick::sensor::Sample;
-use std::sync::atomic::AtomicBool;
 
 /// The pile rig whose first fingertip reads unloaded (no press, no side load) from each grip
 /// command until the jaws reopen: it slid off into a hole the feedback never reaches.
@@ -55,30 +55,10 @@ fn phase_seconds(
     p: &Profile,
     seed: u64,
 ) -> Vec<(Option<AttemptOutcome>, f64, f64)> {
-    let mut events = vec![];
-    let out = run_task(rig, p, None, seed, &AtomicBool::new(false), &mut |e| {
-        events.push(e.clone())
-    })
-    .unwrap();
-    let entered: Vec<(u32, Phase, f64)> = events
-        .iter()
-        .filter_map(|e| match e {
-            Event::PhaseEntered { attempt, phase, t } => Some((*attempt, *phase, *t)),
-            _ => None,
-        })
-        .collect();
-    // Attempts count from 1; a phase lasts until the next one begins (or the task ends).
-    let time_in = |attempt: u32, phase: Phase| -> f64 {
-        entered
-            .iter()
-            .enumerate()
-            .filter(|(_, (a, ph, _))| *a == attempt && *ph == phase)
-            .map(|(i, (_, _, t0))| entered.get(i + 1).map_or(out.time_s, |e| e.2) - t0)
-            .sum()
-    };
-    (1..)
-        .zip(&out.attempts)
-        .map(|(n, a)| (a.outcome, time_in(n, Phase::Close), time_in(n, Phase::Lift)))
+    PhaseLog::run(rig, p, seed)
+        .per_attempt(&[Phase::Close, Phase::Lift])
+        .into_iter()
+        .map(|(o, t)| (o, t[0], t[1]))
         .collect()
 }
 

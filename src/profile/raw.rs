@@ -224,6 +224,10 @@ pub struct GraspSection {
     /// Speed of every move that measures nothing: transits, approach, transport, drop-back, mm/s.
     #[serde(default = "default_travel_speed_mm_s")]
     pub travel_speed_mm_s: f64,
+    /// Ramps of the approach to each attempt, when the jaws are open and carry nothing, mm/s²
+    /// (absent: the move-and-stop's ramps, as every move that may carry a bolt keeps).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub empty_accel_mm_s2: Option<f64>,
     /// Jaws wider than this at the checks hold more than one bolt: drop back and retry, mm
     /// (absent: no width check).
     #[serde(default, skip_serializing_if = "Option::is_none")]

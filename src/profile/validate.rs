@@ -326,6 +326,9 @@ impl RawProfile {
         }
         c.positive("grasp.open_speed_mm_s", g.open_speed_mm_s);
         c.positive("grasp.travel_speed_mm_s", g.travel_speed_mm_s);
+        if let Some(a) = g.empty_accel_mm_s2 {
+            c.positive("grasp.empty_accel_mm_s2", a);
+        }
         if let Some(w) = g.max_grip_width_mm {
             c.within("grasp.max_grip_width_mm", w, 0.1, g.open_width_mm);
         }
@@ -516,6 +519,13 @@ impl RawProfile {
                 "grasp.travel_speed_mm_s",
                 fmt_f(g.travel_speed_mm_s),
                 "must not exceed safety.max_speed_mm_s",
+            );
+        }
+        if let Some(a) = g.empty_accel_mm_s2.filter(|&a| a > sf.max_accel_mm_s2) {
+            c.fail(
+                "grasp.empty_accel_mm_s2",
+                fmt_f(a),
+                "must not exceed safety.max_accel_mm_s2",
             );
         }
 

@@ -233,17 +233,25 @@ impl Runner<'_> {
         speed_mm_s: f64,
         stop: &mut dyn FnMut(&Sample, f64) -> bool,
     ) -> Result<bool, Halt> {
+        // Transport shares the excitation's gentle ramps: nothing held is shaken harder in transit
+        // than by the measured move itself.
+        let accel = self.p.move_stop().accel_mm_s2;
+        self.line_at(to, speed_mm_s, accel, stop)
+    }
+
+    /// [`Self::line_until`] with its own ramps (within the safety limit).
+    fn line_at(
+        &mut self,
+        to: Pose,
+        speed_mm_s: f64,
+        accel_mm_s2: f64,
+        stop: &mut dyn FnMut(&Sample, f64) -> bool,
+    ) -> Result<bool, Halt> {
         let to = clamp_to_workspace(self.p, to);
         if to.distance_mm(&self.cmd) < 1e-9 && to.angle_diff_deg(&self.cmd) < 1e-9 {
             return Ok(false);
         }
-        // Transport shares the excitation's gentle ramps: nothing held is shaken harder in transit
-        // than by the measured move itself.
-        let accel = self
-            .p
-            .move_stop()
-            .accel_mm_s2
-            .min(self.p.safety().max_accel_mm_s2);
+        let accel = accel_mm_s2.min(self.p.safety().max_accel_mm_s2);
         let speed = speed_mm_s.min(self.p.safety().max_speed_mm_s);
         let period = self.p.period_s();
         let mut last = None;
@@ -270,8 +278,21 @@ impl Runner<'_> {
         Ok(stopped)
     }
 
-    /// Up to the travel height, across, and down to `to`, at the travel speed.
+    /// Up to the travel height, across, and down to `to`, at the travel speed, with the ramps of
+    /// a move that may carry a bolt.
     fn transit(&mut self, to: Pose) -> Result<(), Halt> {
+        let accel = self.p.move_stop().accel_mm_s2;
+        self.transit_at(to, accel)
+    }
+
+    /// [`Self::transit`] with open jaws that carry nothing: nothing can be shaken loose, so the
+    /// ramps may be the profile's `empty_accel_mm_s2`.
+    fn transit_empty(&mut self, to: Pose) -> Result<(), Halt> {
+        let accel = (self.p.grasp().empty_accel_mm_s2).unwrap_or(self.p.move_stop().accel_mm_s2);
+        self.transit_at(to, accel)
+    }
+
+    fn transit_at(&mut self, to: Pose, accel_mm_s2: f64) -> Result<(), Halt> {
         let v = self.p.grasp().travel_speed_mm_s;
         let travel = (self.p.rig().bin.center_mm[2] + self.p.control().approach_height_mm)
             .max(self.cmd.z)
@@ -280,9 +301,10 @@ impl Runner<'_> {
             z: travel,
             ..self.cmd
         };
-        self.line(up, v)?;
-        self.line(Pose { z: travel, ..to }, v)?;
-        self.line(to, v)
+        let mut never = |_: &Sample, _: f64| false;
+        self.line_at(up, v, accel_mm_s2, &mut never)?;
+        self.line_at(Pose { z: travel, ..to }, v, accel_mm_s2, &mut never)?;
+        self.line_at(to, v, accel_mm_s2, &mut never).map(|_| ())
     }
 
     fn wait_jaws(&mut self, speed_mm_s: f64) -> Result<(), Halt> {
@@ -355,7 +377,7 @@ impl Runner<'_> {
         let g = self.p.grasp().clone();
         self.start_opening()?;
         if !reseat {
-            self.transit(start)?;
+            self.transit_empty(start)?;
         }
         self.wait_jaws(g.open_speed_mm_s)?;
 
