@@ -1,0 +1,139 @@
+//! The runner's moves: samples, dwells, straight lines and transits at the profile's speeds and
+//! ramps, and opening the jaws.
+
+use super::{Halt, Runner};
+use crate::motion::{dwell, move_linear_until};
+use crate::pipeline::geometry::clamp_to_workspace;
+use crate::pose::Pose;
+use crate::rig::{Gripper, SensorStream};
+use crate::sensor::Sample;
+
+impl Runner<'_> {
+    pub(super) fn tick(&mut self) -> Result<Sample, Halt> {
+        self.last = self.m.next_sample()?;
+        Ok(self.last)
+    }
+
+    pub(super) fn hold(&mut self, seconds: f64) -> Result<Sample, Halt> {
+        let period = self.p.period_s();
+        let mut last = None;
+        dwell(&mut self.m, seconds, period, &mut |s| last = Some(*s))?;
+        match last {
+            Some(s) => self.last = s,
+            None => {
+                self.tick()?;
+            }
+        }
+        Ok(self.last)
+    }
+
+    /// A straight move at `speed_mm_s` (within the safety limit), every sample metered.
+    pub(super) fn line(&mut self, to: Pose, speed_mm_s: f64) -> Result<(), Halt> {
+        self.line_until(to, speed_mm_s, &mut |_: &Sample, _: f64| false)
+            .map(|_| ())
+    }
+
+    /// [`Self::line`] that `stop(sample, jaw width)` may end early (braking at the move's
+    /// acceleration); true when it did.
+    pub(super) fn line_until(
+        &mut self,
+        to: Pose,
+        speed_mm_s: f64,
+        stop: &mut dyn FnMut(&Sample, f64) -> bool,
+    ) -> Result<bool, Halt> {
+        // Transport shares the excitation's gentle ramps: nothing held is shaken harder in transit
+        // than by the measured move itself.
+        let accel = self.p.move_stop().accel_mm_s2;
+        self.line_at(to, speed_mm_s, accel, stop)
+    }
+
+    /// [`Self::line_until`] with its own ramps (within the safety limit).
+    pub(super) fn line_at(
+        &mut self,
+        to: Pose,
+        speed_mm_s: f64,
+        accel_mm_s2: f64,
+        stop: &mut dyn FnMut(&Sample, f64) -> bool,
+    ) -> Result<bool, Halt> {
+        let to = clamp_to_workspace(self.p, to);
+        if to.distance_mm(&self.cmd) < 1e-9 && to.angle_diff_deg(&self.cmd) < 1e-9 {
+            return Ok(false);
+        }
+        let accel = accel_mm_s2.min(self.p.safety().max_accel_mm_s2);
+        let speed = speed_mm_s.min(self.p.safety().max_speed_mm_s);
+        let period = self.p.period_s();
+        let mut last = None;
+        let watch = &mut self.watch;
+        let (end, stopped) = move_linear_until(
+            &mut self.m,
+            self.cmd,
+            to,
+            speed,
+            accel,
+            period,
+            &mut |s, r| {
+                last = Some(*s);
+                if let Some(w) = watch.as_mut() {
+                    w.see(s, r.pose());
+                }
+                stop(s, r.jaw_width())
+            },
+        )?;
+        self.cmd = end;
+        if let Some(s) = last {
+            self.last = s;
+        }
+        Ok(stopped)
+    }
+
+    /// Up to the travel height, across, and down to `to`, at the travel speed, with the ramps of
+    /// a move that may carry a bolt.
+    pub(super) fn transit(&mut self, to: Pose) -> Result<(), Halt> {
+        let accel = self.p.move_stop().accel_mm_s2;
+        self.transit_at(to, accel)
+    }
+
+    /// [`Self::transit`] with open jaws that carry nothing: nothing can be shaken loose, so the
+    /// ramps may be the profile's `empty_accel_mm_s2`.
+    pub(super) fn transit_empty(&mut self, to: Pose) -> Result<(), Halt> {
+        let accel = (self.p.grasp().empty_accel_mm_s2).unwrap_or(self.p.move_stop().accel_mm_s2);
+        self.transit_at(to, accel)
+    }
+
+    pub(super) fn transit_at(&mut self, to: Pose, accel_mm_s2: f64) -> Result<(), Halt> {
+        let v = self.p.grasp().travel_speed_mm_s;
+        let travel = (self.p.rig().bin.center_mm[2] + self.p.control().approach_height_mm)
+            .max(self.cmd.z)
+            .max(to.z);
+        let up = Pose {
+            z: travel,
+            ..self.cmd
+        };
+        let mut never = |_: &Sample, _: f64| false;
+        self.line_at(up, v, accel_mm_s2, &mut never)?;
+        self.line_at(Pose { z: travel, ..to }, v, accel_mm_s2, &mut never)?;
+        self.line_at(to, v, accel_mm_s2, &mut never).map(|_| ())
+    }
+
+    pub(super) fn wait_jaws(&mut self, speed_mm_s: f64) -> Result<(), Halt> {
+        let limit = self.p.grasp().open_width_mm / speed_mm_s * 2.0 + 1.0;
+        let t0 = self.now();
+        self.tick()?;
+        while self.m.jaws_busy() && self.now() - t0 < limit {
+            self.tick()?;
+        }
+        Ok(())
+    }
+
+    /// Command the jaws to the opening width and go on while they move.
+    pub(super) fn start_opening(&mut self) -> Result<(), Halt> {
+        let g = self.p.grasp();
+        self.m.open_to(g.open_width_mm, g.open_speed_mm_s)?;
+        Ok(())
+    }
+
+    pub(super) fn open(&mut self) -> Result<(), Halt> {
+        self.start_opening()?;
+        self.wait_jaws(self.p.grasp().open_speed_mm_s)
+    }
+}
