@@ -48,7 +48,7 @@ impl Runner<'_> {
     }
 
     /// [`Self::line_until`] with its own ramps (within the safety limit).
-    pub(super) fn line_at(
+    fn line_at(
         &mut self,
         to: Pose,
         speed_mm_s: f64,
@@ -96,11 +96,15 @@ impl Runner<'_> {
     /// [`Self::transit`] with open jaws that carry nothing: nothing can be shaken loose, so the
     /// ramps may be the profile's `empty_accel_mm_s2`.
     pub(super) fn transit_empty(&mut self, to: Pose) -> Result<(), Halt> {
-        let accel = (self.p.grasp().empty_accel_mm_s2).unwrap_or(self.p.move_stop().accel_mm_s2);
+        let accel = self
+            .p
+            .grasp()
+            .empty_accel_mm_s2
+            .unwrap_or(self.p.move_stop().accel_mm_s2);
         self.transit_at(to, accel)
     }
 
-    pub(super) fn transit_at(&mut self, to: Pose, accel_mm_s2: f64) -> Result<(), Halt> {
+    fn transit_at(&mut self, to: Pose, accel_mm_s2: f64) -> Result<(), Halt> {
         let v = self.p.grasp().travel_speed_mm_s;
         let travel = (self.p.rig().bin.center_mm[2] + self.p.control().approach_height_mm)
             .max(self.cmd.z)
