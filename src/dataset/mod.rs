@@ -10,12 +10,14 @@
 mod capture;
 mod discard;
 mod plan;
+mod sample_file;
 mod teach;
 
 pub use crate::estimate::{LabelledTrace, Origin};
 pub use capture::{CaptureError, capture_one, record_move_stop, technician_sample, wait_jaws};
 pub use discard::DISCARDED_DIR;
 pub use plan::{PickedPlan, Plan, PlanCell};
+use sample_file::{check_sample_text, file_index, sample_text};
 pub use teach::{
     AddReport, PickCapture, PickLabeller, add_counts_from_campaign, add_from_campaign,
     campaign_key, capture_from_picks,
@@ -474,71 +476,6 @@ fn labelled(trace: Trace, m: &SampleMeta) -> LabelledTrace {
     }
 }
 
-/// What [`Dataset::append`] writes always ends in a newline and repeats the manifest's count in
-/// a `# count:` line: a file cut short or relabelled by hand fails one of the two.
-fn check_sample_text(text: &str, labels: &Labels) -> Result<(), String> {
-    if labels.count > 2 {
-        return Err(format!("count {} is not a class (0, 1 or 2)", labels.count));
-    }
-    if !text.ends_with('\n') {
-        return Err("truncated (no final newline)".into());
-    }
-    let stated = text
-        .lines()
-        .take_while(|l| l.starts_with('#'))
-        .find_map(|l| l.strip_prefix("# count:"))
-        .map(str::trim);
-    match stated {
-        Some(c) if c == labels.count.to_string() => Ok(()),
-        Some(c) => Err(format!(
-            "file says count {c:?}, the manifest {}",
-            labels.count
-        )),
-        None => Err("no `# count:` label line".into()),
-    }
-}
-
-/// The sample file: label comments, then the trace CSV.
-fn sample_text(trace: &Trace, l: &Labels) -> String {
-    let pose = match l.pose.and_then(GraspPose::from_number) {
-        Some(p) => format!("{} ({})", p.number(), p.describe()),
-        None => "-".into(),
-    };
-    let seed = l.seed.map_or("-".to_string(), |s| s.to_string());
-    let held = l.held.map_or("-".to_string(), |h| h.to_string());
-    // Provenance lines only when known, so older samples' files read as before.
-    let mut extra = String::new();
-    if let Some(o) = l.origin {
-        extra.push_str(&format!("# origin: {}\n", o.name()));
-    }
-    if let Some(o) = l.outcome {
-        extra.push_str(&format!("# outcome: {}\n", o.name()));
-    }
-    if let Some(s) = &l.source {
-        extra.push_str(&format!("# source: {}\n", s.replace('\n', " ")));
-    }
-    format!(
-        "# ffpick dataset sample\n# count: {}\n# pose: {pose}\n# object: {}\n# rig: {}\n\
-         # timestamp: {}\n# profile_hash: {}\n# seed: {seed}\n# held: {held}\n{extra}{}",
-        l.count,
-        l.object,
-        l.rig.replace('\n', " "),
-        l.timestamp,
-        l.profile_hash,
-        trace.to_csv()
-    )
-}
-
-/// Index of a sample file name `0007-c1-p3.csv` (also its temporary `.0007-….tmp`).
-fn file_index(name: &str) -> Option<u32> {
-    let name = name.strip_prefix('.').unwrap_or(name);
-    let (num, rest) = name.split_once('-')?;
-    if !rest.starts_with('c') || num.len() < 4 {
-        return None;
-    }
-    num.parse().ok()
-}
-
 fn sync_dir(dir: &Path) {
     // Makes the rename durable; not every platform allows it, and nothing depends on it failing.
     if let Ok(d) = File::open(dir) {
@@ -549,13 +486,6 @@ fn sync_dir(dir: &Path) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn file_names_number_samples() {
-        assert_eq!(file_index("0007-c1-p3.csv"), Some(7));
-        assert_eq!(file_index(".0012-c0.csv.tmp"), Some(12));
-        assert_eq!(file_index("manifest.jsonl"), None);
-    }
 
     #[test]
     fn bad_names_are_refused() {
