@@ -1,13 +1,15 @@
 //! Run profiles: TOML in two steps — serde raw sections (`deny_unknown_fields`), then
 //! [`RawProfile::validate`] into a checked [`Profile`]. Every range error names file, key and value.
 
+mod error;
 mod raw;
 mod validate;
 
+pub use error::ProfileError;
 pub use raw::*;
 pub use validate::{
     BCAP_KEEPALIVE_CAP_MAX_MS, BCAP_TIMEOUT_MAX_MS, COLLABORATIVE_SPEED_MM_S, MAX_ACCEL_MM_S2,
-    ProfileError, REACH_BOX_MM, WATCHDOG_MAX_MS,
+    REACH_BOX_MM, WATCHDOG_MAX_MS,
 };
 
 use std::path::{Path, PathBuf};
