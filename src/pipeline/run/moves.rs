@@ -9,6 +9,12 @@ use crate::rig::{Gripper, SensorStream};
 use crate::sensor::Sample;
 
 impl Runner<'_> {
+    /// The ramps of every move that may carry a bolt: the move-and-stop's own, so nothing held
+    /// is shaken harder in transit than by the measured move itself.
+    fn carrying_accel(&self) -> f64 {
+        self.p.move_stop().accel_mm_s2
+    }
+
     pub(super) fn tick(&mut self) -> Result<Sample, Halt> {
         self.last = self.m.next_sample()?;
         Ok(self.last)
@@ -41,10 +47,7 @@ impl Runner<'_> {
         speed_mm_s: f64,
         stop: &mut dyn FnMut(&Sample, f64) -> bool,
     ) -> Result<bool, Halt> {
-        // Transport shares the excitation's gentle ramps: nothing held is shaken harder in transit
-        // than by the measured move itself.
-        let accel = self.p.move_stop().accel_mm_s2;
-        self.line_at(to, speed_mm_s, accel, stop)
+        self.line_at(to, speed_mm_s, self.carrying_accel(), stop)
     }
 
     /// [`Self::line_until`] with its own ramps (within the safety limit).
@@ -89,8 +92,7 @@ impl Runner<'_> {
     /// Up to the travel height, across, and down to `to`, at the travel speed, with the ramps of
     /// a move that may carry a bolt.
     pub(super) fn transit(&mut self, to: Pose) -> Result<(), Halt> {
-        let accel = self.p.move_stop().accel_mm_s2;
-        self.transit_at(to, accel)
+        self.transit_at(to, self.carrying_accel())
     }
 
     /// [`Self::transit`] with open jaws that carry nothing: nothing can be shaken loose, so the
@@ -100,7 +102,7 @@ impl Runner<'_> {
             .p
             .grasp()
             .empty_accel_mm_s2
-            .unwrap_or(self.p.move_stop().accel_mm_s2);
+            .unwrap_or(self.carrying_accel());
         self.transit_at(to, accel)
     }
 
