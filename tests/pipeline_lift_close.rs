@@ -141,3 +141,66 @@ fn only_the_first_part_of_the_check_lift_is_slow() {
     }
     assert!(lifted > 0, "no attempt reached the lift");
 }
+
+/// The pile rig with its gripper commands logged: `Some(width)` for an opening, `None` for a grip.
+struct GripLog {
+    rig: PileRig,
+    log: Vec<Option<f64>>,
+}
+impl SensorStream for GripLog {
+    ffpick::forward_rig!(self.rig => SensorStream);
+}
+impl Arm for GripLog {
+    ffpick::forward_rig!(self.rig => Arm);
+}
+impl Gripper for GripLog {
+    fn grip(&mut self, force_n: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        self.log.push(None);
+        self.rig.grip(force_n, speed_mm_s)
+    }
+    fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        self.log.push(Some(width_mm));
+        self.rig.open_to(width_mm, speed_mm_s)
+    }
+    ffpick::forward_rig!(self.rig => jaw_width, jaws_busy);
+}
+impl Rig for GripLog {
+    ffpick::forward_rig!(self.rig => Rig);
+}
+
+/// Over `seeds` tasks: attempts recorded as straddled, openings to `width` each followed by a
+/// grip, and openings to `width` in all.
+fn straddles(p: &Profile, seeds: u64, width: f64) -> (usize, usize, usize) {
+    let (mut recorded, mut then_grip, mut spreads) = (0, 0, 0);
+    for seed in 0..seeds {
+        let mut rig = GripLog {
+            rig: PileRig::new(p),
+            log: Vec::new(),
+        };
+        let out = PhaseLog::run(&mut rig, p, seed).out;
+        recorded += out.attempts.iter().filter(|a| a.straddled).count();
+        for (i, c) in rig.log.iter().enumerate() {
+            if *c == Some(width) {
+                spreads += 1;
+                then_grip += usize::from(rig.log.get(i + 1) == Some(&None));
+            }
+        }
+    }
+    (recorded, then_grip, spreads)
+}
+
+#[test]
+fn a_close_on_air_spreads_the_tips_to_the_straddle_width_and_closes_once_more() {
+    let width = 5.5;
+    let off = small_campaign("m3-sim", 1, false)
+        .edited(|r| r.grasp.straddle_width_mm = None)
+        .unwrap();
+    let on = off
+        .edited(|r| r.grasp.straddle_width_mm = Some(width))
+        .unwrap();
+    let (recorded, then_grip, spreads) = straddles(&on, 6, width);
+    assert!(recorded > 0, "no close on air in 6 tasks");
+    // Each close on air spreads once, straight into the second close, and says so in the record.
+    assert_eq!((then_grip, spreads), (recorded, recorded));
+    assert_eq!(straddles(&off, 6, width), (0, 0, 0));
+}

@@ -33,6 +33,7 @@ fn attempt(outcome: AttemptOutcome, close: &[f64]) -> Attempt {
         grip_width_mm: None,
         between_tips: None,
         evidence: None,
+        straddled: false,
     }
 }
 

@@ -136,6 +136,12 @@ pub struct Summary {
     /// … of which, by the ground truth at the end of the move, exactly one bolt was held.
     #[serde(default)]
     pub unfamiliar_one: u64,
+    /// Attempts whose first close met on air and closed again from the straddle width …
+    #[serde(default)]
+    pub straddled: u64,
+    /// … of which the second close held something after the lift.
+    #[serde(default)]
+    pub straddled_held: u64,
     /// Per outcome, closes whose start the rig could see into (sim) …
     #[serde(default)]
     pub closes_seen: Outcomes,
@@ -191,6 +197,10 @@ impl Tally {
             if a.retry == Some(RetryReason::TooWide) {
                 s.too_wide += 1;
                 s.too_wide_not_many += u64::from(a.held_after_lift.is_some_and(|h| h < 2));
+            }
+            if a.straddled {
+                s.straddled += 1;
+                s.straddled_held += u64::from(a.outcome == Some(AttemptOutcome::Held));
             }
             if a.retry == Some(RetryReason::Unfamiliar) {
                 s.unfamiliar += 1;
@@ -332,6 +342,12 @@ impl Summary {
             }
             out.push('\n');
         }
+        if self.straddled > 0 {
+            out.push_str(&format!(
+                "  closes on air spread and closed again: {} ({} held after the lift)\n",
+                self.straddled, self.straddled_held
+            ));
+        }
         if self.too_wide > 0 {
             out.push_str(&format!(
                 "  dropped back as too wide for one bolt: {} ({} held fewer than two)\n",
@@ -401,6 +417,7 @@ mod tests {
                     grip_width_mm: None,
                     between_tips: None,
                     evidence: None,
+                    straddled: false,
                 })
                 .collect(),
             placed_true: Some(placed),
@@ -512,6 +529,23 @@ mod tests {
                 .contains("too wide for one bolt: 3 (1 held fewer than two)")
         );
         assert!(!summarize(&o[1..1]).to_text("M3").contains("too wide"));
+    }
+
+    #[test]
+    fn straddles_are_counted_with_the_holds_among_them() {
+        let mut o = [outcome(10.0, 1, &[(1, 1), (1, 1), (1, 1)])];
+        o[0].attempts[0].straddled = true;
+        o[0].attempts[0].outcome = Some(AttemptOutcome::ClosedOnAir);
+        o[0].attempts[1].straddled = true;
+        let s = summarize(&o);
+        assert_eq!((s.straddled, s.straddled_held), (2, 1));
+        assert!(
+            s.to_text("M3")
+                .contains("closes on air spread and closed again: 2 (1 held after the lift)")
+        );
+        o[0].attempts[0].straddled = false;
+        o[0].attempts[1].straddled = false;
+        assert!(!summarize(&o).to_text("M3").contains("spread and closed"));
     }
 
     #[test]

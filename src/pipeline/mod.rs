@@ -305,6 +305,10 @@ pub struct Attempt {
     /// What lay between the fingertips as the close began (sim only; diagnosis only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub between_tips: Option<crate::rig::BetweenTips>,
+    /// The first close met on air and the tips were spread and closed again
+    /// (`grasp.straddle_width_mm`); the outcome and `close_sum_mm` are the second close's.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub straddled: bool,
 }
 
 /// Decimation of [`Attempt::close_sum_mm`]: every 2nd sample (10 ms at 200 Hz).

@@ -232,6 +232,11 @@ pub struct GraspSection {
     /// (absent: no width check).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_grip_width_mm: Option<f64>,
+    /// After a close on air, spread the shut tips to this width with Eqs. 1–5 running and close
+    /// once more: tips that met above a lower bolt come down on either side of it, mm (absent:
+    /// a close on air ends the attempt).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub straddle_width_mm: Option<f64>,
 }
 
 // Defaults of the keys added after the first profiles were written, so older profiles (and the

@@ -257,6 +257,9 @@ impl RawProfile {
         if let Some(w) = g.max_grip_width_mm {
             c.within("grasp.max_grip_width_mm", w, 0.1, g.open_width_mm);
         }
+        if let Some(w) = g.straddle_width_mm {
+            c.within("grasp.straddle_width_mm", w, 0.5, g.open_width_mm);
+        }
 
         let m = &self.move_stop;
         c.within("move_stop.speed_mm_s", m.speed_mm_s, 1.0, 1000.0);

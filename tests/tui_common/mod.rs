@@ -29,6 +29,7 @@ pub fn attempt(xy: [f64; 2], outcome: AttemptOutcome, estimate: Option<(u32, u32
         grip_width_mm: None,
         between_tips: None,
         evidence: None,
+        straddled: false,
     }
 }
 

@@ -241,6 +241,7 @@ impl Runner<'_> {
             grip_width_mm: None,
             between_tips: None,
             evidence: None,
+            straddled: false,
         });
         let attempt = self.attempt;
         self.m.emit(Event::AttemptStarted { attempt, start });
@@ -270,7 +271,15 @@ impl Runner<'_> {
 
         self.enter(Phase::Close);
         self.current().between_tips = self.m.between_tips();
-        match self.close_under_feedback()? {
+        let mut closed = self.close_under_feedback()?;
+        if let (Closed::Shut, Some(w)) = (&closed, g.straddle_width_mm) {
+            // The tips met above whatever lay between them, lower than the bolts they rested
+            // on: spread a little under feedback so they come down beside it, and close again.
+            self.current().straddled = true;
+            self.spread_under_feedback(w)?;
+            closed = self.close_under_feedback()?;
+        }
+        match closed {
             Closed::RodeOver => {
                 self.open()?;
                 self.reseat = !reseat;

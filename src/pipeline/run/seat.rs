@@ -134,6 +134,31 @@ impl Runner<'_> {
     }
 }
 
+impl Runner<'_> {
+    /// Open the jaws to `width` at the close speed with Eqs. 1–5 running, then go on with the
+    /// feedback for [`STRADDLE_SETTLE_S`] so that tips which slid off a bolt's crown come down
+    /// onto the pile beside it.
+    pub(super) fn spread_under_feedback(&mut self, width: f64) -> Result<(), Halt> {
+        let speed = self.p.grasp().close_speed_mm_s;
+        self.m.open_to(width, speed)?;
+        let limit = width / speed * 2.0 + 1.0;
+        let t0 = self.now();
+        let mut s = self.last;
+        while self.m.jaws_busy() && self.now() - t0 < limit {
+            s = self.feedback_step(&s, false)?;
+        }
+        let t1 = self.now();
+        while self.now() - t1 < STRADDLE_SETTLE_S {
+            s = self.feedback_step(&s, false)?;
+        }
+        Ok(())
+    }
+}
+
+/// Feedback time after a straddle spread, s: Eq. 3 at its step limit lowers the hand 10 mm in
+/// it (sim, M3 seed 11, 200 tasks: 0.2 and 0.5 s held alike, 40.7 and 41.6 % of attempts).
+const STRADDLE_SETTLE_S: f64 = 0.2;
+
 /// How the close ended.
 pub(super) enum Closed {
     /// d1 + d2 rose past the ride margin.
