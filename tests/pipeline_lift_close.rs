@@ -1,5 +1,6 @@
 //! The close and the check lift on the pile test rig: a close waits only so long for a tip that
-//! slid off the pile, and the check lift is slow only while it draws the bolt out of the pile.
+//! slid off the pile, a close on air spreads the tips and closes once more when the profile says
+//! so, and the check lift is slow only while it draws the bolt out of the pile.
 
 mod common;
 
