@@ -122,7 +122,7 @@ impl Runner<'_> {
     }
 
     pub(super) fn wait_jaws(&mut self, speed_mm_s: f64) -> Result<(), Halt> {
-        let limit = self.p.grasp().open_width_mm / speed_mm_s * 2.0 + 1.0;
+        let limit = jaw_wait_limit_s(self.p.grasp().open_width_mm, speed_mm_s);
         let t0 = self.now();
         self.tick()?;
         while self.m.jaws_busy() && self.now() - t0 < limit {
@@ -142,4 +142,10 @@ impl Runner<'_> {
         self.start_opening()?;
         self.wait_jaws(self.p.grasp().open_speed_mm_s)
     }
+}
+
+/// The longest a wait for the jaws to travel `width_mm` at `speed_mm_s` lasts, s: twice the
+/// travel time and a second more, so jaws that stall end the wait instead of hanging the task.
+pub(super) fn jaw_wait_limit_s(width_mm: f64, speed_mm_s: f64) -> f64 {
+    width_mm / speed_mm_s * 2.0 + 1.0
 }

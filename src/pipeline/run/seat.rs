@@ -1,6 +1,7 @@
 //! Seating the fingertips in the pile (§III-C): blind descent, 5-DoF feedback until every residual
 //! of Eqs. 1–5 has settled with both sheets loaded, and the close under feedback.
 
+use super::moves::jaw_wait_limit_s;
 use super::{Halt, Runner, SHUT_WIDTH_MM};
 use crate::control::{Convergence, Correction, Seating, feedback};
 use crate::pipeline::geometry::clamp_to_bin;
@@ -132,16 +133,14 @@ impl Runner<'_> {
             Closed::Gripping
         })
     }
-}
 
-impl Runner<'_> {
     /// Open the jaws to `width` at the close speed with Eqs. 1–5 running, then go on with the
     /// feedback for [`STRADDLE_SETTLE_S`] so that tips which slid off a bolt's crown come down
     /// onto the pile beside it.
     pub(super) fn spread_under_feedback(&mut self, width: f64) -> Result<(), Halt> {
         let speed = self.p.grasp().close_speed_mm_s;
         self.m.open_to(width, speed)?;
-        let limit = width / speed * 2.0 + 1.0;
+        let limit = jaw_wait_limit_s(width, speed);
         let t0 = self.now();
         let mut s = self.last;
         while self.m.jaws_busy() && self.now() - t0 < limit {
