@@ -7,6 +7,7 @@
 
 use super::profile;
 use ffpick::counting::{CountEstimate, CountEstimator};
+use ffpick::pipeline::{Event, TaskOutcome, run_task};
 use ffpick::pose::Pose;
 use ffpick::profile::Profile;
 use ffpick::rig::{Arm, Gripper, GroundTruth, Rig, RigError, SensorStream};
@@ -29,6 +30,17 @@ pub fn small_campaign(name: &str, trials: u32, estimation: bool) -> Profile {
             r.grasp.max_grip_width_mm = None;
         })
         .unwrap()
+}
+
+/// One task on `rig` with the profile's condition ([`FreqEstimator`] when estimation is on):
+/// its outcome and every event it sent, in order.
+pub fn run_recorded(rig: &mut dyn Rig, p: &Profile, seed: u64) -> (TaskOutcome, Vec<Event>) {
+    let est = FreqEstimator::new(p);
+    let est: Option<&dyn CountEstimator> = p.campaign().estimation.then_some(&est as _);
+    let mut events = vec![];
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let out = run_task(rig, p, est, seed, &stop, &mut |e| events.push(e.clone())).unwrap();
+    (out, events)
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
