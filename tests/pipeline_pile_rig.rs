@@ -432,8 +432,10 @@ fn retries_start_their_descent_just_above_the_highest_contact() {
 }
 
 /// Task ends and the largest count held after a lift, over `seeds` 5-DoF tasks on the pile rig.
-fn doubles_and_too_wide(p: &Profile, seeds: u64) -> (u32, u32, u32) {
-    let (mut placed_many, mut held_many, mut too_wide) = (0, 0, 0);
+/// Over `seeds` tasks: doubles placed, grasps holding two or more after the lift, and grasps
+/// dropped back for `reason` (each asserted to hold two or more).
+fn doubles_and_dropped(p: &Profile, seeds: u64, reason: RetryReason) -> (u32, u32, u32) {
+    let (mut placed_many, mut held_many, mut dropped) = (0, 0, 0);
     for seed in 0..seeds {
         let mut rig = PileRig::new(p);
         let (out, _) = run(&mut rig, p, seed);
@@ -441,19 +443,22 @@ fn doubles_and_too_wide(p: &Profile, seeds: u64) -> (u32, u32, u32) {
         for a in &out.attempts {
             let many = a.held_after_lift.unwrap_or(0) > 1;
             held_many += u32::from(many);
-            if a.retry == Some(RetryReason::TooWide) {
-                assert!(many, "seed {seed}: a single was called too wide: {a:?}");
-                too_wide += 1;
+            if a.retry == Some(reason) {
+                assert!(
+                    many,
+                    "seed {seed}: a single was dropped as {reason:?}: {a:?}"
+                );
+                dropped += 1;
             }
         }
     }
-    (placed_many, held_many, too_wide)
+    (placed_many, held_many, dropped)
 }
 
 #[test]
 fn jaws_held_wider_than_one_bolt_drop_back_and_retry() {
     let off = small_campaign("m6-sim", 1, false);
-    let (placed_many, held_many, too_wide) = doubles_and_too_wide(&off, 40);
+    let (placed_many, held_many, too_wide) = doubles_and_dropped(&off, 40, RetryReason::TooWide);
     assert!(placed_many > 0, "the pile rig placed no doubles to catch");
     assert_eq!(too_wide, 0);
     assert!(held_many >= placed_many);
@@ -462,10 +467,30 @@ fn jaws_held_wider_than_one_bolt_drop_back_and_retry() {
     let on = off
         .edited(|r| r.grasp.max_grip_width_mm = Some(1.5 * d))
         .unwrap();
-    let (placed_many, held_many, too_wide) = doubles_and_too_wide(&on, 40);
+    let (placed_many, held_many, too_wide) = doubles_and_dropped(&on, 40, RetryReason::TooWide);
     assert_eq!(placed_many, 0);
     assert!(too_wide > 0);
     assert_eq!(too_wide, held_many, "every double is caught at the check");
+}
+
+#[test]
+fn sheets_carrying_more_than_one_bolt_drop_back_and_retry() {
+    let off = small_campaign("m6-sim", 1, false);
+    assert!(off.grasp().max_load_bolts.is_none());
+    let (placed_many, _, too_heavy) = doubles_and_dropped(&off, 40, RetryReason::TooHeavy);
+    assert!(placed_many > 0, "the pile rig placed no doubles to catch");
+    assert_eq!(too_heavy, 0);
+
+    let on = off.edited(|r| r.grasp.max_load_bolts = Some(1.5)).unwrap();
+    let (placed_many, held_many, too_heavy) = doubles_and_dropped(&on, 40, RetryReason::TooHeavy);
+    assert_eq!(placed_many, 0);
+    assert!(too_heavy > 0);
+    assert_eq!(too_heavy, held_many, "every double is weighed at check 2");
+    // Every grasp that reached the weighing says what it weighed, singles near one bolt.
+    let (out, _) = run(&mut PileRig::new(&on), &on, 3);
+    let loads: Vec<_> = out.attempts.iter().filter_map(|a| a.load_bolts).collect();
+    assert!(!loads.is_empty());
+    assert!(loads.iter().all(|l| (0.5..=1.5).contains(l)), "{loads:?}");
 }
 
 /// The pile rig's estimator with a fixed evidence for every trace.

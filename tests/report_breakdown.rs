@@ -34,6 +34,7 @@ fn attempt(outcome: AttemptOutcome, close: &[f64]) -> Attempt {
         between_tips: None,
         evidence: None,
         straddled: false,
+        load_bolts: None,
     }
 }
 

@@ -87,6 +87,7 @@ struct JsonSummary {
     attempt_outcomes: serde_json::Map<String, serde_json::Value>,
     too_wide: u64,
     unfamiliar: u64,
+    too_heavy: u64,
 }
 
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -136,6 +137,12 @@ pub struct Summary {
     /// … of which, by the ground truth at the end of the move, exactly one bolt was held.
     #[serde(default)]
     pub unfamiliar_one: u64,
+    /// Grasps dropped back because the sheets carried more than `grasp.max_load_bolts` …
+    #[serde(default)]
+    pub too_heavy: u64,
+    /// … of which, by the ground truth after the lift, fewer than two bolts were held.
+    #[serde(default)]
+    pub too_heavy_not_many: u64,
     /// Attempts whose first close met on air and closed again from the straddle width …
     #[serde(default)]
     pub straddled: u64,
@@ -197,6 +204,10 @@ impl Tally {
             if a.retry == Some(RetryReason::TooWide) {
                 s.too_wide += 1;
                 s.too_wide_not_many += u64::from(a.held_after_lift.is_some_and(|h| h < 2));
+            }
+            if a.retry == Some(RetryReason::TooHeavy) {
+                s.too_heavy += 1;
+                s.too_heavy_not_many += u64::from(a.held_after_lift.is_some_and(|h| h < 2));
             }
             if a.straddled {
                 s.straddled += 1;
@@ -279,6 +290,7 @@ impl Summary {
             attempt_outcomes: self.outcomes.to_json(),
             too_wide: self.too_wide,
             unfamiliar: self.unfamiliar,
+            too_heavy: self.too_heavy,
         }
     }
 
@@ -354,6 +366,12 @@ impl Summary {
                 self.too_wide, self.too_wide_not_many
             ));
         }
+        if self.too_heavy > 0 {
+            out.push_str(&format!(
+                "  dropped back as heavier than one bolt: {} ({} held fewer than two)\n",
+                self.too_heavy, self.too_heavy_not_many
+            ));
+        }
         if self.unfamiliar > 0 {
             out.push_str(&format!(
                 "  dropped back as unlike the training set: {} ({} held exactly one)\n",
@@ -418,6 +436,7 @@ mod tests {
                     between_tips: None,
                     evidence: None,
                     straddled: false,
+                    load_bolts: None,
                 })
                 .collect(),
             placed_true: Some(placed),
@@ -522,13 +541,29 @@ mod tests {
         assert_eq!((s.too_wide, s.too_wide_not_many), (3, 1));
         assert!(
             s.to_json_line()
-                .ends_with(r#","too_wide":3,"unfamiliar":0}"#)
+                .ends_with(r#","too_wide":3,"unfamiliar":0,"too_heavy":0}"#)
         );
         assert!(
             s.to_text("M3")
                 .contains("too wide for one bolt: 3 (1 held fewer than two)")
         );
         assert!(!summarize(&o[1..1]).to_text("M3").contains("too wide"));
+    }
+
+    #[test]
+    fn too_heavy_drop_backs_are_counted_with_the_singles_among_them() {
+        let mut o = [outcome(10.0, 1, &[(1, 2), (1, 1), (1, 1)])];
+        o[0].attempts[0].retry = Some(RetryReason::TooHeavy);
+        o[0].attempts[1].retry = Some(RetryReason::TooHeavy);
+        o[0].attempts[2].retry = Some(RetryReason::TooWide);
+        let s = summarize(&o);
+        assert_eq!((s.too_heavy, s.too_heavy_not_many), (2, 1));
+        assert!(s.to_json_line().ends_with(r#","too_heavy":2}"#));
+        assert!(
+            s.to_text("M6")
+                .contains("heavier than one bolt: 2 (1 held fewer than two)")
+        );
+        assert!(!summarize(&o[1..1]).to_text("M6").contains("heavier"));
     }
 
     #[test]

@@ -95,6 +95,8 @@ pub enum RetryReason {
     /// The move-and-stop was unlike anything the estimator was trained on
     /// (`estimator.min_evidence`): its count was not believed.
     Unfamiliar,
+    /// The sheets carried more than `grasp.max_load_bolts` bolts' weight at check 2.
+    TooHeavy,
 }
 
 /// Why an attempt ended the way it did, from what the pipeline measured (plus, in the sim, what
@@ -309,6 +311,9 @@ pub struct Attempt {
     /// (`grasp.straddle_width_mm`); the outcome and `close_sum_mm` are the second close's.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub straddled: bool,
+    /// The weight the sheets carried at check 2, in bolts (`grasp.max_load_bolts` set).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub load_bolts: Option<f64>,
 }
 
 /// Decimation of [`Attempt::close_sum_mm`]: every 2nd sample (10 ms at 200 Hz).

@@ -14,6 +14,9 @@ pub use validate::{
 
 use std::path::{Path, PathBuf};
 
+/// Standard gravity, m/s².
+const STANDARD_GRAVITY: f64 = 9.806_65;
+
 /// A profile whose every value has been range-checked. Fields are public for reading; edits go
 /// through [`Profile::set_gain`] (or a fresh `validate`) so the checks cannot be skipped.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,6 +67,10 @@ impl Profile {
     }
     pub fn sensor(&self) -> &SensorSection {
         &self.raw.sensor
+    }
+    /// How far one held bolt lowers d1 + d2, mm: its weight shared by the two sheets' `d` springs.
+    pub fn bolt_load_mm(&self) -> f64 {
+        self.raw.object.mass_g * 1e-3 * STANDARD_GRAVITY / self.sheet().d_stiffness_n_per_m * 1e3
     }
     pub fn control(&self) -> &ControlSection {
         &self.raw.control

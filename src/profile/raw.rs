@@ -237,6 +237,11 @@ pub struct GraspSection {
     /// a close on air ends the attempt).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub straddle_width_mm: Option<f64>,
+    /// Sheets that carry more than this many bolts' weight at check 2 hold more than one: drop
+    /// back and retry (absent: no weighing). The held weight stretches the two `d` springs, so
+    /// d1 + d2 falls below twice the rest reading by `object.mass_g` · g / `d_stiffness` per bolt.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_load_bolts: Option<f64>,
 }
 
 // Defaults of the keys added after the first profiles were written, so older profiles (and the

@@ -260,6 +260,10 @@ impl RawProfile {
         if let Some(w) = g.straddle_width_mm {
             c.within("grasp.straddle_width_mm", w, 0.5, g.open_width_mm);
         }
+        if let Some(n) = g.max_load_bolts {
+            // Over 1 so that one bolt passes, at most 2 so that two do not.
+            c.within("grasp.max_load_bolts", n, 1.1, 2.0);
+        }
 
         let m = &self.move_stop;
         c.within("move_stop.speed_mm_s", m.speed_mm_s, 1.0, 1000.0);

@@ -226,6 +226,10 @@ impl SensorStream for PileRig {
         if self.gripping && n > 0 {
             defl[0].t1_deg += 3.0;
             defl[1].t1_deg -= 3.0;
+            // The held bolts hang on the two sheets' d springs.
+            for d in &mut defl {
+                d.depression_mm -= n as f64 * self.p.bolt_load_mm() / 2.0;
+            }
         }
         Ok(self
             .tk

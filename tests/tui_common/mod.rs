@@ -30,6 +30,7 @@ pub fn attempt(xy: [f64; 2], outcome: AttemptOutcome, estimate: Option<(u32, u32
         between_tips: None,
         evidence: None,
         straddled: false,
+        load_bolts: None,
     }
 }
 

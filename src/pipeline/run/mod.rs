@@ -242,6 +242,7 @@ impl Runner<'_> {
             between_tips: None,
             evidence: None,
             straddled: false,
+            load_bolts: None,
         });
         let attempt = self.attempt;
         self.m.emit(Event::AttemptStarted { attempt, start });
@@ -328,9 +329,10 @@ impl Runner<'_> {
         self.line(lifted, g.lift_speed_mm_s)?;
         // Check 2 at the top of the lift, where the move-and-stop would begin: a grasp already
         // lost is dropped back here instead of being carried to the move-and-stop start.
+        let (before_move, d_sum) = self.check_weighing(2)?;
         let checks = GraspChecks {
             after_close,
-            before_move: self.check(2)?,
+            before_move,
             after_move_stop: None,
             before_place: None,
         };
@@ -360,6 +362,17 @@ impl Runner<'_> {
             self.drop_back(true)?;
             return self.end(outcome, RetryReason::TooWide);
         }
+        // Nor can it stretch the sheets by more than its own weight. A sheet clipped at the
+        // sensor's lowest reading reads less stretch than it bears, so one bolt never weighs two.
+        if let Some(max) = g.max_load_bolts {
+            let rest = self.p.sensor().depression_rest_mm;
+            let load = (2.0 * rest - d_sum) / self.p.bolt_load_mm();
+            self.current().load_bolts = Some((load * 100.0).round() / 100.0);
+            if load > max {
+                self.drop_back(true)?;
+                return self.end(outcome, RetryReason::TooHeavy);
+            }
+        }
 
         if let Some(est) = self.est
             && let Some(retry) = self.count_held(est, outcome)?
@@ -388,14 +401,20 @@ impl Runner<'_> {
     /// Eq. 6 grasp check `which` on the hand held still for [`SETTLE_S`]: its l2 norm, also sent
     /// as an event.
     fn check(&mut self, which: u8) -> Result<f64, Halt> {
-        let l2 = l2_norm(&self.hold(SETTLE_S)?);
+        self.check_weighing(which).map(|(l2, _)| l2)
+    }
+
+    /// [`Self::check`], also returning the mean d1 + d2 over its hold, mm.
+    fn check_weighing(&mut self, which: u8) -> Result<(f64, f64), Halt> {
+        let (s, d_sum) = self.hold_weighing(SETTLE_S)?;
+        let l2 = l2_norm(&s);
         let threshold = self.p.grasp().l2_threshold;
         self.m.emit(Event::GraspCheck {
             which,
             l2,
             threshold,
         });
-        Ok(l2)
+        Ok((l2, d_sum))
     }
 
     /// Open over the pick bin (the hand is above it whenever a grasp is rejected). A grasp

@@ -21,16 +21,32 @@ impl Runner<'_> {
     }
 
     pub(super) fn hold(&mut self, seconds: f64) -> Result<Sample, Halt> {
+        self.hold_weighing(seconds).map(|(s, _)| s)
+    }
+
+    /// [`Self::hold`], also returning the mean of d1 + d2 over the samples it read, mm.
+    pub(super) fn hold_weighing(&mut self, seconds: f64) -> Result<(Sample, f64), Halt> {
         let period = self.p.period_s();
         let mut last = None;
-        dwell(&mut self.m, seconds, period, &mut |s| last = Some(*s))?;
+        let (mut sum, mut n) = (0.0, 0u32);
+        dwell(&mut self.m, seconds, period, &mut |s| {
+            last = Some(*s);
+            sum += s.fingers[0].d + s.fingers[1].d;
+            n += 1;
+        })?;
         match last {
             Some(s) => self.last = s,
             None => {
                 self.tick()?;
             }
         }
-        Ok(self.last)
+        let s = self.last;
+        let mean = if n > 0 {
+            sum / f64::from(n)
+        } else {
+            s.fingers[0].d + s.fingers[1].d
+        };
+        Ok((s, mean))
     }
 
     /// A straight move at `speed_mm_s` (within the safety limit), every sample metered.
