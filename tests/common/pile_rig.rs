@@ -24,10 +24,11 @@ pub fn small_campaign(name: &str, trials: u32, estimation: bool) -> Profile {
             r.campaign.estimation = estimation;
             r.campaign.max_attempts = 4;
             r.campaign.task_budget_s = 60.0;
-            // The pile rig's jaws stand one shaft diameter apart per bolt caught, so a shipped
-            // width bound would drop back every double these tests count on; the width test
-            // sets its own.
+            // The pile rig's jaws stand one shaft diameter apart per bolt caught and its sheets
+            // carry each bolt's weight, so a shipped width or load bound would drop back every
+            // double these tests count on; the width and load tests set their own.
             r.grasp.max_grip_width_mm = None;
+            r.grasp.max_load_bolts = None;
         })
         .unwrap()
 }
