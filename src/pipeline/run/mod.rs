@@ -363,7 +363,8 @@ impl Runner<'_> {
             return self.end(outcome, RetryReason::TooWide);
         }
         // Nor can it stretch the sheets by more than its own weight. A sheet clipped at the
-        // sensor's lowest reading reads less stretch than it bears, so one bolt never weighs two.
+        // sensor's lowest reading reads less stretch than it bears: clipping never makes one
+        // bolt weigh two.
         if let Some(max) = g.max_load_bolts {
             let rest = self.p.sensor().depression_rest_mm;
             let load = (2.0 * rest - d_sum) / self.p.bolt_load_mm();
