@@ -37,6 +37,12 @@ pub struct Sample {
 }
 
 impl Sample {
+    /// d1 + d2, mm: what Eq. 3 settles, what riding over a bolt raises and what a held weight
+    /// lowers.
+    pub fn d_sum(&self) -> f64 {
+        self.fingers[0].d + self.fingers[1].d
+    }
+
     /// The six channels in [`CHANNELS`] order.
     pub fn channels(&self) -> [f64; 6] {
         let [a, b] = self.fingers;

@@ -14,8 +14,8 @@ pub use validate::{
 
 use std::path::{Path, PathBuf};
 
-/// Standard gravity, m/s².
-const STANDARD_GRAVITY: f64 = 9.806_65;
+/// Standard gravity, mm/s².
+pub const STANDARD_GRAVITY_MM_S2: f64 = 9806.65;
 
 /// A profile whose every value has been range-checked. Fields are public for reading; edits go
 /// through [`Profile::set_gain`] (or a fresh `validate`) so the checks cannot be skipped.
@@ -70,7 +70,8 @@ impl Profile {
     }
     /// How far one held bolt lowers d1 + d2, mm: its weight shared by the two sheets' `d` springs.
     pub fn bolt_load_mm(&self) -> f64 {
-        self.raw.object.mass_g * 1e-3 * STANDARD_GRAVITY / self.sheet().d_stiffness_n_per_m * 1e3
+        let g_m_s2 = STANDARD_GRAVITY_MM_S2 / 1000.0;
+        self.raw.object.mass_g * 1e-3 * g_m_s2 / self.sheet().d_stiffness_n_per_m * 1e3
     }
     pub fn control(&self) -> &ControlSection {
         &self.raw.control

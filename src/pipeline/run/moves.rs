@@ -31,7 +31,7 @@ impl Runner<'_> {
         let (mut sum, mut n) = (0.0, 0u32);
         dwell(&mut self.m, seconds, period, &mut |s| {
             last = Some(*s);
-            sum += s.fingers[0].d + s.fingers[1].d;
+            sum += s.d_sum();
             n += 1;
         })?;
         match last {
@@ -41,11 +41,7 @@ impl Runner<'_> {
             }
         }
         let s = self.last;
-        let mean = if n > 0 {
-            sum / f64::from(n)
-        } else {
-            s.fingers[0].d + s.fingers[1].d
-        };
+        let mean = if n > 0 { sum / f64::from(n) } else { s.d_sum() };
         Ok((s, mean))
     }
 

@@ -6,15 +6,12 @@ use crate::grasp::l2_norm;
 use crate::pipeline::geometry::{inside_bin, over_bin};
 use crate::pipeline::{AttemptOutcome, Phase, RetryReason};
 use crate::pose::Pose;
-use crate::profile::BinSection;
+use crate::profile::{BinSection, STANDARD_GRAVITY_MM_S2};
 use crate::rig::Rig;
 use crate::sensor::Sample;
 
 /// Clearance of the fingertips above the output bin's rim when opening.
 const PLACE_CLEARANCE_MM: f64 = 5.0;
-
-/// Standard gravity, mm/s².
-const GRAVITY_MM_S2: f64 = 9806.65;
 
 /// Where a grip went empty for good: the hand pose at the first sample from which Eq. 6 stayed
 /// at or under the threshold, and the hand's horizontal velocity there (mm/s).
@@ -54,7 +51,7 @@ impl GripWatch {
 /// Where a bolt let go at `at` with the hand moving at `v` is when it falls past `z`: it keeps
 /// the hand's horizontal velocity while it falls (air drag is negligible over a few cm).
 fn falling_xy(at: &Pose, v: [f64; 2], z: f64) -> [f64; 2] {
-    let t = (2.0 * (at.z - z).max(0.0) / GRAVITY_MM_S2).sqrt();
+    let t = (2.0 * (at.z - z).max(0.0) / STANDARD_GRAVITY_MM_S2).sqrt();
     [at.x + v[0] * t, at.y + v[1] * t]
 }
 

@@ -82,8 +82,7 @@ impl Runner<'_> {
         let rest = self.p.sensor().depression_rest_mm;
         self.m.grip(g.close_force_n, g.close_speed_mm_s)?;
         let limit = g.open_width_mm / g.close_speed_mm_s * 4.0 + 1.0;
-        let sum = |s: &Sample| s.fingers[0].d + s.fingers[1].d;
-        let base = sum(&self.last);
+        let base = self.last.d_sum();
         let t0 = self.now();
         let mut s = self.last;
         let mut n = 0u64;
@@ -96,10 +95,10 @@ impl Runner<'_> {
         loop {
             s = self.feedback_step(&s, false)?;
             if n.is_multiple_of(CLOSE_TRACE_EVERY) && trace.len() < CLOSE_TRACE_MAX {
-                trace.push((sum(&s) * 1000.0).round() / 1000.0);
+                trace.push((s.d_sum() * 1000.0).round() / 1000.0);
             }
             n += 1;
-            if sum(&s) - base > g.ride_margin_mm {
+            if s.d_sum() - base > g.ride_margin_mm {
                 rode = true;
                 break;
             }
@@ -179,6 +178,5 @@ pub(super) enum Seated {
 /// past rest. Tilts are no sign of contact here: an empty fingertip rings by several tilt steps
 /// (≈ 0.5°) after every stop of the hand.
 fn touches(s: &Sample, sensor: &crate::profile::SensorSection) -> bool {
-    let [a, b] = s.fingers;
-    a.d + b.d - 2.0 * sensor.depression_rest_mm > 4.0 * sensor.depression_step_mm + 1e-9
+    s.d_sum() - 2.0 * sensor.depression_rest_mm > 4.0 * sensor.depression_step_mm + 1e-9
 }
