@@ -1,5 +1,6 @@
-//! Grasps hold by friction through the move-and-stop: one M6 in each of the paper's four poses,
-//! and two side by side (rolling resistance comes from the faceted shaft).
+//! Grasps hold by friction through the move-and-stop (one M6 in each of the paper's four poses,
+//! and two side by side: rolling resistance comes from the faceted shaft), and weigh what they
+//! hold on the still hand.
 
 mod common;
 use common::*;
@@ -119,4 +120,52 @@ fn held_bolts_released_over_the_output_bin_land_in_it() {
             );
         }
     }
+}
+
+/// What check 2's weighing reads on the still hand: d1 + d2 averaged over 0.1 s (20 samples)
+/// falls below twice the rest by the held weight over the d stiffness. The sheets must not
+/// reach the sensor's floor while holding, or the pulled sheet reads less stretch than it bears.
+fn weighed(p: &ffpick::profile::Profile, count: u32, pose: GraspPose) -> (f64, f64) {
+    use ffpick::rig::SensorStream;
+    let mut rig = SimRig::new(p).expect("rig");
+    rig.begin_task(3).expect("task");
+    rig.stage_grasp(count, pose).expect("stage");
+    let s = p.sensor();
+    let (mut sum, mut lowest) = (0.0, f64::INFINITY);
+    for _ in 0..20 {
+        let x = rig.next_sample().expect("sample");
+        sum += x.d_sum();
+        lowest = lowest.min(x.fingers[0].d).min(x.fingers[1].d);
+    }
+    let load = (2.0 * s.depression_rest_mm - sum / 20.0) / p.bolt_load_mm();
+    (load, lowest)
+}
+
+#[test]
+fn staged_grasps_weigh_what_they_hold_with_no_sheet_at_the_floor() {
+    for name in ["m6-sim", "m3-sim"] {
+        let p = small(name, 4);
+        let floor = p.sensor().depression_min_mm;
+        for count in 1..=2u32 {
+            for pose in GraspPose::ALL {
+                let (load, lowest) = weighed(&p, count, pose);
+                assert!(
+                    (load - f64::from(count)).abs() < 0.15,
+                    "{name} {count} in {pose:?}: weighed {load:.2} bolts"
+                );
+                assert!(
+                    lowest > floor + 0.1,
+                    "{name} {count} in {pose:?}: a sheet read {lowest:.2} mm"
+                );
+            }
+        }
+    }
+    // Why the shipped rest sits well above the floor: at 0.30 mm the lower sheet of two M6
+    // heads side by side reads the floor, and the pair weighs light.
+    let low = small("m6-sim", 4)
+        .edited(|r| r.sensor.depression_rest_mm = 0.30)
+        .expect("0.30 mm rest");
+    let (load, lowest) = weighed(&low, 2, GraspPose::HeadHorizontal);
+    assert_eq!(lowest, low.sensor().depression_min_mm);
+    assert!(load < 1.8, "weighed {load:.2} bolts");
 }
