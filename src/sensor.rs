@@ -52,6 +52,11 @@ impl Sample {
     pub fn is_saturated(&self, channel: usize) -> bool {
         self.saturated & (1 << channel) != 0
     }
+
+    /// d1 or d2 at an end of its range: [`Self::d_sum`] is then not the sheets' deflection.
+    pub fn d_saturated(&self) -> bool {
+        self.is_saturated(4) || self.is_saturated(5)
+    }
 }
 
 /// The physical deflection of one finger's compliant sheet (what the sim measures).

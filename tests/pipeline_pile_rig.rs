@@ -491,6 +491,31 @@ fn sheets_carrying_more_than_one_bolt_drop_back_and_retry() {
     let loads: Vec<_> = out.attempts.iter().filter_map(|a| a.load_bolts).collect();
     assert!(!loads.is_empty());
     assert!(loads.iter().all(|l| (0.5..=1.5).contains(l)), "{loads:?}");
+    assert!(out.attempts.iter().all(|a| !a.load_saturated));
+    // A rest just above the sensor's floor (d_ref shifted to keep the press): the loaded
+    // sheets clip, the grasps weigh light, and the record says why.
+    let s = on.sensor();
+    let rest = s.depression_min_mm + 0.02;
+    let shift = 2.0 * (s.depression_rest_mm - rest);
+    let low = on
+        .edited(|r| {
+            r.sensor.depression_rest_mm = rest;
+            r.control.d_ref_mm -= shift;
+        })
+        .unwrap();
+    let (out, _) = run(&mut PileRig::new(&low), &low, 3);
+    let weighed: Vec<_> = out
+        .attempts
+        .iter()
+        .filter(|a| a.load_bolts.is_some())
+        .collect();
+    assert!(!weighed.is_empty());
+    assert!(
+        weighed
+            .iter()
+            .all(|a| a.load_saturated && a.load_bolts.unwrap() < 0.5),
+        "{weighed:?}"
+    );
 }
 
 /// The pile rig's estimator with a fixed evidence for every trace.

@@ -35,6 +35,7 @@ fn attempt(outcome: AttemptOutcome, close: &[f64]) -> Attempt {
         evidence: None,
         straddled: false,
         load_bolts: None,
+        load_saturated: false,
     }
 }
 

@@ -143,6 +143,9 @@ pub struct Summary {
     /// … of which, by the ground truth after the lift, fewer than two bolts were held.
     #[serde(default)]
     pub too_heavy_not_many: u64,
+    /// Weighings at check 2 with a sheet at an end of the sensor's d range (they read light).
+    #[serde(default)]
+    pub weighed_saturated: u64,
     /// Attempts whose first close met on air and closed again from the straddle width …
     #[serde(default)]
     pub straddled: u64,
@@ -209,6 +212,7 @@ impl Tally {
                 s.too_heavy += 1;
                 s.too_heavy_not_many += u64::from(a.held_after_lift.is_some_and(|h| h < 2));
             }
+            s.weighed_saturated += u64::from(a.load_saturated);
             if a.straddled {
                 s.straddled += 1;
                 s.straddled_held += u64::from(a.outcome == Some(AttemptOutcome::Held));
@@ -372,6 +376,12 @@ impl Summary {
                 self.too_heavy, self.too_heavy_not_many
             ));
         }
+        if self.weighed_saturated > 0 {
+            out.push_str(&format!(
+                "  weighed with a sheet at the end of the sensor's d range (reads light): {}\n",
+                self.weighed_saturated
+            ));
+        }
         if self.unfamiliar > 0 {
             out.push_str(&format!(
                 "  dropped back as unlike the training set: {} ({} held exactly one)\n",
@@ -437,6 +447,7 @@ mod tests {
                     evidence: None,
                     straddled: false,
                     load_bolts: None,
+                    load_saturated: false,
                 })
                 .collect(),
             placed_true: Some(placed),
@@ -564,6 +575,20 @@ mod tests {
                 .contains("heavier than one bolt: 2 (1 held fewer than two)")
         );
         assert!(!summarize(&o[1..1]).to_text("M6").contains("heavier"));
+    }
+
+    #[test]
+    fn weighings_with_a_sheet_at_the_end_of_its_range_are_counted() {
+        let mut o = [outcome(10.0, 1, &[(1, 2), (1, 1), (1, 1)])];
+        o[0].attempts[0].load_saturated = true;
+        o[0].attempts[2].load_saturated = true;
+        let s = summarize(&o);
+        assert_eq!(s.weighed_saturated, 2);
+        assert!(
+            s.to_text("M6")
+                .contains("end of the sensor's d range (reads light): 2")
+        );
+        assert!(!summarize(&o[1..1]).to_text("M6").contains("d range"));
     }
 
     #[test]

@@ -314,6 +314,10 @@ pub struct Attempt {
     /// The weight the sheets carried at check 2, in bolts (`grasp.max_load_bolts` set).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub load_bolts: Option<f64>,
+    /// A sheet read an end of the sensor's d range during that weighing, so `load_bolts` is
+    /// not the weight: a sheet held at the floor reads less stretch than it bears.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub load_saturated: bool,
 }
 
 /// Decimation of [`Attempt::close_sum_mm`]: every 2nd sample (10 ms at 200 Hz).

@@ -31,6 +31,7 @@ pub fn attempt(xy: [f64; 2], outcome: AttemptOutcome, estimate: Option<(u32, u32
         evidence: None,
         straddled: false,
         load_bolts: None,
+        load_saturated: false,
     }
 }
 

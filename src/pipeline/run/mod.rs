@@ -21,6 +21,7 @@ mod moves;
 mod place;
 mod seat;
 
+use moves::Weighing;
 use place::GripWatch;
 use seat::{Closed, Seated};
 
@@ -243,6 +244,7 @@ impl Runner<'_> {
             evidence: None,
             straddled: false,
             load_bolts: None,
+            load_saturated: false,
         });
         let attempt = self.attempt;
         self.m.emit(Event::AttemptStarted { attempt, start });
@@ -329,7 +331,7 @@ impl Runner<'_> {
         self.line(lifted, g.lift_speed_mm_s)?;
         // Check 2 at the top of the lift, where the move-and-stop would begin: a grasp already
         // lost is dropped back here instead of being carried to the move-and-stop start.
-        let (before_move, d_sum) = self.check_weighing(2)?;
+        let (before_move, weighing) = self.check_weighing(2)?;
         let checks = GraspChecks {
             after_close,
             before_move,
@@ -367,8 +369,9 @@ impl Runner<'_> {
         // bolt weigh two.
         if let Some(max) = g.max_load_bolts {
             let rest = self.p.sensor().depression_rest_mm;
-            let load = (2.0 * rest - d_sum) / self.p.bolt_load_mm();
+            let load = (2.0 * rest - weighing.mean_d_sum_mm) / self.p.bolt_load_mm();
             self.current().load_bolts = Some((load * 100.0).round() / 100.0);
+            self.current().load_saturated = weighing.d_saturated;
             if load > max {
                 self.drop_back(true)?;
                 return self.end(outcome, RetryReason::TooHeavy);
@@ -405,9 +408,9 @@ impl Runner<'_> {
         self.check_weighing(which).map(|(l2, _)| l2)
     }
 
-    /// [`Self::check`], also returning the mean d1 + d2 over its hold, mm.
-    fn check_weighing(&mut self, which: u8) -> Result<(f64, f64), Halt> {
-        let (s, d_sum) = self.hold_weighing(SETTLE_S)?;
+    /// [`Self::check`], also weighing what the sheets carry over its hold.
+    fn check_weighing(&mut self, which: u8) -> Result<(f64, Weighing), Halt> {
+        let (s, weighing) = self.hold_weighing(SETTLE_S)?;
         let l2 = l2_norm(&s);
         let threshold = self.p.grasp().l2_threshold;
         self.m.emit(Event::GraspCheck {
@@ -415,7 +418,7 @@ impl Runner<'_> {
             l2,
             threshold,
         });
-        Ok((l2, d_sum))
+        Ok((l2, weighing))
     }
 
     /// Open over the pick bin (the hand is above it whenever a grasp is rejected). A grasp

@@ -8,6 +8,15 @@ use crate::pose::Pose;
 use crate::rig::{Gripper, SensorStream};
 use crate::sensor::Sample;
 
+/// What a still hold read of the sheets' d springs.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Weighing {
+    /// Mean of d1 + d2 over the hold, mm.
+    pub mean_d_sum_mm: f64,
+    /// A sheet read an end of the sensor's d range in the hold: the mean is not its stretch.
+    pub d_saturated: bool,
+}
+
 impl Runner<'_> {
     /// The ramps of every move that may carry a bolt: the move-and-stop's own, so nothing held
     /// is shaken harder in transit than by the measured move itself.
@@ -24,15 +33,16 @@ impl Runner<'_> {
         self.hold_weighing(seconds).map(|(s, _)| s)
     }
 
-    /// [`Self::hold`], also returning the mean of d1 + d2 over the samples it read, mm.
-    pub(super) fn hold_weighing(&mut self, seconds: f64) -> Result<(Sample, f64), Halt> {
+    /// [`Self::hold`], also weighing what the sheets carry over the samples it read.
+    pub(super) fn hold_weighing(&mut self, seconds: f64) -> Result<(Sample, Weighing), Halt> {
         let period = self.p.period_s();
         let mut last = None;
-        let (mut sum, mut n) = (0.0, 0u32);
+        let (mut sum, mut n, mut saturated) = (0.0, 0u32, false);
         dwell(&mut self.m, seconds, period, &mut |s| {
             last = Some(*s);
             sum += s.d_sum();
             n += 1;
+            saturated |= s.d_saturated();
         })?;
         match last {
             Some(s) => self.last = s,
@@ -41,8 +51,18 @@ impl Runner<'_> {
             }
         }
         let s = self.last;
-        let mean = if n > 0 { sum / f64::from(n) } else { s.d_sum() };
-        Ok((s, mean))
+        let weighing = if n > 0 {
+            Weighing {
+                mean_d_sum_mm: sum / f64::from(n),
+                d_saturated: saturated,
+            }
+        } else {
+            Weighing {
+                mean_d_sum_mm: s.d_sum(),
+                d_saturated: s.d_saturated(),
+            }
+        };
+        Ok((s, weighing))
     }
 
     /// A straight move at `speed_mm_s` (within the safety limit), every sample metered.
