@@ -51,16 +51,10 @@ impl Runner<'_> {
             }
         }
         let s = self.last;
-        let weighing = if n > 0 {
-            Weighing {
-                mean_d_sum_mm: sum / f64::from(n),
-                d_saturated: saturated,
-            }
-        } else {
-            Weighing {
-                mean_d_sum_mm: s.d_sum(),
-                d_saturated: s.d_saturated(),
-            }
+        // A hold shorter than one sample weighs the sample after it.
+        let weighing = Weighing {
+            mean_d_sum_mm: if n > 0 { sum / f64::from(n) } else { s.d_sum() },
+            d_saturated: if n > 0 { saturated } else { s.d_saturated() },
         };
         Ok((s, weighing))
     }
