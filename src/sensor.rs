@@ -53,7 +53,8 @@ impl Sample {
         self.saturated & (1 << channel) != 0
     }
 
-    /// d1 or d2 at an end of its range: [`Self::d_sum`] is then not the sheets' deflection.
+    /// d1 or d2 (channels 4 and 5 of [`CHANNELS`]) at an end of its range: [`Self::d_sum`] is
+    /// then not the sheets' deflection.
     pub fn d_saturated(&self) -> bool {
         self.is_saturated(4) || self.is_saturated(5)
     }
