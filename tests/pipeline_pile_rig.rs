@@ -431,8 +431,8 @@ fn retries_start_their_descent_just_above_the_highest_contact() {
     assert!(lowered > 0, "no retry started below the approach height");
 }
 
-/// Over `seeds` 5-DoF tasks on the pile rig: doubles placed, grasps holding two or more after the lift, and grasps
-/// dropped back for `reason` (each asserted to hold two or more).
+/// Over `seeds` 5-DoF tasks on the pile rig: doubles placed, grasps holding two or more after
+/// the lift, and grasps dropped back for `reason` (each asserted to hold two or more).
 fn doubles_and_dropped(p: &Profile, seeds: u64, reason: RetryReason) -> (u32, u32, u32) {
     let (mut placed_many, mut held_many, mut dropped) = (0, 0, 0);
     for seed in 0..seeds {
