@@ -36,6 +36,7 @@ fn attempt(outcome: AttemptOutcome, close: &[f64]) -> Attempt {
         straddled: false,
         load_bolts: None,
         load_saturated: false,
+        dropped_outside: 0,
     }
 }
 

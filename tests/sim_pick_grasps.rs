@@ -8,7 +8,7 @@ use common::*;
 use ffpick::counting::{CountEstimate, CountEstimator};
 use ffpick::estimate::features::{FeatureExtractor, FeatureSpec};
 use ffpick::movestop::move_and_stop;
-use ffpick::pipeline::run_task;
+use ffpick::pipeline::{RetryReason, run_task};
 use ffpick::profile::Profile;
 use ffpick::rig::{Arm, GraspPose, Gripper, GroundTruth, Rig, SensorStream};
 use ffpick::sim::SimRig;
@@ -193,4 +193,23 @@ fn staged_grasps_cover_the_contact_heights_of_blind_picks() {
         slo <= median + 2.0 && shi >= median,
         "staged {slo:.2}..{shi:.2} mm does not reach picks (median {median:.2} of {plo:.2}..{phi:.2} mm)"
     );
+}
+
+#[test]
+fn grasps_the_count_rejects_are_dropped_back_into_the_pile() {
+    // Every grasp that reaches the move-and-stop is dropped back after it, from the far end of
+    // the move. Opened there, a bolt fell on the bin's rim or beyond it about every other time.
+    let p = profile("m6-sim");
+    let mut rig = SimRig::new(&p).expect("rig");
+    let stop = AtomicBool::new(false);
+    let est = AlwaysTwo(Arc::new(Mutex::new(None)));
+    let mut rejected = 0;
+    for t in 0..2 {
+        let o = run_task(&mut rig, &p, Some(&est), 2000 + t, &stop, &mut |_| {}).expect("task");
+        for a in &o.attempts {
+            rejected += u32::from(a.retry == Some(RetryReason::CountNotOne));
+            assert_eq!(a.dropped_outside, 0, "task {t}: {a:?}");
+        }
+    }
+    assert!(rejected >= 6, "only {rejected} grasps reached the count");
 }

@@ -4,6 +4,7 @@
 
 use crate::pipeline::{AttemptOutcome, RetryReason, TaskEnd, TaskOutcome};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// Tasks by how many bolts really landed in the output bin.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -161,6 +162,10 @@ pub struct Summary {
     /// … with its axis above the lower fingertip bottom (so it could be pinched across its middle).
     #[serde(default)]
     pub bolt_above_tips: Outcomes,
+    /// Bolts that came to lie outside both bins (sim), by how the attempt that spilled them
+    /// ended (a retry reason, or "placed").
+    #[serde(default)]
+    pub dropped_outside: BTreeMap<String, u64>,
 }
 
 pub fn summarize<'a>(outcomes: impl IntoIterator<Item = &'a TaskOutcome>) -> Summary {
@@ -213,6 +218,11 @@ impl Tally {
                 s.too_heavy_not_many += u64::from(a.held_after_lift.is_some_and(|h| h < 2));
             }
             s.weighed_saturated += u64::from(a.load_saturated);
+            if a.dropped_outside > 0 {
+                let how = a.retry.map_or("placed", RetryReason::name);
+                *s.dropped_outside.entry(how.to_string()).or_default() +=
+                    u64::from(a.dropped_outside);
+            }
             if a.straddled {
                 s.straddled += 1;
                 s.straddled_held += u64::from(a.outcome == Some(AttemptOutcome::Held));
@@ -382,6 +392,18 @@ impl Summary {
                 self.weighed_saturated
             ));
         }
+        let dropped: u64 = self.dropped_outside.values().sum();
+        if dropped > 0 {
+            let by: Vec<String> = self
+                .dropped_outside
+                .iter()
+                .map(|(how, n)| format!("{how} {n}"))
+                .collect();
+            out.push_str(&format!(
+                "  bolts spilled outside both bins (sim): {dropped} ({})\n",
+                by.join(", ")
+            ));
+        }
         if self.unfamiliar > 0 {
             out.push_str(&format!(
                 "  dropped back as unlike the training set: {} ({} held exactly one)\n",
@@ -448,6 +470,7 @@ mod tests {
                     straddled: false,
                     load_bolts: None,
                     load_saturated: false,
+                    dropped_outside: 0,
                 })
                 .collect(),
             placed_true: Some(placed),
@@ -589,6 +612,22 @@ mod tests {
                 .contains("end of the sensor's d range (reads light): 2")
         );
         assert!(!summarize(&o[1..1]).to_text("M6").contains("d range"));
+    }
+
+    #[test]
+    fn bolts_spilled_outside_the_bins_are_counted_by_how_the_attempt_ended() {
+        let mut o = [outcome(10.0, 1, &[(1, 2), (1, 1), (1, 1)])];
+        o[0].attempts[0].retry = Some(RetryReason::CountNotOne);
+        o[0].attempts[0].dropped_outside = 2;
+        o[0].attempts[1].retry = Some(RetryReason::LostInMoveStop);
+        o[0].attempts[1].dropped_outside = 1;
+        o[0].attempts[2].dropped_outside = 1;
+        let s = summarize(&o);
+        assert_eq!(s.dropped_outside.values().sum::<u64>(), 4);
+        assert!(s.to_text("M6").contains(
+            "outside both bins (sim): 4 (count not one 2, lost in move-stop 1, placed 1)"
+        ));
+        assert!(!summarize(&o[1..1]).to_text("M6").contains("outside both"));
     }
 
     #[test]

@@ -82,8 +82,10 @@ pub fn clamp_to_workspace(profile: &Profile, p: Pose) -> Pose {
     }
 }
 
-/// The move-and-stop runs over the pick bin, centred on it (a bolt shaken loose falls back into
-/// the bin), at height `z`, upright, along the profile's hand axis.
+/// The move-and-stop runs over the pick bin, centred on it, at height `z`, upright, along the
+/// profile's hand axis. A bolt it shakes loose falls back into the bin unless the path is longer
+/// than the bin: the sim's 100 mm over 90 mm ends 5 mm beyond each wall, and a bolt let go at
+/// either end can fall on the table (records count it as `dropped_outside`).
 pub fn move_stop_start(profile: &Profile, z: f64) -> Pose {
     let bin = &profile.rig().bin;
     let half = profile.move_stop().distance_mm / 2.0;
@@ -102,13 +104,13 @@ pub fn move_stop_start(profile: &Profile, z: f64) -> Pose {
     }
 }
 
-/// Over the centre of a bin at height `z`, upright.
 /// Whether base-frame (x, y) lies over `bin`, at least `margin` inside its walls.
 pub fn inside_bin(bin: &BinSection, x: f64, y: f64, margin: f64) -> bool {
     let (u, v) = to_bin(bin, x, y);
     u.abs() <= bin.size_mm[0] / 2.0 - margin && v.abs() <= bin.size_mm[1] / 2.0 - margin
 }
 
+/// Over the centre of a bin at height `z`, upright.
 pub fn over_bin(bin: &BinSection, z: f64) -> Pose {
     Pose {
         x: bin.center_mm[0],

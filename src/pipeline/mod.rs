@@ -99,6 +99,23 @@ pub enum RetryReason {
     TooHeavy,
 }
 
+impl RetryReason {
+    pub fn name(self) -> &'static str {
+        match self {
+            RetryReason::NoContact => "no contact",
+            RetryReason::NotGrasped => "not grasped",
+            RetryReason::CountNotOne => "count not one",
+            RetryReason::FeedbackTimeout => "feedback timeout",
+            RetryReason::RodeOver => "rode over",
+            RetryReason::LostInMoveStop => "lost in move-stop",
+            RetryReason::LostInTransport => "lost in transport",
+            RetryReason::TooWide => "too wide",
+            RetryReason::Unfamiliar => "unfamiliar",
+            RetryReason::TooHeavy => "too heavy",
+        }
+    }
+}
+
 /// Why an attempt ended the way it did, from what the pipeline measured (plus, in the sim, what
 /// the ground truth says is held after the lift, in [`Attempt::held_after_lift`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -318,6 +335,14 @@ pub struct Attempt {
     /// not the weight: a sheet held at the floor reads less stretch than it bears.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub load_saturated: bool,
+    /// Bolts that came to lie outside both bins during this attempt, on the table (sim only):
+    /// what a drop-back or a bolt shaken loose spilled.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub dropped_outside: u32,
+}
+
+fn is_zero(n: &u32) -> bool {
+    *n == 0
 }
 
 /// Decimation of [`Attempt::close_sum_mm`]: every 2nd sample (10 ms at 200 Hz).

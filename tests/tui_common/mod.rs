@@ -32,6 +32,7 @@ pub fn attempt(xy: [f64; 2], outcome: AttemptOutcome, estimate: Option<(u32, u32
         straddled: false,
         load_bolts: None,
         load_saturated: false,
+        dropped_outside: 0,
     }
 }
 

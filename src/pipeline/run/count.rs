@@ -56,7 +56,7 @@ impl Runner<'_> {
         }
         self.m.emit(Event::Estimate { estimate });
         if after_move_stop <= self.p.grasp().l2_threshold {
-            self.drop_back(false)?;
+            self.drop_back_into_the_pile(false)?;
             return self.end(outcome, RetryReason::LostInMoveStop).map(Some);
         }
         // Far from every training sample the machines fall back to their offsets, which vote
@@ -64,11 +64,11 @@ impl Runner<'_> {
         if let (Some(min), Some(e)) = (self.p.estimator().min_evidence, evidence)
             && e < min
         {
-            self.drop_back(true)?;
+            self.drop_back_into_the_pile(true)?;
             return self.end(outcome, RetryReason::Unfamiliar).map(Some);
         }
         if estimate.count != 1 {
-            self.drop_back(true)?;
+            self.drop_back_into_the_pile(true)?;
             return self.end(outcome, RetryReason::CountNotOne).map(Some);
         }
         Ok(None)

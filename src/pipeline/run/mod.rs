@@ -1,7 +1,7 @@
 //! The state machine itself. Every rig call goes through [`Meter`] (rig time, live sample events,
 //! budget and stop).
 
-use super::geometry::random_start;
+use super::geometry::{over_bin, random_start};
 use super::meter::Meter;
 use super::{
     Attempt, AttemptOutcome, Event, Phase, PhaseTimes, PipelineError, RetryReason, TaskEnd,
@@ -82,6 +82,7 @@ pub fn run_task(
         reseat: false,
         watch: None,
         top_contact_z: None,
+        outside_seen: truth0.map(|t| t.lost),
     };
     let end = match run.run() {
         Ok(end) => end,
@@ -98,6 +99,7 @@ pub fn run_task(
         Err(Halt::Estimator(e)) => return Err(PipelineError::Estimator(e)),
     };
     run.close_phase();
+    run.note_dropped_outside();
     let time_s = run.m.elapsed();
     let placed_true = match (truth0, run.m.inner.ground_truth()) {
         (Some(a), Some(b)) => Some(b.in_output_bin.saturating_sub(a.in_output_bin)),
@@ -157,6 +159,8 @@ struct Runner<'a> {
     watch: Option<GripWatch>,
     /// Highest hand z at a first contact so far in this task: the pile's top, as far as known.
     top_contact_z: Option<f64>,
+    /// Bolts outside both bins when last counted (sim only).
+    outside_seen: Option<u32>,
 }
 
 impl Runner<'_> {
@@ -178,6 +182,19 @@ impl Runner<'_> {
             }
         }
         Ok(TaskEnd::AttemptsExhausted)
+    }
+
+    /// Charge the bolts that came to lie outside both bins since the last count to the attempt
+    /// before: read as the next attempt begins (or the task ends), when what it spilled has
+    /// landed.
+    fn note_dropped_outside(&mut self) {
+        let Some(now) = self.m.ground_truth().map(|t| t.lost) else {
+            return;
+        };
+        let before = self.outside_seen.replace(now).unwrap_or(now);
+        if let Some(a) = self.attempts.last_mut() {
+            a.dropped_outside += now.saturating_sub(before);
+        }
     }
 
     fn current(&mut self) -> &mut Attempt {
@@ -212,6 +229,7 @@ impl Runner<'_> {
     fn attempt_once(&mut self) -> Result<AttemptEnd, Halt> {
         // After a ride-over the tips are still in the pile: seat again where they are.
         let reseat = std::mem::take(&mut self.reseat);
+        self.note_dropped_outside();
         let start = if reseat {
             self.cmd
         } else {
@@ -245,6 +263,7 @@ impl Runner<'_> {
             straddled: false,
             load_bolts: None,
             load_saturated: false,
+            dropped_outside: 0,
         });
         let attempt = self.attempt;
         self.m.emit(Event::AttemptStarted { attempt, start });
@@ -421,8 +440,9 @@ impl Runner<'_> {
         Ok((l2, weighing))
     }
 
-    /// Open over the pick bin (the hand is above it whenever a grasp is rejected). A grasp
-    /// that the checks found empty opens without waiting for anything to fall.
+    /// Open where the hand is, over the pick bin (wherever a grasp is rejected before the
+    /// move-and-stop). A grasp that the checks found empty opens without waiting for anything to
+    /// fall.
     fn drop_back(&mut self, release: bool) -> Result<(), Halt> {
         self.enter(Phase::DropBack);
         self.open()?;
@@ -430,5 +450,14 @@ impl Runner<'_> {
             self.hold(RELEASE_S)?;
         }
         Ok(())
+    }
+
+    /// [`Self::drop_back`] over the middle of the pick bin: the move-and-stop ends near a wall
+    /// (or beyond one), where a bolt let go could land on the rim or the table.
+    fn drop_back_into_the_pile(&mut self, release: bool) -> Result<(), Halt> {
+        self.enter(Phase::DropBack);
+        let over = over_bin(&self.p.rig().bin, self.cmd.z);
+        self.transit(over)?;
+        self.drop_back(release)
     }
 }
