@@ -72,6 +72,18 @@ fn every_bad_profile_is_rejected_naming_its_key() {
 }
 
 #[test]
+fn check_notes_a_move_and_stop_longer_than_the_pick_bin() {
+    // The sim's 100 mm move over its 90 mm bin, tips 10 mm along the move.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("profiles/m6-sim.toml");
+    let (ok, stdout, stderr) = check(&path);
+    assert!(ok, "{stderr}");
+    assert!(
+        stdout.contains("# note: at the ends of the move-and-stop (move_stop.distance_mm) the fingertips pass 10.0 mm beyond the walls of the pick bin (rig.bin.size_mm)"),
+        "{stdout}"
+    );
+}
+
+#[test]
 fn missing_file_is_a_clear_error() {
     let (ok, _, stderr) = check(Path::new("profiles/nope.toml"));
     assert!(!ok && stderr.contains("profiles/nope.toml"), "{stderr}");

@@ -18,6 +18,14 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             args.profile.display(),
             profile.hash()
         );
+        let overhang = ffpick::pipeline::move_stop_overhang_mm(&profile);
+        if overhang > 0.0 {
+            println!(
+                "# note: at the ends of the move-and-stop (move_stop.distance_mm) the fingertips \
+                 pass {overhang:.1} mm beyond the walls of the pick bin (rig.bin.size_mm): a bolt \
+                 the move shakes loose there can fall outside the bin"
+            );
+        }
         print!("{}", profile.to_toml());
     }
     Ok(ExitCode::SUCCESS)

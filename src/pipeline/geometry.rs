@@ -84,8 +84,9 @@ pub fn clamp_to_workspace(profile: &Profile, p: Pose) -> Pose {
 
 /// The move-and-stop runs over the pick bin, centred on it, at height `z`, upright, along the
 /// profile's hand axis. A bolt it shakes loose falls back into the bin unless the path is longer
-/// than the bin: the sim's 100 mm over 90 mm ends 5 mm beyond each wall, and a bolt let go at
-/// either end can fall on the table (records count it as `dropped_outside`).
+/// than the bin: the sim's 100 mm over 90 mm ends 5 mm beyond each wall (the tips 10 mm,
+/// [`move_stop_overhang_mm`]), and a bolt let go at either end can fall on the table (records
+/// count it as `dropped_outside`).
 pub fn move_stop_start(profile: &Profile, z: f64) -> Pose {
     let bin = &profile.rig().bin;
     let half = profile.move_stop().distance_mm / 2.0;
@@ -102,6 +103,21 @@ pub fn move_stop_start(profile: &Profile, z: f64) -> Pose {
         ry: 0.0,
         rz: bin.yaw_deg,
     }
+}
+
+/// How far the fingertips pass beyond the pick bin's walls at the ends of the move-and-stop, mm
+/// (0 when the path fits): a bolt the move shakes loose there can fall outside the bin.
+pub fn move_stop_overhang_mm(profile: &Profile) -> f64 {
+    let bin = &profile.rig().bin;
+    let half = profile.move_stop().distance_mm / 2.0;
+    // The jaws are shut on what they hold: the tips' own extent along the move.
+    let (hu, hv) = margins(profile, bin, 0.0);
+    let reach = match profile.move_stop().axis {
+        Axis::X => hu,
+        Axis::Y => hv,
+    };
+    // `margins` keeps the tips 1 mm inside the walls.
+    (half - reach - 1.0).max(0.0)
 }
 
 /// Whether base-frame (x, y) lies over `bin`, at least `margin` inside its walls.
@@ -164,6 +180,18 @@ mod tests {
         assert_eq!(c.z, 0.0);
         assert_eq!(c.rx, p.control().max_tilt_deg);
         assert_eq!(c.rz, 30.0 - MAX_YAW_DEG);
+    }
+
+    #[test]
+    fn the_move_stop_overhang_is_how_far_the_tips_pass_the_walls() {
+        // 100 mm centred over a 90 mm bin, tips 10 mm along x: 50 + 5 − 45 = 10 mm beyond.
+        let p = profile();
+        assert!((move_stop_overhang_mm(&p) - 10.0).abs() < 1e-9);
+        let long = p.edited(|r| r.rig.bin.size_mm[0] = 120.0).expect("valid");
+        assert_eq!(move_stop_overhang_mm(&long), 0.0);
+        // Along y the tips are 2 mm thick either side of the grip: 50 + 2 − 35 = 17 mm.
+        let along_y = p.edited(|r| r.move_stop.axis = Axis::Y).expect("valid");
+        assert!((move_stop_overhang_mm(&along_y) - 17.0).abs() < 1e-9);
     }
 
     #[test]

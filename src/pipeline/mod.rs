@@ -10,7 +10,7 @@ mod geometry;
 mod meter;
 mod run;
 
-pub use geometry::{clamp_to_bin, move_stop_start, random_start};
+pub use geometry::{clamp_to_bin, move_stop_overhang_mm, move_stop_start, random_start};
 pub use run::run_task;
 
 use crate::counting::CountEstimate;
