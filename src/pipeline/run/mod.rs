@@ -445,11 +445,7 @@ impl Runner<'_> {
     /// fall.
     fn drop_back(&mut self, release: bool) -> Result<(), Halt> {
         self.enter(Phase::DropBack);
-        self.open()?;
-        if release {
-            self.hold(RELEASE_S)?;
-        }
-        Ok(())
+        self.open_and_release(release)
     }
 
     /// [`Self::drop_back`] over the middle of the pick bin: the move-and-stop ends near a wall
@@ -458,6 +454,14 @@ impl Runner<'_> {
         self.enter(Phase::DropBack);
         let over = over_bin(&self.p.rig().bin, self.cmd.z);
         self.transit(over)?;
-        self.drop_back(release)
+        self.open_and_release(release)
+    }
+
+    fn open_and_release(&mut self, release: bool) -> Result<(), Halt> {
+        self.open()?;
+        if release {
+            self.hold(RELEASE_S)?;
+        }
+        Ok(())
     }
 }
