@@ -10,7 +10,6 @@
 //! depends only on the settled pile and its task seed, so runs are bit-identical.
 
 pub mod bolt;
-pub mod freeze;
 pub mod hand;
 pub mod inhand;
 pub mod pile;
@@ -203,8 +202,6 @@ impl SimRig {
 
     /// Step physics for one sensor period without producing a sample (rig-internal actions).
     pub(crate) fn step_period(&mut self) {
-        let margin = freeze::margin_mm(self.object.head_diameter_mm);
-        freeze::update(&mut self.world, &self.hand, &self.pile.bolts, margin);
         for _ in 0..self.steps_per_sample {
             self.step_physics();
         }
@@ -363,5 +360,55 @@ impl Rig for SimRig {
 
     fn between_tips(&self) -> Option<BetweenTips> {
         Some(truth::between_tips(self))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rapier3d::prelude::Vector;
+
+    /// Every pile bolt is live physics wherever the hand is. Turning bolts away from the
+    /// fingertips into fixed bodies (a speed measure this sim once took) pinned whatever a lifted
+    /// bolt had to push aside beyond the tips, and on a deep M3 pile most lifts then lost their
+    /// bolt: the bolt farthest from the hand must still move when knocked.
+    #[test]
+    fn a_pile_bolt_far_from_the_hand_still_moves_when_knocked() {
+        let p = Profile::load(concat!(env!("CARGO_MANIFEST_DIR"), "/profiles/m3-sim.toml"))
+            .unwrap()
+            .edited(|r| r.rig.sim.as_mut().unwrap().bolts = 20)
+            .unwrap();
+        let mut rig = SimRig::new(&p).unwrap();
+        rig.begin_task(7).unwrap();
+        let hand = rig.hand().pos;
+        let far = *rig
+            .bolt_handles()
+            .iter()
+            .max_by(|&&a, &&b| {
+                let d = |h: RigidBodyHandle| {
+                    (world::vec_from(rig.world().bodies[h].translation()) - hand).norm()
+                };
+                d(a).total_cmp(&d(b))
+            })
+            .unwrap();
+        for _ in 0..10 {
+            rig.next_sample().unwrap();
+        }
+        let before = world::vec_from(rig.world().bodies[far].translation());
+        let body = &mut rig.world_mut().bodies[far];
+        assert!(
+            body.is_dynamic(),
+            "the farthest bolt is {:?}",
+            body.body_type()
+        );
+        body.set_linvel(Vector::new(0.0, 0.0, 500.0), true);
+        for _ in 0..10 {
+            rig.next_sample().unwrap();
+        }
+        let moved = (world::vec_from(rig.world().bodies[far].translation()) - before).norm();
+        assert!(
+            moved > 5.0,
+            "knocked upward at 500 mm/s, it moved {moved:.3} mm"
+        );
     }
 }
