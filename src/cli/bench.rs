@@ -81,7 +81,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         );
     }
 
-    let camp_tasks = if q { 2 } else { 20 };
+    // 60 tasks: the first 20 of campaign seed 1 average 20 s with estimation against 14 s over 200,
+    // so a 20-task sample projected a 200-task campaign 40 % too slow.
+    let camp_tasks = if q { 2 } else { 60 };
     for jobs in [1, 2] {
         let tpm = campaign_tasks_per_min(&m6, Some(&model6), camp_tasks, jobs)?;
         r.push(
