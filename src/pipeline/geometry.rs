@@ -11,11 +11,15 @@ use crate::rng::Rng;
 /// Yaw the feedback may build up about hand z, degrees.
 pub const MAX_YAW_DEG: f64 = 30.0;
 
-/// Half-extents (bin u along its x, v along its y) the TCP may use so both fingertips stay inside.
+/// How far inside the pick bin's walls the fingertips are kept, mm.
+const WALL_CLEARANCE_MM: f64 = 1.0;
+
+/// Half-extents (bin u along its x, v along its y) the TCP may use so both fingertips stay
+/// [`WALL_CLEARANCE_MM`] inside the walls.
 fn margins(profile: &Profile, bin: &BinSection, open_width: f64) -> (f64, f64) {
     let tip = profile.finger().tip_size_mm;
-    let hu = (bin.size_mm[0] / 2.0 - tip[0] / 2.0 - 1.0).max(0.0);
-    let hv = (bin.size_mm[1] / 2.0 - open_width / 2.0 - tip[1] - 1.0).max(0.0);
+    let hu = (bin.size_mm[0] / 2.0 - tip[0] / 2.0 - WALL_CLEARANCE_MM).max(0.0);
+    let hv = (bin.size_mm[1] / 2.0 - open_width / 2.0 - tip[1] - WALL_CLEARANCE_MM).max(0.0);
     (hu, hv)
 }
 
@@ -116,8 +120,8 @@ pub fn move_stop_overhang_mm(profile: &Profile) -> f64 {
         Axis::X => hu,
         Axis::Y => hv,
     };
-    // `margins` keeps the tips 1 mm inside the walls.
-    (half - reach - 1.0).max(0.0)
+    // `margins` keeps the tips that far inside the walls.
+    (half - reach - WALL_CLEARANCE_MM).max(0.0)
 }
 
 /// Whether base-frame (x, y) lies over `bin`, at least `margin` inside its walls.
