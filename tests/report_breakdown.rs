@@ -37,6 +37,7 @@ fn attempt(outcome: AttemptOutcome, close: &[f64]) -> Attempt {
         load_bolts: None,
         load_saturated: false,
         dropped_outside: 0,
+        landing_near_wall: false,
     }
 }
 

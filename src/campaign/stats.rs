@@ -166,6 +166,43 @@ pub struct Summary {
     /// ended (a retry reason, or "placed").
     #[serde(default)]
     pub dropped_outside: BTreeMap<String, u64>,
+    /// Grips found empty over the output bin, so where the bolt fell was reckoned …
+    #[serde(default)]
+    pub landings: Landings,
+    /// … of which the reckoned point lay near an output-bin wall (`landing_near_wall`).
+    #[serde(default)]
+    pub landings_near_a_wall: Landings,
+}
+
+/// Reckoned landings of bolts lost on the way, and how many the sim's truth contradicts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Landings {
+    pub reckoned: u64,
+    /// Those with ground truth (simulated rigs) …
+    pub scored: u64,
+    /// … that landed on the other side of the wall than reckoned.
+    pub wrong: u64,
+}
+
+impl Landings {
+    fn add(&mut self, wrong: Option<bool>) {
+        self.reckoned += 1;
+        if let Some(w) = wrong {
+            self.scored += 1;
+            self.wrong += u64::from(w);
+        }
+    }
+
+    fn to_text(self) -> String {
+        if self.scored == 0 {
+            self.reckoned.to_string()
+        } else {
+            format!(
+                "{} ({} wrong by the sim's truth)",
+                self.reckoned, self.wrong
+            )
+        }
+    }
 }
 
 pub fn summarize<'a>(outcomes: impl IntoIterator<Item = &'a TaskOutcome>) -> Summary {
@@ -205,9 +242,25 @@ impl Tally {
                 _ => s.placed.multiple += 1,
             }
         }
+        // Bolts in the output bin by the truth before each attempt, to tell where a lost one went.
+        let mut in_output_bin = 0;
         for a in &o.attempts {
             if let Some(out) = a.outcome {
                 s.outcomes.add(out);
+            }
+            if a.fell_at_xy.is_some() {
+                // A landing reckoned inside is placed; one reckoned outside is retried.
+                let reckoned_in = a.retry.is_none();
+                let wrong = a
+                    .true_in_output_bin
+                    .map(|n| (n > in_output_bin) != reckoned_in);
+                s.landings.add(wrong);
+                if a.landing_near_wall {
+                    s.landings_near_a_wall.add(wrong);
+                }
+            }
+            if let Some(n) = a.true_in_output_bin {
+                in_output_bin = n;
             }
             if a.retry == Some(RetryReason::TooWide) {
                 s.too_wide += 1;
@@ -404,6 +457,13 @@ impl Summary {
                 by.join(", ")
             ));
         }
+        if self.landings.reckoned > 0 {
+            out.push_str(&format!(
+                "  grips found empty over the output bin, landing reckoned: {}; near a wall, so either side: {}\n",
+                self.landings.to_text(),
+                self.landings_near_a_wall.to_text()
+            ));
+        }
         if self.unfamiliar > 0 {
             out.push_str(&format!(
                 "  dropped back as unlike the training set: {} ({} held exactly one)\n",
@@ -471,6 +531,7 @@ mod tests {
                     load_bolts: None,
                     load_saturated: false,
                     dropped_outside: 0,
+                    landing_near_wall: false,
                 })
                 .collect(),
             placed_true: Some(placed),
@@ -582,6 +643,50 @@ mod tests {
                 .contains("too wide for one bolt: 3 (1 held fewer than two)")
         );
         assert!(!summarize(&o[1..1]).to_text("M3").contains("too wide"));
+    }
+
+    #[test]
+    fn reckoned_landings_are_checked_against_the_truth_in_the_output_bin() {
+        let lost = |a: &mut Attempt, reckoned_in: bool, true_in: u32, near: bool| {
+            a.fell_at_xy = Some([250.0, 40.0]);
+            a.retry = (!reckoned_in).then_some(RetryReason::LostInTransport);
+            a.true_in_output_bin = Some(true_in);
+            a.landing_near_wall = near;
+        };
+        let mut o = [
+            outcome(10.0, 1, &[(1, 1), (1, 1), (1, 1)]),
+            outcome(10.0, 1, &[(1, 1), (1, 1)]),
+        ];
+        // Task 1: reckoned out and it landed in (wrong, near the wall), then reckoned out and
+        // nothing more landed (right, near the wall), then reckoned in and in (right).
+        lost(&mut o[0].attempts[0], false, 1, true);
+        lost(&mut o[0].attempts[1], false, 1, true);
+        lost(&mut o[0].attempts[2], true, 2, false);
+        // Task 2 starts from an empty bin again: reckoned in, nothing landed (wrong).
+        lost(&mut o[1].attempts[0], true, 0, false);
+        let s = summarize(&o);
+        let l = |reckoned, scored, wrong| Landings {
+            reckoned,
+            scored,
+            wrong,
+        };
+        assert_eq!(s.landings, l(4, 4, 2));
+        assert_eq!(s.landings_near_a_wall, l(2, 2, 1));
+        assert!(
+            s.to_text("M6").contains(
+                "landing reckoned: 4 (2 wrong by the sim's truth); near a wall, so either side: 2 (1 wrong by the sim's truth)"
+            ),
+            "{}",
+            s.to_text("M6")
+        );
+        // Without truth (the real rig) only the counts.
+        o[1].attempts[0].true_in_output_bin = None;
+        let text = summarize(&o[1..]).to_text("M6");
+        assert!(
+            text.contains("landing reckoned: 1; near a wall, so either side: 0\n"),
+            "{text}"
+        );
+        assert!(!summarize(&o[..0]).to_text("M6").contains("reckoned"));
     }
 
     #[test]

@@ -314,6 +314,10 @@ pub struct Attempt {
     /// or after the drop-back of a retry (sim only; scoring only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub true_in_output_bin: Option<u32>,
+    /// `fell_at_xy` lies within the reckoning's error of an output-bin wall, so whether that
+    /// bolt is in the bin cannot be told from the sheets.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub landing_near_wall: bool,
     /// Jaw width when check 1 was read, the tips lifted clear of the pile, mm: what the gripper
     /// closed on (absent when the jaws shut during the close, so no check 1 was read).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -33,6 +33,7 @@ pub fn attempt(xy: [f64; 2], outcome: AttemptOutcome, estimate: Option<(u32, u32
         load_bolts: None,
         load_saturated: false,
         dropped_outside: 0,
+        landing_near_wall: false,
     }
 }
 

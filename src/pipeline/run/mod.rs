@@ -264,6 +264,7 @@ impl Runner<'_> {
             load_bolts: None,
             load_saturated: false,
             dropped_outside: 0,
+            landing_near_wall: false,
         });
         let attempt = self.attempt;
         self.m.emit(Event::AttemptStarted { attempt, start });

@@ -13,6 +13,19 @@ use crate::sensor::Sample;
 /// Clearance of the fingertips above the output bin's rim when opening.
 const PLACE_CLEARANCE_MM: f64 = 5.0;
 
+/// How far the reckoned point where a lost bolt falls past the rim may be from where it really
+/// does, mm. Measured in the sim (assumption for the real rig): over 28 bolts lost in motion
+/// the reckoning erred by 10.8 mm on average along y and 12.3 mm along x, unbiased. The bolt
+/// leaves 5–60 ms after Eq. 6 reads empty and with its own velocity, pushed out by the closing
+/// jaws; neither shows in the sheets.
+const LANDING_ERROR_MM: f64 = 11.0;
+
+/// Whether a bolt reckoned to fall past the rim at `xy` may have landed on either side of a
+/// wall of `bin`: within [`LANDING_ERROR_MM`] of one, inside or out.
+fn near_a_wall(bin: &BinSection, [x, y]: [f64; 2]) -> bool {
+    inside_bin(bin, x, y, -LANDING_ERROR_MM) && !inside_bin(bin, x, y, LANDING_ERROR_MM)
+}
+
 /// Where a grip went empty for good: the hand pose at the first sample from which Eq. 6 stayed
 /// at or under the threshold, and the hand's horizontal velocity there (mm/s).
 pub(super) struct GripWatch {
@@ -101,6 +114,7 @@ impl Runner<'_> {
             let thick = self.p.object().screw_diameter_mm;
             let (inside, fell_at) = falls_into(out, &at, v, thick);
             self.current().fell_at_xy = Some(fell_at);
+            self.current().landing_near_wall = near_a_wall(out, fell_at);
             if !inside {
                 return self.retry_from_the_pick_bin(outcome);
             }
@@ -172,6 +186,26 @@ mod tests {
         assert!(!falls_into(&bin, &at, [0.0, 320.0], 6.0).0);
         // Standing still over the bin: in.
         assert!(falls_into(&bin, &at, [0.0; 2], 6.0).0);
+    }
+
+    #[test]
+    fn a_landing_within_the_reckoning_error_of_a_wall_is_near_it_on_either_side() {
+        // Walls at x 220 / 280 and y 45 / 95.
+        let bin = output_bin();
+        assert!(!near_a_wall(&bin, [250.0, 70.0]), "the middle");
+        assert!(
+            near_a_wall(&bin, [250.0, 40.7]),
+            "4.3 mm short of the near wall"
+        );
+        assert!(near_a_wall(&bin, [250.0, 50.0]), "5 mm inside it");
+        assert!(near_a_wall(&bin, [275.0, 70.0]), "5 mm inside the x wall");
+        assert!(!near_a_wall(&bin, [250.0, 56.5]), "11.5 mm inside");
+        assert!(!near_a_wall(&bin, [250.0, 33.5]), "11.5 mm short");
+        assert!(!near_a_wall(&bin, [200.0, 70.0]), "20 mm beside the bin");
+        assert!(
+            near_a_wall(&bin, [285.0, 100.0]),
+            "off a corner, within 11 mm of both walls"
+        );
     }
 
     #[test]
