@@ -15,10 +15,10 @@ const PLACE_CLEARANCE_MM: f64 = 5.0;
 
 /// How far the reckoned point where a lost bolt falls past the rim may be from where it really
 /// does, mm. Measured in the sim (assumption for the real rig): over 28 bolts lost in motion
-/// the reckoning erred by 10.8 mm on average along y and 12.3 mm along x, unbiased. The bolt
-/// leaves 5–60 ms after Eq. 6 reads empty and with its own velocity, pushed out by the closing
-/// jaws; neither shows in the sheets.
-const LANDING_ERROR_MM: f64 = 11.0;
+/// the reckoning erred by 10.8 mm on average along y and 12.3 mm along x, unbiased, and by
+/// less than 22 / 23 mm in 9 of 10. The bolt leaves 5–60 ms after Eq. 6 reads empty and with
+/// its own velocity, pushed out by the closing jaws; neither shows in the sheets.
+const LANDING_ERROR_MM: f64 = 22.0;
 
 /// Whether a bolt reckoned to fall past the rim at `xy` may have landed on either side of a
 /// wall of `bin`: within [`LANDING_ERROR_MM`] of one, inside or out.
@@ -192,19 +192,18 @@ mod tests {
     fn a_landing_within_the_reckoning_error_of_a_wall_is_near_it_on_either_side() {
         // Walls at x 220 / 280 and y 45 / 95.
         let bin = output_bin();
-        assert!(!near_a_wall(&bin, [250.0, 70.0]), "the middle");
+        let near = |x, y| near_a_wall(&bin, [x, y]);
+        assert!(!near(250.0, 70.0), "the middle");
+        assert!(near(250.0, 40.7), "4.3 mm short of the near wall");
+        assert!(near(250.0, 24.4), "20.6 mm short of it");
+        assert!(near(250.0, 66.0), "21 mm inside it");
+        assert!(near(270.0, 70.0), "10 mm inside the x wall");
+        assert!(!near(250.0, 67.5), "22.5 mm inside the near wall");
+        assert!(!near(250.0, 22.5), "22.5 mm short of it");
+        assert!(!near(190.0, 70.0), "30 mm beside the bin");
         assert!(
-            near_a_wall(&bin, [250.0, 40.7]),
-            "4.3 mm short of the near wall"
-        );
-        assert!(near_a_wall(&bin, [250.0, 50.0]), "5 mm inside it");
-        assert!(near_a_wall(&bin, [275.0, 70.0]), "5 mm inside the x wall");
-        assert!(!near_a_wall(&bin, [250.0, 56.5]), "11.5 mm inside");
-        assert!(!near_a_wall(&bin, [250.0, 33.5]), "11.5 mm short");
-        assert!(!near_a_wall(&bin, [200.0, 70.0]), "20 mm beside the bin");
-        assert!(
-            near_a_wall(&bin, [285.0, 100.0]),
-            "off a corner, within 11 mm of both walls"
+            near(295.0, 110.0),
+            "off a corner, within 22 mm of both walls"
         );
     }
 
