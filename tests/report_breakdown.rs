@@ -18,26 +18,11 @@ fn attempt(outcome: AttemptOutcome, close: &[f64]) -> Attempt {
         start_xy: [250.0, -60.0],
         contact_s: outcome.had_contact().then_some(1.0),
         converged: true,
-        checks: None,
         grasped: outcome == Held,
-        estimate: None,
-        true_held: None,
-        retry: None,
         outcome: Some(outcome),
         held_after_lift: Some(u32::from(outcome == Held)),
         close_sum_mm: close.to_vec(),
-        remeasure: None,
-        emptied_at_xy: None,
-        fell_at_xy: None,
-        true_in_output_bin: None,
-        grip_width_mm: None,
-        between_tips: None,
-        evidence: None,
-        straddled: false,
-        load_bolts: None,
-        load_saturated: false,
-        dropped_outside: 0,
-        landing_near_wall: false,
+        ..Attempt::default()
     }
 }
 

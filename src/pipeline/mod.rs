@@ -275,7 +275,7 @@ pub enum TaskEnd {
 }
 
 /// One pick attempt as recorded.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Attempt {
     /// Hand x, y of the random start point (base frame, mm).
     pub start_xy: [f64; 2],

@@ -11,29 +11,15 @@ pub fn attempt(xy: [f64; 2], outcome: AttemptOutcome, estimate: Option<(u32, u32
         start_xy: xy,
         contact_s: outcome.had_contact().then_some(1.0),
         converged: held,
-        checks: None,
         grasped: held,
         estimate: estimate.map(|(count, _)| CountEstimate {
             count,
             votes: [0; 3],
         }),
         true_held: estimate.map(|(_, t)| t),
-        retry: None,
         outcome: Some(outcome),
         held_after_lift: Some(u32::from(held)),
-        close_sum_mm: Vec::new(),
-        remeasure: None,
-        emptied_at_xy: None,
-        fell_at_xy: None,
-        true_in_output_bin: None,
-        grip_width_mm: None,
-        between_tips: None,
-        evidence: None,
-        straddled: false,
-        load_bolts: None,
-        load_saturated: false,
-        dropped_outside: 0,
-        landing_near_wall: false,
+        ..Attempt::default()
     }
 }
 

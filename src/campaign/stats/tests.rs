@@ -13,31 +13,16 @@ fn outcome(time_s: f64, placed: u32, est: &[(u32, u32)]) -> TaskOutcome {
             .iter()
             .map(|&(e, t)| Attempt {
                 start_xy: [0.0, 0.0],
-                contact_s: None,
                 converged: true,
-                checks: None,
                 grasped: true,
                 estimate: Some(CountEstimate {
                     count: e,
                     votes: [0; 3],
                 }),
                 true_held: Some(t),
-                retry: None,
                 outcome: Some(AttemptOutcome::Held),
                 held_after_lift: Some(t),
-                close_sum_mm: Vec::new(),
-                remeasure: None,
-                emptied_at_xy: None,
-                fell_at_xy: None,
-                true_in_output_bin: None,
-                grip_width_mm: None,
-                between_tips: None,
-                evidence: None,
-                straddled: false,
-                load_bolts: None,
-                load_saturated: false,
-                dropped_outside: 0,
-                landing_near_wall: false,
+                ..Attempt::default()
             })
             .collect(),
         placed_true: Some(placed),

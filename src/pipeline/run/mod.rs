@@ -243,28 +243,7 @@ impl Runner<'_> {
         };
         self.attempts.push(Attempt {
             start_xy: [start.x, start.y],
-            contact_s: None,
-            converged: false,
-            checks: None,
-            grasped: false,
-            estimate: None,
-            true_held: None,
-            retry: None,
-            outcome: None,
-            held_after_lift: None,
-            close_sum_mm: Vec::new(),
-            remeasure: None,
-            emptied_at_xy: None,
-            fell_at_xy: None,
-            true_in_output_bin: None,
-            grip_width_mm: None,
-            between_tips: None,
-            evidence: None,
-            straddled: false,
-            load_bolts: None,
-            load_saturated: false,
-            dropped_outside: 0,
-            landing_near_wall: false,
+            ..Attempt::default()
         });
         let attempt = self.attempt;
         self.m.emit(Event::AttemptStarted { attempt, start });
