@@ -82,8 +82,12 @@ fn lift_seconds(p: &Profile, seed: u64) -> Vec<(Option<AttemptOutcome>, f64)> {
 
 #[test]
 fn a_close_waits_for_a_tip_over_a_hole_no_longer_than_its_pause_budget() {
+    // One close per attempt: a straddle after a close on air would add a second to its time.
     let unbounded = small_campaign("m6-sim", 1, false)
-        .edited(|r| r.grasp.close_pause_s = None)
+        .edited(|r| {
+            r.grasp.close_pause_s = None;
+            r.grasp.straddle_width_mm = None;
+        })
         .unwrap();
     let bounded = unbounded
         .edited(|r| r.grasp.close_pause_s = Some(0.2))
