@@ -82,11 +82,12 @@ fn lift_seconds(p: &Profile, seed: u64) -> Vec<(Option<AttemptOutcome>, f64)> {
 
 #[test]
 fn a_close_waits_for_a_tip_over_a_hole_no_longer_than_its_pause_budget() {
-    // One close per attempt: a straddle after a close on air would add a second to its time.
+    // One close per attempt: a straddle after a close on air or a shut lift would add another.
     let unbounded = small_campaign("m6-sim", 1, false)
         .edited(|r| {
             r.grasp.close_pause_s = None;
             r.grasp.straddle_width_mm = None;
+            r.grasp.straddle_after_lift_shut = false;
         })
         .unwrap();
     let bounded = unbounded

@@ -284,6 +284,8 @@ struct FrictionHeldJaws {
     open_width: f64,
     grip_z: Option<f64>,
     lifts: Vec<(f64, f64)>,
+    /// Every width the jaws were opened to, with the set-point z at the time.
+    opened: Vec<(f64, f64)>,
 }
 
 impl FrictionHeldJaws {
@@ -329,6 +331,7 @@ impl Gripper for FrictionHeldJaws {
         if width_mm >= self.open_width {
             self.grip_z = None;
         }
+        self.opened.push((width_mm, self.rig.pose().z));
         self.rig.open_to(width_mm, speed_mm_s)
     }
     fn jaw_width(&self) -> f64 {
@@ -344,18 +347,27 @@ impl Rig for FrictionHeldJaws {
     ffpick::forward_rig!(self.rig => Rig);
 }
 
-#[test]
-fn jaws_that_shut_on_the_way_up_end_the_check_lift_there() {
-    let p = small_campaign("m6-sim", 1, false);
-    assert!(p.grasp().check_lift_mm > 10.0);
-    let mut lifted = 0;
-    for seed in 0..3 {
-        let mut rig = FrictionHeldJaws {
-            rig: PileRig::new(&p),
+impl FrictionHeldJaws {
+    fn new(p: &Profile) -> FrictionHeldJaws {
+        FrictionHeldJaws {
+            rig: PileRig::new(p),
             open_width: p.grasp().open_width_mm,
             grip_z: None,
             lifts: vec![],
-        };
+            opened: vec![],
+        }
+    }
+}
+
+#[test]
+fn jaws_that_shut_on_the_way_up_end_the_check_lift_there() {
+    let p = small_campaign("m6-sim", 1, false)
+        .edited(|r| r.grasp.straddle_after_lift_shut = false)
+        .unwrap();
+    assert!(p.grasp().check_lift_mm > 10.0);
+    let mut lifted = 0;
+    for seed in 0..3 {
+        let mut rig = FrictionHeldJaws::new(&p);
         let (out, events) = run(&mut rig, &p, seed);
         assert_eq!(out.end, TaskEnd::AttemptsExhausted, "seed {seed}");
         assert!(
@@ -385,6 +397,59 @@ fn jaws_that_shut_on_the_way_up_end_the_check_lift_there() {
         lifted += checked;
     }
     assert!(lifted > 0, "no close reached the lift");
+}
+
+#[test]
+fn jaws_that_shut_on_the_way_up_go_back_down_straddle_and_close_once_more() {
+    let p = small_campaign("m6-sim", 1, false)
+        .edited(|r| r.grasp.straddle_after_lift_shut = true)
+        .unwrap();
+    let w = p.grasp().straddle_width_mm.expect("m6-sim straddles");
+    let mut regripped = 0;
+    for seed in 0..3 {
+        let mut rig = FrictionHeldJaws::new(&p);
+        let (out, events) = run(&mut rig, &p, seed);
+        assert_eq!(out.end, TaskEnd::AttemptsExhausted, "seed {seed}");
+        let mut checks_per_attempt = std::collections::BTreeMap::<u32, usize>::new();
+        let mut attempt = 0;
+        for e in &events {
+            match e {
+                Event::AttemptStarted { attempt: a, .. } => attempt = *a,
+                Event::GraspCheck { which: 1, .. } => {
+                    *checks_per_attempt.entry(attempt).or_default() += 1
+                }
+                _ => {}
+            }
+        }
+        for (i, a) in out.attempts.iter().enumerate() {
+            let checks = checks_per_attempt
+                .get(&(i as u32 + 1))
+                .copied()
+                .unwrap_or(0);
+            // A lift that shut goes back down once: two check 1s, never three.
+            assert_eq!(a.regripped, checks == 2, "seed {seed} attempt {i}");
+            assert!(checks <= 2, "seed {seed} attempt {i}: {checks} check 1s");
+            if a.regripped {
+                assert_eq!(
+                    a.outcome,
+                    Some(ffpick::pipeline::AttemptOutcome::ShutOnLift)
+                );
+            }
+        }
+        regripped += out.attempts.iter().filter(|a| a.regripped).count();
+        // Each regrip spread to the straddle width down where the jaws had closed (the tips
+        // touch the pile again at most a few mm above it), not up where they shut.
+        for &(z0, _) in rig.lifts.iter().filter(|&&(z0, top)| top - z0 > 2.0) {
+            let spreads: Vec<f64> = rig
+                .opened
+                .iter()
+                .filter(|&&(width, z)| (width - w).abs() < 1e-9 && (z - z0).abs() < 3.0)
+                .map(|&(_, z)| z)
+                .collect();
+            assert!(!spreads.is_empty(), "seed {seed}: no spread near z {z0:.1}");
+        }
+    }
+    assert!(regripped > 0, "no lift shut");
 }
 
 #[test]

@@ -167,6 +167,14 @@ impl AttemptOutcome {
         }
     }
 
+    /// The jaws closed in this attempt (it got past the seating).
+    pub fn closed(self) -> bool {
+        !matches!(
+            self,
+            AttemptOutcome::NoContact | AttemptOutcome::FeedbackTimeout | AttemptOutcome::OneFinger
+        )
+    }
+
     /// One letter for plots and the bin map (never colour alone).
     pub fn letter(self) -> char {
         match self {
@@ -332,6 +340,10 @@ pub struct Attempt {
     /// (`grasp.straddle_width_mm`); the outcome and `close_sum_mm` are the second close's.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub straddled: bool,
+    /// The jaws shut on the check lift, went back down to where they had closed, spread and
+    /// closed once more (`grasp.straddle_after_lift_shut`); the outcome is that close's.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub regripped: bool,
     /// The weight the sheets carried at check 2, in bolts (`grasp.max_load_bolts` set).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub load_bolts: Option<f64>,

@@ -237,6 +237,11 @@ pub struct GraspSection {
     /// a close on air ends the attempt).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub straddle_width_mm: Option<f64>,
+    /// Jaws that shut on the check lift go back down to where they closed, spread to
+    /// `straddle_width_mm` and close once more, once per attempt: what slid out of the tips lies
+    /// there (needs `straddle_width_mm`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub straddle_after_lift_shut: bool,
     /// Sheets that carry more than this many bolts' weight at check 2 hold more than one: drop
     /// back and retry (absent: no weighing). The held weight stretches the two `d` springs, so
     /// d1 + d2 falls below twice the rest reading by `object.mass_g` · g / `d_stiffness` per bolt.

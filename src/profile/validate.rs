@@ -260,6 +260,13 @@ impl RawProfile {
         if let Some(w) = g.straddle_width_mm {
             c.within("grasp.straddle_width_mm", w, 0.5, g.open_width_mm);
         }
+        if g.straddle_after_lift_shut && g.straddle_width_mm.is_none() {
+            c.fail(
+                "grasp.straddle_after_lift_shut",
+                "true",
+                "needs grasp.straddle_width_mm, the width the tips spread to",
+            );
+        }
         if let Some(n) = g.max_load_bolts {
             // Over 1 so that one bolt passes, at most 2 so that two do not.
             c.within("grasp.max_load_bolts", n, 1.1, 2.0);

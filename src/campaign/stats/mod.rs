@@ -124,6 +124,15 @@ pub struct Summary {
     /// … of which the second close held something after the lift.
     #[serde(default)]
     pub straddled_held: u64,
+    /// Attempts whose jaws shut on the check lift and closed once more where they had closed …
+    #[serde(default)]
+    pub regripped: u64,
+    /// … of which that close held something after the lift.
+    #[serde(default)]
+    pub regripped_held: u64,
+    /// Closes of the jaws, counting each straddle and regrip: what the hold rate per close is of.
+    #[serde(default)]
+    pub closes: u64,
     /// Per outcome, closes whose start the rig could see into (sim) …
     #[serde(default)]
     pub closes_seen: Outcomes,
@@ -239,6 +248,13 @@ impl Tally {
             if a.straddled {
                 s.straddled += 1;
                 s.straddled_held += u64::from(a.outcome == Some(AttemptOutcome::Held));
+            }
+            if a.regripped {
+                s.regripped += 1;
+                s.regripped_held += u64::from(a.outcome == Some(AttemptOutcome::Held));
+            }
+            if a.outcome.is_some_and(AttemptOutcome::closed) {
+                s.closes += 1 + u64::from(a.straddled) + u64::from(a.regripped);
             }
             if a.retry == Some(RetryReason::Unfamiliar) {
                 s.unfamiliar += 1;

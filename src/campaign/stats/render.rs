@@ -146,6 +146,21 @@ impl Summary {
                 self.straddled, self.straddled_held
             ));
         }
+        if self.regripped > 0 {
+            out.push_str(&format!(
+                "  shuts on the lift gone back down, spread and closed again: {} ({} held after the lift)\n",
+                self.regripped, self.regripped_held
+            ));
+        }
+        if self.straddled + self.regripped > 0 {
+            // Each attempt may close more than once: say what one close holds, too.
+            let held = self.outcomes.get(AttemptOutcome::Held);
+            out.push_str(&format!(
+                "  closes: {} ({} per close held after the lift)\n",
+                self.closes,
+                pct((self.closes > 0).then(|| held as f64 / self.closes as f64))
+            ));
+        }
         if self.too_wide > 0 {
             out.push_str(&format!(
                 "  dropped back as too wide for one bolt: {} ({} held fewer than two)\n",

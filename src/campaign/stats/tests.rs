@@ -246,6 +246,32 @@ fn straddles_are_counted_with_the_holds_among_them() {
 }
 
 #[test]
+fn regrips_are_counted_with_the_holds_among_them_and_every_close_is_counted() {
+    let mut o = [outcome(10.0, 1, &[(1, 1), (1, 1), (1, 1), (1, 1)])];
+    o[0].attempts[0].regripped = true;
+    o[0].attempts[0].outcome = Some(AttemptOutcome::ShutOnLift);
+    o[0].attempts[1].regripped = true;
+    o[0].attempts[1].straddled = true;
+    // Never closed: seating timed out.
+    o[0].attempts[3].outcome = Some(AttemptOutcome::FeedbackTimeout);
+    let s = summarize(&o);
+    assert_eq!((s.regripped, s.regripped_held), (2, 1));
+    // 2 + 3 + 1 closes; 2 of the attempts held.
+    assert_eq!(s.closes, 6);
+    let text = s.to_text("M6");
+    assert!(text.contains("shuts on the lift gone back down, spread and closed again: 2 (1 held"));
+    assert!(
+        text.contains("closes: 6 (33.3 % per close held after the lift)"),
+        "{text}"
+    );
+    for a in &mut o[0].attempts {
+        (a.regripped, a.straddled) = (false, false);
+    }
+    let text = summarize(&o).to_text("M6");
+    assert!(!text.contains("gone back down") && !text.contains("per close"));
+}
+
+#[test]
 fn no_estimates_means_no_accuracy() {
     let s = summarize(&[outcome(5.0, 1, &[])]);
     assert_eq!(s.estimation_accuracy, None);

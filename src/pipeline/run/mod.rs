@@ -11,7 +11,7 @@ use crate::counting::CountEstimator;
 use crate::grasp::{GraspChecks, l2_norm};
 use crate::pose::Pose;
 use crate::profile::Profile;
-use crate::rig::{Gripper, Rig, RigError};
+use crate::rig::{Rig, RigError};
 use crate::rng::Rng;
 use crate::sensor::Sample;
 use std::sync::atomic::AtomicBool;
@@ -23,7 +23,7 @@ mod seat;
 
 use moves::Weighing;
 use place::GripWatch;
-use seat::{Closed, Seated};
+use seat::{Drawn, Seated};
 
 /// Stream index of the pipeline's own random numbers (start points) under the task seed, so they
 /// never coincide with the rig's noise stream seeded from the same task seed.
@@ -273,54 +273,33 @@ impl Runner<'_> {
 
         self.enter(Phase::Close);
         self.current().between_tips = self.m.between_tips();
-        let mut closed = self.close_under_feedback()?;
-        if let (Closed::Shut, Some(w)) = (&closed, g.straddle_width_mm) {
-            // The tips met above whatever lay between them, lower than the bolts they rested
-            // on: spread a little under feedback so they come down beside it, and close again.
-            self.current().straddled = true;
-            self.spread_under_feedback(w)?;
-            closed = self.close_under_feedback()?;
+        let mut drawn = self.close_and_draw(false)?;
+        if let (Drawn::ShutOnLift { close_z }, true) = (drawn, g.straddle_after_lift_shut) {
+            // What slid out of the tips on the way up lies where they closed: go back down
+            // there, straddle it and close once more (once per attempt).
+            self.current().regripped = true;
+            self.enter(Phase::Close);
+            self.back_down_to(close_z)?;
+            drawn = self.close_and_draw(true)?;
         }
-        match closed {
-            Closed::RodeOver => {
+        let after_close = match drawn {
+            Drawn::RodeOver => {
                 self.open()?;
                 self.reseat = !reseat;
                 return self.end(AttemptOutcome::RodeOver, RetryReason::RodeOver);
             }
-            Closed::Shut => {
+            Drawn::Shut => {
                 // The fingertips met: nothing can be between them, so there is nothing to lift
                 // or check. Reopen and start over elsewhere.
                 return self.reopen_empty(AttemptOutcome::ClosedOnAir);
             }
-            Closed::Gripping => {}
-        }
-
-        // Check 1 once the tips are just clear of the pile: pressed on it, friction alone
-        // deflects the sheets past any threshold a held bolt reaches.
-        self.enter(Phase::Lift);
-        let clear = Pose {
-            z: self.cmd.z + g.check_lift_mm,
-            ..self.cmd
+            Drawn::ShutOnLift { .. } => {
+                // Nothing between the tips: no further lift, no check 2.
+                self.current().held_after_lift = self.m.ground_truth().map(|t| t.held);
+                return self.reopen_empty(AttemptOutcome::ShutOnLift);
+            }
+            Drawn::Clear { after_close } => after_close,
         };
-        // The force-mode jaws keep closing on a squeeze that fades, so jaws shut with unloaded
-        // sheets on the way up mean the squeeze was the pile's, not a bolt's.
-        let threshold = g.l2_threshold;
-        let mut shut = |s: &Sample, width: f64| width <= SHUT_WIDTH_MM && l2_norm(s) <= threshold;
-        // The slow part draws the bolt out of the pile; once it is out, the rest may be faster.
-        let slow_mm = g.check_lift_slow_mm.unwrap_or(g.check_lift_mm);
-        let drawn = Pose {
-            z: self.cmd.z + slow_mm,
-            ..self.cmd
-        };
-        let tips_met = self.line_until(drawn, g.check_lift_speed_mm_s, &mut shut)?
-            || self.line_until(clear, g.lift_speed_mm_s, &mut shut)?;
-        let after_close = self.check(1)?;
-        self.current().grip_width_mm = Some((self.m.jaw_width() * 100.0).round() / 100.0);
-        if tips_met && after_close <= threshold {
-            // Nothing between the tips: no further lift, no check 2.
-            self.current().held_after_lift = self.m.ground_truth().map(|t| t.held);
-            return self.reopen_empty(AttemptOutcome::ShutOnLift);
-        }
         let lifted = Pose {
             z: self.cmd.z + (g.lift_mm - g.check_lift_mm),
             ..self.cmd

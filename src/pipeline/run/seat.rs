@@ -1,11 +1,14 @@
 //! Seating the fingertips in the pile (§III-C): blind descent, 5-DoF feedback until every residual
-//! of Eqs. 1–5 has settled with both sheets loaded, and the close under feedback.
+//! of Eqs. 1–5 has settled with both sheets loaded, the close under feedback and the check lift
+//! that draws what the jaws hold out of the pile.
 
 use super::moves::jaw_wait_limit_s;
 use super::{Halt, Runner, SHUT_WIDTH_MM};
 use crate::control::{Convergence, Correction, Seating, feedback};
+use crate::grasp::l2_norm;
 use crate::pipeline::geometry::clamp_to_bin;
 use crate::pipeline::{CLOSE_TRACE_EVERY, CLOSE_TRACE_MAX, Event, Phase};
+use crate::pose::Pose;
 use crate::rig::{Arm, Gripper};
 use crate::sensor::Sample;
 
@@ -133,6 +136,76 @@ impl Runner<'_> {
         })
     }
 
+    /// Close under feedback (after a spread to the straddle width when `spread_first`), then the
+    /// check lift up to check 1. A first close that shuts is spread and closed once more when
+    /// the profile sets a straddle width.
+    pub(super) fn close_and_draw(&mut self, spread_first: bool) -> Result<Drawn, Halt> {
+        let g = self.p.grasp().clone();
+        let closed = match (spread_first, g.straddle_width_mm) {
+            (true, Some(w)) => {
+                self.spread_under_feedback(w)?;
+                self.close_under_feedback()?
+            }
+            _ => {
+                let closed = self.close_under_feedback()?;
+                match (&closed, g.straddle_width_mm) {
+                    (Closed::Shut, Some(w)) => {
+                        // The tips met above whatever lay between them, lower than the bolts
+                        // they rested on: spread a little under feedback so they come down
+                        // beside it, and close again.
+                        self.current().straddled = true;
+                        self.spread_under_feedback(w)?;
+                        self.close_under_feedback()?
+                    }
+                    _ => closed,
+                }
+            }
+        };
+        match closed {
+            Closed::RodeOver => return Ok(Drawn::RodeOver),
+            Closed::Shut => return Ok(Drawn::Shut),
+            Closed::Gripping => {}
+        }
+
+        // Check 1 once the tips are just clear of the pile: pressed on it, friction alone
+        // deflects the sheets past any threshold a held bolt reaches.
+        self.enter(Phase::Lift);
+        let close_z = self.cmd.z;
+        let clear = Pose {
+            z: close_z + g.check_lift_mm,
+            ..self.cmd
+        };
+        // The force-mode jaws keep closing on a squeeze that fades, so jaws shut with unloaded
+        // sheets on the way up mean the squeeze was the pile's, not a bolt's.
+        let threshold = g.l2_threshold;
+        let mut shut = |s: &Sample, width: f64| width <= SHUT_WIDTH_MM && l2_norm(s) <= threshold;
+        // The slow part draws the bolt out of the pile; once it is out, the rest may be faster.
+        let slow_mm = g.check_lift_slow_mm.unwrap_or(g.check_lift_mm);
+        let drawn = Pose {
+            z: close_z + slow_mm,
+            ..self.cmd
+        };
+        let tips_met = self.line_until(drawn, g.check_lift_speed_mm_s, &mut shut)?
+            || self.line_until(clear, g.lift_speed_mm_s, &mut shut)?;
+        let after_close = self.check(1)?;
+        self.current().grip_width_mm = Some((self.m.jaw_width() * 100.0).round() / 100.0);
+        Ok(if tips_met && after_close <= threshold {
+            Drawn::ShutOnLift { close_z }
+        } else {
+            Drawn::Clear { after_close }
+        })
+    }
+
+    /// Straight down to the height `z` where the jaws last closed, at the blind descent's speed,
+    /// stopping where the tips touch the pile.
+    pub(super) fn back_down_to(&mut self, z: f64) -> Result<(), Halt> {
+        let to = Pose { z, ..self.cmd };
+        let sensor = self.p.sensor().clone();
+        let speed = self.p.control().approach_speed_mm_s;
+        let mut touch = |s: &Sample, _: f64| touches(s, &sensor);
+        self.line_until(to, speed, &mut touch).map(|_| ())
+    }
+
     /// Open the jaws to `width` at the close speed with Eqs. 1–5 running, then go on with the
     /// feedback for [`STRADDLE_SETTLE_S`] so that tips which slid off a bolt's crown come down
     /// onto the pile beside it.
@@ -156,6 +229,20 @@ impl Runner<'_> {
 /// Feedback time after a straddle spread, s: Eq. 3 at its step limit lowers the hand 10 mm in
 /// it (sim, M3 seed 11, 200 tasks: 0.2 and 0.5 s held alike, 40.7 and 41.6 % of attempts).
 const STRADDLE_SETTLE_S: f64 = 0.2;
+
+/// How a close and the check lift after it ended.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Drawn {
+    /// d1 + d2 rose past the ride margin during the close.
+    RodeOver,
+    /// The fingertips met during the close.
+    Shut,
+    /// The jaws shut with unloaded sheets on the check lift; `close_z` is the hand height where
+    /// the close ended.
+    ShutOnLift { close_z: f64 },
+    /// The tips are clear of the pile with something between them; check 1 read `after_close`.
+    Clear { after_close: f64 },
+}
 
 /// How the close ended.
 pub(super) enum Closed {
