@@ -111,3 +111,45 @@ fn campaign_json_replay_and_report_on_the_sim() {
     assert!(r.status.success(), "{}", text(&r.stderr));
     assert_eq!(std::fs::read_to_string(&tasks).unwrap().lines().count(), 3);
 }
+
+#[test]
+fn pile_settles_another_pile_of_the_same_bolts_and_only_in_the_sim() {
+    let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("campaign-cli-pile");
+    let _ = std::fs::remove_dir_all(&root);
+    std::fs::create_dir_all(&root).unwrap();
+    let profile = small_profile(&root);
+    let run = |pile: &str| {
+        let out = root.join(format!("pile-{pile}"));
+        let mut args = vec!["campaign", "--profile", profile.to_str().unwrap()];
+        args.extend(["--trials", "1", "--no-estimation", "--out"]);
+        args.push(out.to_str().unwrap());
+        if !pile.is_empty() {
+            args.extend(["--pile", pile]);
+        }
+        let r = ffpick(&args);
+        assert!(r.status.success(), "{}", text(&r.stderr));
+        let stored = ffpick::profile::Profile::load(out.join("profile.toml")).unwrap();
+        let manifest = std::fs::read_to_string(out.join("manifest.json")).unwrap();
+        (stored.rig().sim.as_ref().unwrap().seed, manifest)
+    };
+    let (own, manifest) = run("");
+    assert_eq!(own, 1);
+    assert!(manifest.contains("12 bolts seed 1"), "{manifest}");
+    let (other, manifest) = run("7");
+    assert_eq!(other, 7);
+    assert!(manifest.contains("12 bolts seed 7"), "{manifest}");
+
+    let r = ffpick(&[
+        "campaign",
+        "--profile",
+        "profiles/m6-cobotta.toml",
+        "--pile",
+        "2",
+    ]);
+    assert!(!r.status.success());
+    let err = text(&r.stderr);
+    assert!(
+        err.contains("--pile") && err.contains("not a simulated rig"),
+        "{err}"
+    );
+}

@@ -23,6 +23,10 @@ pub struct Args {
     /// Campaign seed (default: the profile's campaign.seed).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Settle the simulated pile from this seed instead of the profile's rig.sim.seed: another
+    /// pile of the same bolts (the campaign seed draws only start points and noise).
+    #[arg(long)]
+    pub pile: Option<u64>,
     /// 5-DoF control only (paper Table II's first condition).
     #[arg(long)]
     pub no_estimation: bool,
@@ -33,7 +37,8 @@ pub struct Args {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Carry on an interrupted campaign from its record folder (its stored profile, seed and
-    /// condition are used; --profile, --trials, --seed, --no-estimation and --out are ignored).
+    /// condition are used; --profile, --trials, --seed, --pile, --no-estimation and --out are
+    /// ignored).
     #[arg(long)]
     pub resume: Option<PathBuf>,
     /// Print the summary as JSON.
@@ -78,6 +83,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         Some(dir) => {
             if args.trials.is_some()
                 || args.seed.is_some()
+                || args.pile.is_some()
                 || args.no_estimation
                 || args.out.is_some()
             {
@@ -90,7 +96,16 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         }
         None => {
             let p = super::load_profile(&args.profile)?;
+            if args.pile.is_some() && p.rig().kind != RigKind::Sim {
+                anyhow::bail!(
+                    "--pile settles a simulated pile, and {} is not a simulated rig (rig.kind)",
+                    args.profile.display()
+                );
+            }
             p.edited(|r| {
+                if let (Some(n), Some(sim)) = (args.pile, r.rig.sim.as_mut()) {
+                    sim.seed = n;
+                }
                 if let Some(t) = args.trials {
                     r.campaign.trials = t;
                 }
