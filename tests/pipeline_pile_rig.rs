@@ -378,6 +378,14 @@ fn jaws_that_shut_on_the_way_up_end_the_check_lift_there() {
         for a in &out.attempts {
             assert_eq!(a.checks, None);
             assert_ne!(a.outcome, Some(ffpick::pipeline::AttemptOutcome::Held));
+            // The record says how high the jaws shut: under the 3 mm over where the grip began
+            // (the feedback may have raised the hand during the close), plus braking.
+            if a.outcome == Some(ffpick::pipeline::AttemptOutcome::ShutOnLift) {
+                let up = a.lift_shut_mm.expect("a shut lift records its height");
+                assert!(up > 0.0 && up < 4.0, "seed {seed}: shut {up} mm up");
+            } else {
+                assert_eq!(a.lift_shut_mm, None);
+            }
         }
         // The lift ends where the tips meet (3 mm up, plus braking), not after check_lift_mm.
         for &(z0, top) in &rig.lifts {

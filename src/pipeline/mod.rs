@@ -344,6 +344,10 @@ pub struct Attempt {
     /// closed once more (`grasp.straddle_after_lift_shut`); the outcome is that close's.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub regripped: bool,
+    /// How far above the height where the jaws closed they first shut on the check lift, mm
+    /// (where the bolt slid out; absent when no lift shut).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lift_shut_mm: Option<f64>,
     /// The weight the sheets carried at check 2, in bolts (`grasp.max_load_bolts` set).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub load_bolts: Option<f64>,

@@ -190,6 +190,8 @@ impl Runner<'_> {
         let after_close = self.check(1)?;
         self.current().grip_width_mm = Some((self.m.jaw_width() * 100.0).round() / 100.0);
         Ok(if tips_met && after_close <= threshold {
+            let up = ((self.cmd.z - close_z) * 100.0).round() / 100.0;
+            self.current().lift_shut_mm.get_or_insert(up);
             Drawn::ShutOnLift { close_z }
         } else {
             Drawn::Clear { after_close }
