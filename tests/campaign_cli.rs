@@ -16,6 +16,14 @@ fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
 }
 
+/// An empty folder of this name under the test target's temporary directory.
+fn fresh_dir(name: &str) -> PathBuf {
+    let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&root);
+    std::fs::create_dir_all(&root).unwrap();
+    root
+}
+
 fn small_profile(dir: &Path) -> PathBuf {
     let p = ffpick::profile::Profile::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -36,9 +44,7 @@ fn small_profile(dir: &Path) -> PathBuf {
 
 #[test]
 fn campaign_json_replay_and_report_on_the_sim() {
-    let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("campaign-cli");
-    let _ = std::fs::remove_dir_all(&root);
-    std::fs::create_dir_all(&root).unwrap();
+    let root = fresh_dir("campaign-cli");
     let profile = small_profile(&root);
     let out = root.join("rec");
     let (p, o) = (profile.to_str().unwrap(), out.to_str().unwrap());
@@ -114,9 +120,7 @@ fn campaign_json_replay_and_report_on_the_sim() {
 
 #[test]
 fn pile_settles_another_pile_of_the_same_bolts_and_only_in_the_sim() {
-    let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("campaign-cli-pile");
-    let _ = std::fs::remove_dir_all(&root);
-    std::fs::create_dir_all(&root).unwrap();
+    let root = fresh_dir("campaign-cli-pile");
     let profile = small_profile(&root);
     let run = |pile: &str| {
         let out = root.join(format!("pile-{pile}"));

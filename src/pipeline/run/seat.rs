@@ -141,26 +141,16 @@ impl Runner<'_> {
     /// the profile sets a straddle width.
     pub(super) fn close_and_draw(&mut self, spread_first: bool) -> Result<Drawn, Halt> {
         let g = self.p.grasp().clone();
-        let closed = match (spread_first, g.straddle_width_mm) {
-            (true, Some(w)) => {
-                self.spread_under_feedback(w)?;
-                self.close_under_feedback()?
-            }
-            _ => {
-                let closed = self.close_under_feedback()?;
-                match (&closed, g.straddle_width_mm) {
-                    (Closed::Shut, Some(w)) => {
-                        // The tips met above whatever lay between them, lower than the bolts
-                        // they rested on: spread a little under feedback so they come down
-                        // beside it, and close again.
-                        self.current().straddled = true;
-                        self.spread_under_feedback(w)?;
-                        self.close_under_feedback()?
-                    }
-                    _ => closed,
-                }
-            }
+        let mut closed = match (spread_first, g.straddle_width_mm) {
+            (true, Some(w)) => self.spread_and_close(w)?,
+            _ => self.close_under_feedback()?,
         };
+        if let (false, Closed::Shut, Some(w)) = (spread_first, &closed, g.straddle_width_mm) {
+            // The tips met above whatever lay between them, lower than the bolts they rested
+            // on: spread a little under feedback so they come down beside it, and close again.
+            self.current().straddled = true;
+            closed = self.spread_and_close(w)?;
+        }
         match closed {
             Closed::RodeOver => return Ok(Drawn::RodeOver),
             Closed::Shut => return Ok(Drawn::Shut),
@@ -196,6 +186,12 @@ impl Runner<'_> {
         } else {
             Drawn::Clear { after_close }
         })
+    }
+
+    /// [`Self::spread_under_feedback`] to `width`, then close under feedback once more.
+    fn spread_and_close(&mut self, width: f64) -> Result<Closed, Halt> {
+        self.spread_under_feedback(width)?;
+        self.close_under_feedback()
     }
 
     /// Straight down to the height `z` where the jaws last closed, at the blind descent's speed,
