@@ -27,7 +27,6 @@ fn shipped_profiles_are_accepted() {
         "m3-cobotta",
         "variants/m6-sim-rubber-bar",
         "variants/m3-sim-rubber-bar",
-        "variants/m3-sim-steel-tip",
     ] {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("profiles/{name}.toml"));
         let (ok, stdout, stderr) = check(&path);
@@ -111,32 +110,4 @@ fn rubber_bar_variants_differ_from_the_shipped_profiles_only_in_the_finger_and_g
             "{o}"
         );
     }
-}
-
-/// The steel-tip variant says it is m3-sim.toml with only the tip plate changed, and a plate that
-/// swings like the shipped one: its J about the sheet within 3 % of the aluminium plate's.
-#[test]
-fn the_steel_tip_variant_is_m3_sim_with_a_thinner_plate_of_the_same_swing() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let load = |rel: &str| ffpick::profile::Profile::load(root.join(rel)).expect(rel);
-    let (shipped, steel) = (
-        load("profiles/m3-sim.toml"),
-        load("profiles/variants/m3-sim-steel-tip.toml"),
-    );
-    let without_plate = |p: &ffpick::profile::Profile| -> toml::Table {
-        let mut t: toml::Table = p.to_toml().parse().expect("resolved TOML");
-        let finger = t["finger"].as_table_mut().unwrap();
-        finger.remove("tip_size_mm");
-        finger.remove("tip_mass_g");
-        t
-    };
-    assert_eq!(without_plate(&shipped), without_plate(&steel));
-    let swing = |p: &ffpick::profile::Profile| {
-        let f = p.finger();
-        let [x, _, z] = f.tip_size_mm;
-        f.tip_mass_g * ((x * x + z * z) / 12.0 + f.tip_hang_mm * f.tip_hang_mm)
-    };
-    let ratio = swing(&steel) / swing(&shipped);
-    assert!((0.97..=1.03).contains(&ratio), "J ratio {ratio:.3}");
-    assert!(steel.finger().tip_size_mm[1] < shipped.finger().tip_size_mm[1]);
 }

@@ -74,20 +74,27 @@ fn one_m3_survives_the_move_and_stop_in_all_four_poses() {
 }
 
 #[test]
-fn two_m3_survive_the_move_and_stop_but_side_by_side_shafts_need_a_firmer_grip() {
-    for pose in [
-        GraspPose::HeadHorizontal,
-        GraspPose::HeadVertical,
-        GraspPose::ShaftVertical,
-    ] {
+fn two_m3_survive_the_move_and_stop_and_the_wide_plate_holds_side_by_side_shafts() {
+    for pose in GraspPose::ALL {
         survives("m3-sim", 2, pose);
     }
-    // Two shafts side by side counter-roll out of the profile's 0.4 N grip, which is part of why
-    // that grip places fewer M3 doubles; at 0.5 N they hold.
+    // Two shafts side by side counter-roll out of the profile's 0.4 N grip between 10 mm wide
+    // plates (part of why that grip placed fewer M3 doubles); the 20 mm plate holds them.
     let p = small("m3-sim", 4);
     assert_eq!(p.grasp().close_force_n, 0.4);
-    assert_eq!(held_after_move_stop(&p, 2, GraspPose::ShaftHorizontal), 0);
-    let firm = p.edited(|r| r.grasp.close_force_n = 0.5).expect("0.5 N");
+    assert_eq!(p.finger().tip_size_mm[0], 20.0);
+    let narrow = p
+        .edited(|r| {
+            r.finger.tip_size_mm = [10.0, 2.0, 25.0];
+        })
+        .expect("10 mm plate");
+    assert_eq!(
+        held_after_move_stop(&narrow, 2, GraspPose::ShaftHorizontal),
+        0
+    );
+    let firm = narrow
+        .edited(|r| r.grasp.close_force_n = 0.5)
+        .expect("0.5 N");
     assert_eq!(
         held_after_move_stop(&firm, 2, GraspPose::ShaftHorizontal),
         2

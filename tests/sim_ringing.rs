@@ -3,33 +3,34 @@
 
 mod common;
 use common::*;
+use ffpick::profile::Profile;
 use ffpick::profile::SheetShape;
 use ffpick::rig::GraspPose;
 
 const DT: f64 = 0.005;
 
 fn ringing(name: &str, sheet: SheetShape, count: u32, pose: GraspPose) -> Vec<f64> {
-    ringing_at(name, sheet, count, pose, None)
+    staged_ringing(&small(name, 4), sheet, count, pose)
 }
 
-/// [`ringing`] with the grip force set to `grip_n` (the profile's when `None`).
-fn ringing_at(
-    name: &str,
-    sheet: SheetShape,
-    count: u32,
-    pose: GraspPose,
-    grip_n: Option<f64>,
-) -> Vec<f64> {
+/// [`ringing`] of profile `name` with the M6 profile's fingertip plate, gripped at 0.5 N.
+fn ringing_on_m6_finger(name: &str, count: u32, pose: GraspPose) -> Vec<f64> {
+    let m6 = small("m6-sim", 4).finger().clone();
     let p = small(name, 4)
         .edited(|r| {
-            r.finger.sheet = sheet;
-            if let Some(f) = grip_n {
-                r.grasp.close_force_n = f;
-            }
+            r.grasp.close_force_n = 0.5;
+            r.finger.tip_size_mm = m6.tip_size_mm;
+            r.finger.tip_mass_g = m6.tip_mass_g;
         })
         .expect("profile");
+    staged_ringing(&p, SheetShape::Bar, count, pose)
+}
+
+fn staged_ringing(p: &Profile, sheet: SheetShape, count: u32, pose: GraspPose) -> Vec<f64> {
+    let p = p.edited(|r| r.finger.sheet = sheet).expect("profile");
     let (trace, truth) = staged_movestop(&p, count, pose, 1);
-    assert_eq!(truth.held, count, "{name} {count} in {pose:?} not held");
+    let name = &p.object().name;
+    assert_eq!(truth.held, count, "{name}: {count} in {pose:?} not held");
     after_stop(&p, &trace)
 }
 
@@ -62,11 +63,13 @@ fn the_bar_sheet_rings_more_than_the_cross_sheet() {
     }
 }
 
-/// Ringing frequencies with 0, 1 and 2 bolts, all at a 0.5 N grip: the grip couples the bolts to
-/// the tips, so comparing objects by mass needs the same grip (the M3 profile grips at 0.4 N).
+/// Ringing frequencies with 0, 1 and 2 bolts, all at a 0.5 N grip between the M6 profile's plates:
+/// the grip couples the bolts to the tips and the plate's J sets the empty ringing, so comparing
+/// objects by mass needs the same grip and finger (the M3 profile grips at 0.4 N with 20 mm wide
+/// plates).
 fn frequencies(name: &str, pose: GraspPose) -> [f64; 3] {
     [0, 1, 2].map(|n| {
-        let x = ringing_at(name, SheetShape::Bar, n, pose, Some(0.5));
+        let x = ringing_on_m6_finger(name, n, pose);
         dominant_hz(&x, DT, 0.5, 60.0)
     })
 }
