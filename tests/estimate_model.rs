@@ -253,10 +253,10 @@ fn shipped_models_fit_their_profiles_and_datasets() {
         .unwrap();
         let (samples, report) = ds.load().unwrap();
         assert!(report.skipped.is_empty(), "{name}: {report:?}");
-        // The paper's 60 staged samples plus 80 from blind picks; M3 also the 104 move-and-stops
+        // The paper's 60 staged samples plus 80 from blind picks; M3 also the 89 move-and-stops
         // of an 80-task estimation campaign on seed 21 (`ffpick dataset add --from-campaign`),
         // M6 the 140 of two 60-task ones on seed 21 on piles 5 and 6 (`campaign --pile`).
-        let expect = if name == "m3-sim" { 244 } else { 280 };
+        let expect = if name == "m3-sim" { 229 } else { 280 };
         assert_eq!(samples.len(), expect, "{name}");
         assert!(ds.plan().is_complete(), "{name}");
         let ok = samples
