@@ -1,13 +1,20 @@
 //! `ffpick check` through the built binary: shipped profiles pass, every bad profile fails with a
-//! message naming its key (the `# expect:` line of each file).
+//! message naming its key (the `# expect:` line of each file); `--set` changes one value or fails
+//! the same way.
 
 use std::path::Path;
 use std::process::Command;
 
 fn check(path: &Path) -> (bool, String, String) {
+    check_set(path, &[])
+}
+
+/// `ffpick check PATH --set A …`.
+fn check_set(path: &Path, set: &[&str]) -> (bool, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_ffpick"))
         .arg("check")
         .arg(path)
+        .args(set.iter().flat_map(|a| ["--set", a]))
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("run ffpick");
@@ -109,5 +116,41 @@ fn rubber_bar_variants_differ_from_the_shipped_profiles_only_in_the_finger_and_g
             resolved(&format!("profiles/variants/{o}-sim-rubber-bar.toml")),
             "{o}"
         );
+    }
+}
+
+#[test]
+fn set_changes_the_checked_profile_or_fails_in_one_line() {
+    let m6 = Path::new("profiles/m6-sim.toml");
+    let (_, plain, _) = check(m6);
+    let (ok, set, stderr) = check_set(
+        m6,
+        &[
+            "grasp.close_force_n=0.6",
+            "rig.sim.bolts=120",
+            "grasp.rule=before_move",
+        ],
+    );
+    assert!(ok, "{stderr}");
+    for line in [
+        "close_force_n = 0.6",
+        "bolts = 120",
+        "rule = \"before_move\"",
+    ] {
+        assert!(set.lines().any(|l| l == line), "{line} missing:\n{set}");
+        assert!(!plain.lines().any(|l| l == line), "{line} already shipped");
+    }
+    let hash = |out: &str| out.lines().next().unwrap_or("").to_string();
+    assert_ne!(hash(&plain), hash(&set));
+    for (a, says) in [
+        (
+            "grasp.close_forc=0.6",
+            "--set grasp.close_forc=0.6: unknown field `close_forc`",
+        ),
+        ("control.kx=-1", "control.kx = -1.0: must be > 0"),
+    ] {
+        let (ok, _, stderr) = check_set(m6, &[a]);
+        assert!(!ok && stderr.contains(says), "{a}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
     }
 }

@@ -1,5 +1,5 @@
 //! Property tests over every parser of outside input: b-CAP packets (both directions), TK-01
-//! lines, profiles, model files, dataset CSVs and manifests, campaign records. Each must return
+//! lines, profiles and `--set` assignments, model files, dataset CSVs and manifests, campaign records. Each must return
 //! (no panic, no hang), allocate at most a bound per call, and fail with a message when it fails.
 //! Cases are few and bounded so CI stays fast; the seeds are proptest's (failures are persisted
 //! to `proptest-regressions/`).
@@ -183,6 +183,29 @@ proptest! {
         if let Err(e) = r {
             let msg = e.to_string();
             prop_assert!(msg.starts_with("fuzz.toml"), "{}", msg);
+            prop_assert_eq!(msg.lines().count(), 1, "{}", msg);
+        }
+    }
+
+    /// A `--set` assignment of any shape on a shipped profile: it applies, or fails in one line
+    /// naming the assignment (or, for a value out of range, the file and key).
+    #[test]
+    fn set_assignments_apply_or_fail_in_one_line(
+        assignment in prop_oneof![
+            "(grasp|control|finger|rig\\.sim|sensor)\\.[a-z_]{1,16} ?= ?[-0-9.e]{1,12}",
+            "[a-z_.]{0,20}=\\[[-0-9., ]{0,30}\\]?",
+            "[ -~]{0,60}",
+            Just("control.kx=nan".to_string()),
+            Just("rig.sim.bolts=99999999999999999999".to_string()),
+        ],
+    ) {
+        let m6 = Profile::load(root().join("profiles/m6-sim.toml")).unwrap();
+        let one = [assignment];
+        let (r, peak) = peak_of(|| m6.with_set(&one));
+        prop_assert!(peak <= 4 * 1024 * 1024, "{peak}");
+        if let Err(e) = r {
+            let msg = e.to_string();
+            prop_assert!(msg.starts_with("--set ") || msg.contains("m6-sim.toml"), "{}", msg);
             prop_assert_eq!(msg.lines().count(), 1, "{}", msg);
         }
     }

@@ -27,6 +27,10 @@ pub struct Args {
     /// pile of the same bolts (the campaign seed draws only start points and noise).
     #[arg(long)]
     pub pile: Option<u64>,
+    /// Change one profile value, SECTION.KEY=VALUE (a TOML value, e.g. `rig.sim.bolts=120` or
+    /// `finger.tip_size_mm=[20.0,1.0,25.0]`; repeatable): the record stores the profile as run.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
     /// 5-DoF control only (paper Table II's first condition).
     #[arg(long)]
     pub no_estimation: bool,
@@ -37,8 +41,8 @@ pub struct Args {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Carry on an interrupted campaign from its record folder (its stored profile, seed and
-    /// condition are used; --profile, --trials, --seed, --pile, --no-estimation and --out are
-    /// ignored).
+    /// condition are used; --profile, --trials, --seed, --pile, --set, --no-estimation and --out
+    /// are ignored).
     #[arg(long)]
     pub resume: Option<PathBuf>,
     /// Print the summary as JSON.
@@ -84,6 +88,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             if args.trials.is_some()
                 || args.seed.is_some()
                 || args.pile.is_some()
+                || !args.set.is_empty()
                 || args.no_estimation
                 || args.out.is_some()
             {
@@ -95,7 +100,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             rec.profile
         }
         None => {
-            let p = super::load_profile(&args.profile)?;
+            let p = super::load_profile_set(&args.profile, &args.set)?;
             if args.pile.is_some() && p.rig().kind != RigKind::Sim {
                 anyhow::bail!(
                     "--pile settles a simulated pile, and {} is not a simulated rig (rig.kind)",

@@ -5,13 +5,16 @@ use std::process::ExitCode;
 pub struct Args {
     /// Profile file (TOML).
     pub profile: PathBuf,
+    /// Change one value, SECTION.KEY=VALUE (TOML value; repeatable), as `campaign --set` does.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
     /// Only validate; print nothing on success.
     #[arg(long, short)]
     pub quiet: bool,
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
-    let profile = super::load_profile(&args.profile)?;
+    let profile = super::load_profile_set(&args.profile, &args.set)?;
     if !args.quiet {
         println!(
             "# {}: ok (profile hash {})",

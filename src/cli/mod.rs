@@ -21,6 +21,14 @@ pub fn load_profile(path: &std::path::Path) -> anyhow::Result<ffpick::profile::P
     Ok(ffpick::profile::Profile::load(path)?)
 }
 
+/// [`load_profile`], then the command line's `--set SECTION.KEY=VALUE` assignments.
+pub fn load_profile_set(
+    path: &std::path::Path,
+    set: &[String],
+) -> anyhow::Result<ffpick::profile::Profile> {
+    Ok(load_profile(path)?.with_set(set)?)
+}
+
 /// A technician's answer to [`ask_count`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Count {

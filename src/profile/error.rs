@@ -21,6 +21,9 @@ pub enum ProfileError {
         value: String,
         rule: String,
     },
+    /// A `--set` assignment that does not fit the profile's format.
+    #[error("--set {assignment}: {reason}")]
+    Set { assignment: String, reason: String },
 }
 
 impl ProfileError {

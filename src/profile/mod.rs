@@ -2,6 +2,7 @@
 //! [`RawProfile::validate`] into a checked [`Profile`]. Every range error names file, key and value.
 
 mod error;
+mod overrides;
 mod raw;
 mod validate;
 

@@ -165,3 +165,64 @@ fn every_safety_value_is_finite_and_inside_its_physical_range() {
     })
     .unwrap();
 }
+
+#[test]
+fn set_changes_one_value_and_adds_an_optional_key() {
+    let m6 = shipped("m6-sim.toml");
+    let set = |a: &[&str]| m6.with_set(&a.iter().map(|s| s.to_string()).collect::<Vec<_>>());
+    let p = set(&[
+        "grasp.close_force_n=0.6",
+        "finger.tip_size_mm=[20.0, 1.0, 25.0]",
+        "grasp.rule=before_move",
+        "rig.sim.bolts = 120",
+    ])
+    .unwrap();
+    assert_eq!(p.grasp().close_force_n, 0.6);
+    assert_eq!(p.finger().tip_size_mm, [20.0, 1.0, 25.0]);
+    assert_eq!(p.grasp().rule, GraspRule::BeforeMove);
+    assert_eq!(p.rig().sim.as_ref().unwrap().bolts, 120);
+    assert_eq!(p.object(), m6.object(), "nothing else changes");
+    assert_ne!(p.hash(), m6.hash());
+    // An optional key the profile leaves out, and no assignment at all.
+    let no_min = m6.edited(|r| r.estimator.min_evidence = None).unwrap();
+    let with = no_min
+        .with_set(&["estimator.min_evidence=0.2".to_string()])
+        .unwrap();
+    assert_eq!(with.estimator().min_evidence, Some(0.2));
+    assert_eq!(m6.with_set(&[]).unwrap(), m6);
+}
+
+#[test]
+fn set_refuses_what_a_file_would_naming_the_assignment() {
+    let m6 = shipped("m6-sim.toml");
+    let err = |a: &str| m6.with_set(&[a.to_string()]).unwrap_err().to_string();
+    for (a, says) in [
+        ("grasp.nope=1", "--set grasp.nope=1: unknown field `nope`"),
+        (
+            "grasp.close_force_n=abc",
+            "--set grasp.close_force_n=abc: invalid type",
+        ),
+        ("grasp.close_force_n", "expected SECTION.KEY=VALUE"),
+        ("grasp=1", "expected SECTION.KEY=VALUE"),
+        ("grasp.close_force_n=", "no value after `=`"),
+        ("rig.simx.seed=2", "the profile has no table [rig.simx]"),
+        ("finger.bar=2", "[finger.bar] is a table, not a value"),
+        ("control.kx=[1,2", "not a TOML value"),
+        ("control.kx=1\nkz = 2", "one value on one line"),
+        ("grasp.rule=sideways", "unknown variant `sideways`"),
+    ] {
+        let e = err(a);
+        assert!(e.contains(says), "{a:?}: {e}");
+    }
+    // Past the format, the same range checks as a file, naming the key.
+    let e = m6.with_set(&["control.kx=-1".to_string()]).unwrap_err();
+    assert_eq!(e.key(), Some("control.kx"), "{e}");
+    // The first wrong one of several is the one named.
+    let e = m6
+        .with_set(&["control.kx=0.03".to_string(), "control.kq=1".to_string()])
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("--set control.kq=1:"), "{e}");
+    let long = format!("control.kx={}", "9".repeat(5000));
+    assert!(err(&long).contains("longer than 1024 bytes"));
+}
