@@ -1,6 +1,7 @@
 //! Property tests over every parser of outside input: b-CAP packets (both directions), TK-01
-//! lines, profiles and `--set` assignments, model files, dataset CSVs and manifests, campaign records. Each must return
-//! (no panic, no hang), allocate at most a bound per call, and fail with a message when it fails.
+//! lines, profiles and `--set` assignments, model files, dataset CSVs and manifests, campaign
+//! records. Each must return (no panic, no hang), allocate at most a bound per call, and fail
+//! with a message when it fails.
 //! Cases are few and bounded so CI stays fast; the seeds are proptest's (failures are persisted
 //! to `proptest-regressions/`).
 

@@ -12,10 +12,8 @@ impl Profile {
     /// TOML (`0.6`, `true`, `[10.0, 1.0, 25.0]`, `"bar"`); a bare word is read as a string. The
     /// key may be one the profile leaves out (an optional key), never one the format lacks.
     pub fn with_set(&self, assignments: &[String]) -> Result<Profile, ProfileError> {
-        if assignments.is_empty() {
-            return Ok(self.clone());
-        }
         let mut tree = toml::Value::try_from(self.raw()).expect("a checked profile serialises");
+        // With no assignment, the profile as it is (validated again, as every result is).
         let mut raw = self.raw().clone();
         for a in assignments {
             apply(&mut tree, a)?;
