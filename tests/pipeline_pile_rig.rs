@@ -652,3 +652,44 @@ fn a_count_without_evidence_is_dropped_back_never_placed() {
     assert_eq!(placed, 0);
     assert!(unfamiliar > 0);
 }
+
+#[test]
+fn each_seat_records_how_far_it_went_below_the_first_contact() {
+    let p = small_campaign("m6-sim", 1, false);
+    let (mut seated, mut unseated, mut deep) = (0, 0, 0);
+    for seed in 0..6 {
+        let (out, events) = run(&mut PileRig::new(&p), &p, seed);
+        // Per attempt: the hand height at its first contact and where the feedback ended.
+        let mut seats = vec![];
+        let mut contact_z = None;
+        for e in &events {
+            match e {
+                Event::AttemptStarted { .. } => contact_z = None,
+                Event::Contact { pose, .. } => contact_z = Some(pose.z),
+                Event::Settled { converged, pose } => {
+                    seats.push((contact_z.unwrap(), *converged, pose.z))
+                }
+                _ => {}
+            }
+        }
+        let recorded: Vec<_> = out
+            .attempts
+            .iter()
+            .filter(|a| a.contact_s.is_some())
+            .collect();
+        assert_eq!(recorded.len(), seats.len(), "seed {seed}");
+        for (a, (top, converged, z)) in recorded.into_iter().zip(seats) {
+            if converged {
+                let depth = a.seat_depth_mm.expect("a converged seat has a depth");
+                assert!((depth - (top - z)).abs() < 1e-3, "{depth} vs {top} − {z}");
+                seated += 1;
+                deep += (depth > 0.5) as u32;
+            } else {
+                assert_eq!(a.seat_depth_mm, None);
+                unseated += 1;
+            }
+        }
+    }
+    println!("{seated} seated ({deep} deeper than 0.5 mm), {unseated} not");
+    assert!(seated > 0 && deep > 0, "{seated} seated, {deep} deep");
+}

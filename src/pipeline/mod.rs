@@ -359,6 +359,10 @@ pub struct Attempt {
     /// what a drop-back or a bolt shaken loose spilled.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub dropped_outside: u32,
+    /// How far the hand went down from the first contact to where every residual settled, mm:
+    /// the tips' way into the pile (absent when the feedback did not converge).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seat_depth_mm: Option<f64>,
 }
 
 fn is_zero(n: &u32) -> bool {

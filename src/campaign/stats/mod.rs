@@ -142,6 +142,13 @@ pub struct Summary {
     /// … with its axis above the lower fingertip bottom (so it could be pinched across its middle).
     #[serde(default)]
     pub bolt_above_tips: Outcomes,
+    /// Seated attempts by how far the tips went down from the first contact to the seat
+    /// (`Attempt::seat_depth_mm`), in [`SEAT_DEPTH_EDGES_MM`] bins …
+    #[serde(default)]
+    pub seats_by_depth: [u64; SEAT_DEPTH_BINS],
+    /// … of which the close held something after the lift.
+    #[serde(default)]
+    pub seats_held_by_depth: [u64; SEAT_DEPTH_BINS],
     /// Bolts that came to lie outside both bins (sim), by how the attempt that spilled them
     /// ended (a retry reason, or "placed").
     #[serde(default)]
@@ -152,6 +159,21 @@ pub struct Summary {
     /// … of which the reckoned point lay near an output-bin wall (`landing_near_wall`).
     #[serde(default)]
     pub landings_near_a_wall: Landings,
+}
+
+/// Upper edges of the seat-depth bins but the last, mm: a seat this deep or deeper falls in the
+/// next bin. The tips' way into the pile is the one reading before the close that tells holds
+/// apart (sim, M6: seats of 7 mm or more held three in four, shallower ones about half).
+pub const SEAT_DEPTH_EDGES_MM: [f64; SEAT_DEPTH_BINS - 1] = [1.0, 3.0, 5.0, 7.0];
+/// Number of seat-depth bins.
+pub const SEAT_DEPTH_BINS: usize = 5;
+
+/// The bin of [`SEAT_DEPTH_EDGES_MM`] a seat `depth_mm` deep falls in.
+pub fn seat_depth_bin(depth_mm: f64) -> usize {
+    SEAT_DEPTH_EDGES_MM
+        .iter()
+        .take_while(|&&edge| depth_mm >= edge)
+        .count()
 }
 
 /// Reckoned landings of bolts lost on the way, and how many the sim's truth contradicts.
@@ -255,6 +277,11 @@ impl Tally {
             }
             if a.outcome.is_some_and(AttemptOutcome::closed) {
                 s.closes += 1 + u64::from(a.straddled) + u64::from(a.regripped);
+            }
+            if let (Some(d), Some(out)) = (a.seat_depth_mm, a.outcome) {
+                let bin = seat_depth_bin(d);
+                s.seats_by_depth[bin] += 1;
+                s.seats_held_by_depth[bin] += u64::from(out == AttemptOutcome::Held);
             }
             if a.retry == Some(RetryReason::Unfamiliar) {
                 s.unfamiliar += 1;

@@ -1,6 +1,6 @@
 //! The printed forms of a [`Summary`]: the `--json` line and the plain-text Table II row.
 
-use super::{Landings, Outcomes, Placed, Summary};
+use super::{Landings, Outcomes, Placed, SEAT_DEPTH_EDGES_MM, Summary};
 use crate::pipeline::AttemptOutcome;
 use serde::Serialize;
 
@@ -137,6 +137,28 @@ impl Summary {
                         self.bolt_above_tips.get(o)
                     ));
                 }
+            }
+            out.push('\n');
+        }
+        if self.seats_by_depth.iter().sum::<u64>() > 0 {
+            out.push_str("  seated attempts by depth below the first contact:");
+            for (i, (&n, &held)) in self
+                .seats_by_depth
+                .iter()
+                .zip(&self.seats_held_by_depth)
+                .enumerate()
+            {
+                let range = match (
+                    i.checked_sub(1).map(|j| SEAT_DEPTH_EDGES_MM[j]),
+                    SEAT_DEPTH_EDGES_MM.get(i),
+                ) {
+                    (None, Some(hi)) => format!("< {hi}"),
+                    (Some(lo), Some(hi)) => format!("{lo}–{hi}"),
+                    (Some(lo), None) => format!("≥ {lo}"),
+                    (None, None) => String::new(),
+                };
+                let sep = if i == 0 { "" } else { " ·" };
+                out.push_str(&format!("{sep} {range} mm {n}, {held} held"));
             }
             out.push('\n');
         }

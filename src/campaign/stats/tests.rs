@@ -277,3 +277,39 @@ fn no_estimates_means_no_accuracy() {
     assert_eq!(s.estimation_accuracy, None);
     assert!(s.to_json()["estimation_accuracy"].is_null());
 }
+
+#[test]
+fn seats_are_counted_by_depth_with_the_holds_among_them() {
+    assert_eq!(seat_depth_bin(-0.4), 0);
+    assert_eq!(seat_depth_bin(0.999), 0);
+    assert_eq!(seat_depth_bin(1.0), 1);
+    assert_eq!(seat_depth_bin(4.9), 2);
+    assert_eq!(seat_depth_bin(6.99), 3);
+    assert_eq!(seat_depth_bin(7.0), 4);
+    assert_eq!(seat_depth_bin(40.0), 4);
+    let mut o = [outcome(10.0, 1, &[(1, 1), (1, 1), (1, 1), (1, 1)])];
+    let a = &mut o[0].attempts;
+    a[0].seat_depth_mm = Some(0.2);
+    a[0].outcome = Some(AttemptOutcome::ShutOnLift);
+    a[1].seat_depth_mm = Some(8.5);
+    a[2].seat_depth_mm = Some(7.0);
+    a[2].outcome = Some(AttemptOutcome::ClosedOnAir);
+    // Not converged: no seat, not counted.
+    a[3].seat_depth_mm = None;
+    let s = summarize(&o);
+    assert_eq!(s.seats_by_depth, [1, 0, 0, 0, 2]);
+    assert_eq!(s.seats_held_by_depth, [0, 0, 0, 0, 1]);
+    let text = s.to_text("sim");
+    assert!(
+        text.contains(
+            "by depth below the first contact: < 1 mm 1, 0 held · 1–3 mm 0, 0 held · 3–5 mm 0, 0 held · 5–7 mm 0, 0 held · ≥ 7 mm 2, 1 held\n"
+        ),
+        "{text}"
+    );
+    // A record without depths (the arm before they were recorded) prints no such line.
+    assert!(
+        !summarize(&[outcome(10.0, 1, &[(1, 1)])])
+            .to_text("x")
+            .contains("by depth")
+    );
+}

@@ -42,6 +42,7 @@ impl Runner<'_> {
         let t0 = self.now();
         let mut conv = Convergence::default();
         let mut contact = false;
+        let mut contact_z = f64::NAN;
         let mut s = self.last;
         loop {
             s = self.feedback_step(&s, !contact)?;
@@ -49,13 +50,17 @@ impl Runner<'_> {
                 contact = true;
                 let t = self.now();
                 let pose = self.cmd;
+                contact_z = pose.z;
                 self.top_contact_z = Some(self.top_contact_z.map_or(pose.z, |z| z.max(pose.z)));
                 self.current().contact_s = Some(t);
                 self.m.emit(Event::Contact { t, pose });
                 self.enter(Phase::Feedback);
             }
             if contact && conv.update(&s, &k, sensor.depression_rest_mm) {
-                self.current().converged = true;
+                let depth = ((contact_z - self.cmd.z) * 1000.0).round() / 1000.0;
+                let a = self.current();
+                a.converged = true;
+                a.seat_depth_mm = Some(depth);
                 break;
             }
             if self.now() - t0 > k.feedback_timeout_s {
