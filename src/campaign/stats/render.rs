@@ -148,14 +148,11 @@ impl Summary {
                 .zip(&self.seats_held_by_depth)
                 .enumerate()
             {
-                let range = match (
-                    i.checked_sub(1).map(|j| SEAT_DEPTH_EDGES_MM[j]),
-                    SEAT_DEPTH_EDGES_MM.get(i),
-                ) {
-                    (None, Some(hi)) => format!("< {hi}"),
-                    (Some(lo), Some(hi)) => format!("{lo}–{hi}"),
-                    (Some(lo), None) => format!("≥ {lo}"),
-                    (None, None) => String::new(),
+                let edges = SEAT_DEPTH_EDGES_MM;
+                let range = match i {
+                    0 => format!("< {}", edges[0]),
+                    i if i == edges.len() => format!("≥ {}", edges[i - 1]),
+                    i => format!("{}–{}", edges[i - 1], edges[i]),
                 };
                 let sep = if i == 0 { "" } else { " ·" };
                 out.push_str(&format!("{sep} {range} mm {n}, {held} held"));
