@@ -142,13 +142,13 @@ impl Summary {
         }
         if self.seats_by_depth.iter().sum::<u64>() > 0 {
             out.push_str("  seated attempts by depth below the first contact:");
+            let edges = SEAT_DEPTH_EDGES_MM;
             for (i, (&n, &held)) in self
                 .seats_by_depth
                 .iter()
                 .zip(&self.seats_held_by_depth)
                 .enumerate()
             {
-                let edges = SEAT_DEPTH_EDGES_MM;
                 let range = match i {
                     0 => format!("< {}", edges[0]),
                     i if i == edges.len() => format!("≥ {}", edges[i - 1]),

@@ -41,23 +41,24 @@ impl Runner<'_> {
         let sensor = self.p.sensor().clone();
         let t0 = self.now();
         let mut conv = Convergence::default();
-        let mut contact = false;
-        let mut contact_z = f64::NAN;
+        // Hand height at the first contact; none while the descent is still blind.
+        let mut contact_z: Option<f64> = None;
         let mut s = self.last;
         loop {
-            s = self.feedback_step(&s, !contact)?;
-            if !contact && touches(&s, &sensor) {
-                contact = true;
+            s = self.feedback_step(&s, contact_z.is_none())?;
+            if contact_z.is_none() && touches(&s, &sensor) {
                 let t = self.now();
                 let pose = self.cmd;
-                contact_z = pose.z;
+                contact_z = Some(pose.z);
                 self.top_contact_z = Some(self.top_contact_z.map_or(pose.z, |z| z.max(pose.z)));
                 self.current().contact_s = Some(t);
                 self.m.emit(Event::Contact { t, pose });
                 self.enter(Phase::Feedback);
             }
-            if contact && conv.update(&s, &k, sensor.depression_rest_mm) {
-                let depth = ((contact_z - self.cmd.z) * 1000.0).round() / 1000.0;
+            if let Some(top) = contact_z
+                && conv.update(&s, &k, sensor.depression_rest_mm)
+            {
+                let depth = ((top - self.cmd.z) * 1000.0).round() / 1000.0;
                 let a = self.current();
                 a.converged = true;
                 a.seat_depth_mm = Some(depth);
@@ -68,7 +69,7 @@ impl Runner<'_> {
             }
         }
         let (converged, pose) = (self.current().converged, self.cmd);
-        if !contact {
+        if contact_z.is_none() {
             return Ok(Seated::NoContact);
         }
         self.m.emit(Event::Settled { converged, pose });
