@@ -1,0 +1,16 @@
+//! Integration tests, one binary per area (each binary links the whole crate once):
+//! the command line and the files it writes: campaigns, records, reports, datasets, models, training.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod bench_cli;
+mod campaign_cli;
+mod campaign_records;
+mod cli_profiles;
+mod dataset_manifest;
+mod estimate_dataset;
+mod estimate_model;
+mod model_files;
+mod report_breakdown;
+mod train_refuses;

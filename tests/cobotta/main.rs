@@ -1,0 +1,17 @@
+//! Integration tests, one binary per area (each binary links the whole crate once):
+//! the COBOTTA edge: b-CAP codec and client over loopback TCP, TK-01 over pseudo-terminals, the virtual COBOTTA.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod bcap_client;
+mod bcap_codec;
+mod cobotta_campaign;
+mod cobotta_chaos;
+mod cobotta_cli;
+mod cobotta_faults;
+mod cobotta_sim;
+mod cobotta_virtual;
+mod serial_tk01;
+mod sim_cobotta_links;
+mod virtual_cobotta_server;

@@ -1,0 +1,13 @@
+//! Integration tests, one binary per area (each binary links the whole crate once):
+//! the simulated rig's physics: ringing, holds, the pile, Eq. 1-5 signs, the rig contract.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod sim_api;
+mod sim_hold;
+mod sim_pick_grasps;
+mod sim_pile;
+mod sim_ringing;
+mod sim_seating;
+mod sim_signs;
