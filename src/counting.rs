@@ -27,10 +27,21 @@ pub struct Decided {
     pub evidence: Option<f64>,
 }
 
+/// Why an estimator gave no count, by cause (the pipeline ends the task with it).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CountError {
+    /// This trace cannot be counted (non-finite features or decision values).
+    #[error("{0}")]
+    Trace(String),
+    /// The estimator cannot run at all (a model unfit for the profile, a labeller gone).
+    #[error("{0}")]
+    Estimator(String),
+}
+
 pub trait CountEstimator: Send + Sync {
-    fn estimate(&self, trace: &Trace) -> Result<CountEstimate, String>;
+    fn estimate(&self, trace: &Trace) -> Result<CountEstimate, CountError>;
     /// The estimate with its decision values and evidence, so a caller can tell how sure it is.
-    fn decide(&self, trace: &Trace) -> Result<Decided, String> {
+    fn decide(&self, trace: &Trace) -> Result<Decided, CountError> {
         Ok(Decided {
             estimate: self.estimate(trace)?,
             decisions: None,

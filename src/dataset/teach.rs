@@ -4,7 +4,7 @@
 //! so an interruption costs at most the sample in flight.
 
 use super::{CaptureError, Dataset, DatasetError, Labels, Origin, SampleMeta};
-use crate::counting::{CountEstimate, CountEstimator};
+use crate::counting::{CountError, CountEstimate, CountEstimator};
 use crate::pipeline::{AttemptOutcome, Event, PipelineError, run_task};
 use crate::profile::Profile;
 use crate::records::{self, traces};
@@ -43,14 +43,16 @@ struct Probe<'a, 'b> {
 }
 
 impl CountEstimator for Probe<'_, '_> {
-    fn estimate(&self, _trace: &Trace) -> Result<CountEstimate, String> {
+    fn estimate(&self, _trace: &Trace) -> Result<CountEstimate, CountError> {
         if let Some(l) = &self.labeller {
-            let mut ask = l.lock().map_err(|_| "labeller poisoned".to_string())?;
+            let mut ask = l
+                .lock()
+                .map_err(|_| CountError::Estimator("labeller poisoned".into()))?;
             let n = (ask)().map(|n| n.min(2));
             *self
                 .answer
                 .lock()
-                .map_err(|_| "answer poisoned".to_string())? = n;
+                .map_err(|_| CountError::Estimator("answer poisoned".into()))? = n;
         }
         Ok(CountEstimate {
             count: 0,

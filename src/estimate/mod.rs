@@ -14,6 +14,7 @@ pub mod features;
 pub mod fisher;
 mod model_file;
 pub mod ovo;
+pub mod plausible;
 pub mod plot;
 pub mod ringing;
 pub mod scaler;
@@ -26,7 +27,7 @@ pub use ovo::{CLASSES, Ovo, PairSvm, Vote};
 pub use scaler::Scaler;
 pub use train::{TrainReport, train};
 
-use crate::counting::{CountEstimate, CountEstimator};
+use crate::counting::{CountError, CountEstimate, CountEstimator};
 use crate::profile::{Axis, Profile};
 use crate::rig::GraspPose;
 use crate::trace::Trace;
@@ -347,17 +348,26 @@ impl Model {
     }
 }
 
+impl From<EstimateError> for CountError {
+    fn from(e: EstimateError) -> CountError {
+        match e {
+            EstimateError::Trace(_) => CountError::Trace(e.to_string()),
+            _ => CountError::Estimator(e.to_string()),
+        }
+    }
+}
+
 impl CountEstimator for Model {
-    fn estimate(&self, trace: &Trace) -> Result<CountEstimate, String> {
-        self.predict(trace).map_err(|e| e.to_string())
+    fn estimate(&self, trace: &Trace) -> Result<CountEstimate, CountError> {
+        Ok(self.predict(trace)?)
     }
 
     fn model_hash(&self) -> String {
         self.content_hash()
     }
 
-    fn decide(&self, trace: &Trace) -> Result<crate::counting::Decided, String> {
-        let e = self.explain(trace).map_err(|e| e.to_string())?;
+    fn decide(&self, trace: &Trace) -> Result<crate::counting::Decided, CountError> {
+        let e = self.explain(trace)?;
         Ok(crate::counting::Decided {
             estimate: CountEstimate {
                 count: e.vote.class,

@@ -4,7 +4,7 @@
 
 use super::fisher;
 use super::{CLASSES, EstimateError, FeatureExtractor, FeatureSpec, LabelledTrace, Model, Ovo};
-use super::{Origin, Scaler, Vote};
+use super::{Origin, Scaler, Vote, plausible};
 use crate::profile::Profile;
 use crate::rng::Rng;
 use serde::{Deserialize, Serialize};
@@ -67,18 +67,45 @@ pub fn class_of(count: u32) -> u32 {
     count.min(CLASSES as u32 - 1)
 }
 
-/// Train on `samples` with the profile's estimator section; `search` grid-searches C and gamma by
-/// cross-validation on the training split. The returned model is the one fitted on the training
-/// split, so the reported test accuracy is the saved model's.
 /// Fewest usable samples per class worth training on: below it a model reports 100 % on a
 /// handful of samples and means nothing (the paper's plan has 20 per class).
 pub const MIN_PER_CLASS: u32 = 5;
 
+/// The dataset as features: class labels, per-class counts, the band features and the spectra
+/// (kept for the Fisher-score band suggestion).
+struct Featurized {
+    y: Vec<u32>,
+    per_class: [u32; CLASSES],
+    x: Vec<Vec<f64>>,
+    spectra: Vec<Vec<Vec<f64>>>,
+}
+
+/// Which samples train and which score: staged ones split per class, picked ones whole seeds.
+struct Split {
+    train_idx: Vec<usize>,
+    test_idx: Vec<usize>,
+    picked_test: Vec<usize>,
+    n_picked_train: usize,
+}
+
+/// How the fitted model does on the held-out parts.
+struct Scores {
+    confusion: [[u32; CLASSES]; CLASSES],
+    test_accuracy: f64,
+    recall: [f64; CLASSES],
+    picked_confusion: Option<[[u32; CLASSES]; CLASSES]>,
+    picked_accuracy: Option<f64>,
+}
+
+/// Train on `samples` with the profile's estimator section; `search` grid-searches C and gamma by
+/// cross-validation on the training split. The returned model is the one fitted on the training
+/// split, so the reported test accuracy is the saved model's.
 ///
 /// Staged (and placed) samples are split per class as the paper does; picked samples are split
 /// by pick seed ([`picked_held_out`]). Training uses both training parts; the staged test split
 /// gives `test_accuracy`, the held-out picked part `picked_accuracy`. With picked samples in the
 /// training part, `search` scores a grid point by its cross-validated accuracy on those alone.
+/// A sample with a reading no TK-01 can give ([`plausible::check_trace`]) is refused by name.
 pub fn train(
     samples: &[LabelledTrace],
     profile: &Profile,
@@ -86,9 +113,81 @@ pub fn train(
 ) -> Result<(Model, TrainReport), EstimateError> {
     let est = profile.estimator();
     let spec = FeatureSpec::from_profile(profile)?;
-    let ex = FeatureExtractor::new(&spec)?;
-    let bins = spec.bins();
+    let f = featurize(samples, profile, &spec)?;
+    let sp = split(samples, &f.y, est.train_fraction, est.split_seed)?;
+    let folds = est
+        .cv_folds
+        .min(*f.per_class.iter().min().unwrap_or(&2))
+        .max(2);
+    let picked: Vec<bool> = samples.iter().map(|s| s.origin == Origin::Picked).collect();
+    let (c, gamma) = if search {
+        let score_picked = sp.n_picked_train > 0;
+        grid_search(&f.x, &f.y, &sp.train_idx, folds, est.split_seed, &|i| {
+            !score_picked || picked[i]
+        })?
+    } else {
+        (est.c, est.gamma)
+    };
+    let (scaler, svm) = fit(&f.x, &f.y, &sp.train_idx, c, gamma)?;
+    let scores = evaluate(&scaler, &svm, &f, &sp);
+    let all: Vec<usize> = (0..f.y.len()).collect();
+    let cv_accuracy = cross_validate(&f.x, &f.y, &all, folds, est.split_seed, c, gamma, &|_| true)?;
+    let train_spectra: Vec<&[Vec<f64>]> = sp
+        .train_idx
+        .iter()
+        .map(|&i| f.spectra[i].as_slice())
+        .collect();
+    let train_y: Vec<u32> = sp.train_idx.iter().map(|&i| f.y[i]).collect();
+    let fisher_scores = fisher::scores(&train_spectra, &train_y);
+    let suggested_band_hz = fisher::suggest_band(&fisher_scores, spec.bin_hz());
 
+    let mut trained = [0u32; CLASSES];
+    for &i in &sp.train_idx {
+        trained[f.y[i] as usize] += 1;
+    }
+    let n_support = svm.n_support();
+    let model = Model::new(profile, spec.clone(), scaler, svm, trained);
+    let report = TrainReport {
+        test_accuracy: scores.test_accuracy,
+        cv_accuracy,
+        confusion: scores.confusion,
+        recall: scores.recall,
+        c,
+        gamma,
+        band_hz: spec.band_hz,
+        suggested_band_hz,
+        n_train: sp.train_idx.len(),
+        n_test: sp.test_idx.len(),
+        cv_folds: folds,
+        searched: search,
+        per_class: f.per_class,
+        n_support,
+        picked_accuracy: scores.picked_accuracy,
+        picked_confusion: scores.picked_confusion,
+        n_picked_train: sp.n_picked_train,
+        n_picked_test: sp.picked_test.len(),
+    };
+    tracing::info!(
+        test_accuracy = report.test_accuracy,
+        picked_accuracy = report.picked_accuracy,
+        cv_accuracy,
+        c,
+        gamma,
+        n_support,
+        "trained count estimator"
+    );
+    Ok((model, report))
+}
+
+/// Labels and band features of every sample; refuses too few samples per class and any sample
+/// whose readings or features are not plausible, naming it.
+fn featurize(
+    samples: &[LabelledTrace],
+    profile: &Profile,
+    spec: &FeatureSpec,
+) -> Result<Featurized, EstimateError> {
+    let ex = FeatureExtractor::new(spec)?;
+    let bins = spec.bins();
     let y: Vec<u32> = samples.iter().map(|s| class_of(s.count)).collect();
     let mut per_class = [0u32; CLASSES];
     for &k in &y {
@@ -101,10 +200,18 @@ pub fn train(
             per_class[k], per_class
         )));
     }
-
+    let bounds = plausible::Bounds::from_sensor(profile.sensor());
     let mut spectra = Vec::with_capacity(samples.len());
     let mut x = Vec::with_capacity(samples.len());
     for (i, s) in samples.iter().enumerate() {
+        let named = |e: String| {
+            EstimateError::Train(format!(
+                "sample {} ({}): {e}; nothing was trained",
+                i + 1,
+                s.file
+            ))
+        };
+        bounds.check_trace(&s.trace).map_err(named)?;
         let sp = ex
             .spectra(&s.trace)
             .map_err(|e| EstimateError::Train(format!("sample {} ({}): {e}", i + 1, s.file)))?;
@@ -112,21 +219,37 @@ pub fn train(
         for ch in &sp {
             f.extend_from_slice(&ch[bins.clone()]);
         }
+        plausible::check_features(&f).map_err(named)?;
         x.push(f);
         spectra.push(sp);
     }
+    Ok(Featurized {
+        y,
+        per_class,
+        x,
+        spectra,
+    })
+}
 
+/// The train/test split: staged samples per class ([`stratified_split`]), picked samples by
+/// whole pick seed ([`picked_held_out`]); every class must keep a training sample.
+fn split(
+    samples: &[LabelledTrace],
+    y: &[u32],
+    fraction: f64,
+    split_seed: u64,
+) -> Result<Split, EstimateError> {
     let picked: Vec<bool> = samples.iter().map(|s| s.origin == Origin::Picked).collect();
     let staged: Vec<usize> = (0..y.len()).filter(|&i| !picked[i]).collect();
     let staged_y: Vec<u32> = staged.iter().map(|&i| y[i]).collect();
-    let (tr, te) = stratified_split(&staged_y, est.train_fraction, est.split_seed);
+    let (tr, te) = stratified_split(&staged_y, fraction, split_seed);
     let mut train_idx: Vec<usize> = tr.iter().map(|&j| staged[j]).collect();
     let test_idx: Vec<usize> = te.iter().map(|&j| staged[j]).collect();
     let mut picked_test = Vec::new();
     for (i, s) in samples.iter().enumerate().filter(|(i, _)| picked[*i]) {
         // A picked sample without a seed is its own task.
         let seed = s.seed.unwrap_or(i as u64);
-        if picked_held_out(seed, est.train_fraction, est.split_seed) {
+        if picked_held_out(seed, fraction, split_seed) {
             picked_test.push(i);
         } else {
             train_idx.push(i);
@@ -141,35 +264,30 @@ pub fn train(
             )));
         }
     }
-    let folds = est
-        .cv_folds
-        .min(*per_class.iter().min().unwrap_or(&2))
-        .max(2);
+    Ok(Split {
+        train_idx,
+        test_idx,
+        picked_test,
+        n_picked_train,
+    })
+}
 
-    let (c, gamma) = if search {
-        let score_picked = n_picked_train > 0;
-        grid_search(&x, &y, &train_idx, folds, est.split_seed, &|i| {
-            !score_picked || picked[i]
-        })?
-    } else {
-        (est.c, est.gamma)
-    };
-
-    let (scaler, svm) = fit(&x, &y, &train_idx, c, gamma)?;
+/// Confusion, accuracy and recall on the staged test split; the same on the held-out picks.
+fn evaluate(scaler: &Scaler, svm: &Ovo, f: &Featurized, sp: &Split) -> Scores {
     let confusion_of = |idx: &[usize]| {
         let mut m = [[0u32; CLASSES]; CLASSES];
         for &i in idx {
-            let v: Vote = svm.vote(&scaler.transform(&x[i]));
-            m[y[i] as usize][v.class as usize] += 1;
+            let v: Vote = svm.vote(&scaler.transform(&f.x[i]));
+            m[f.y[i] as usize][v.class as usize] += 1;
         }
         let correct: u32 = (0..CLASSES).map(|k| m[k][k]).sum();
         (m, correct as f64 / idx.len().max(1) as f64)
     };
-    let (confusion, test_accuracy) = confusion_of(&test_idx);
-    let (picked_confusion, picked_accuracy) = if picked_test.is_empty() {
+    let (confusion, test_accuracy) = confusion_of(&sp.test_idx);
+    let (picked_confusion, picked_accuracy) = if sp.picked_test.is_empty() {
         (None, None)
     } else {
-        let (m, a) = confusion_of(&picked_test);
+        let (m, a) = confusion_of(&sp.picked_test);
         (Some(m), Some(a))
     };
     let mut recall = [0.0; CLASSES];
@@ -179,52 +297,13 @@ pub fn train(
             recall[k] = confusion[k][k] as f64 / n as f64;
         }
     }
-
-    let all: Vec<usize> = (0..y.len()).collect();
-    let cv_accuracy = cross_validate(&x, &y, &all, folds, est.split_seed, c, gamma, &|_| true)?;
-
-    let train_spectra: Vec<&[Vec<f64>]> =
-        train_idx.iter().map(|&i| spectra[i].as_slice()).collect();
-    let train_y: Vec<u32> = train_idx.iter().map(|&i| y[i]).collect();
-    let scores = fisher::scores(&train_spectra, &train_y);
-    let suggested_band_hz = fisher::suggest_band(&scores, spec.bin_hz());
-
-    let mut trained = [0u32; CLASSES];
-    for &i in &train_idx {
-        trained[y[i] as usize] += 1;
-    }
-    let n_support = svm.n_support();
-    let model = Model::new(profile, spec.clone(), scaler, svm, trained);
-    let report = TrainReport {
-        test_accuracy,
-        cv_accuracy,
+    Scores {
         confusion,
-        recall,
-        c,
-        gamma,
-        band_hz: spec.band_hz,
-        suggested_band_hz,
-        n_train: train_idx.len(),
-        n_test: test_idx.len(),
-        cv_folds: folds,
-        searched: search,
-        per_class,
-        n_support,
-        picked_accuracy,
-        picked_confusion,
-        n_picked_train,
-        n_picked_test: picked_test.len(),
-    };
-    tracing::info!(
         test_accuracy,
+        recall,
+        picked_confusion,
         picked_accuracy,
-        cv_accuracy,
-        c,
-        gamma,
-        n_support,
-        "trained count estimator"
-    );
-    Ok((model, report))
+    }
 }
 
 /// Standardise on `idx` and fit.

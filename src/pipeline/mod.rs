@@ -451,7 +451,7 @@ pub enum PipelineError {
     #[error("stopped")]
     Stopped,
     #[error("count estimator: {0}")]
-    Estimator(String),
+    Estimator(crate::counting::CountError),
     #[error("the profile asks for estimation but no count estimator was given")]
     NoEstimator,
 }

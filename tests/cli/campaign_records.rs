@@ -176,7 +176,7 @@ fn replay_passes_a_clean_record_and_names_the_first_tampered_task() {
         fn estimate(
             &self,
             t: &ffpick::trace::Trace,
-        ) -> Result<ffpick::counting::CountEstimate, String> {
+        ) -> Result<ffpick::counting::CountEstimate, ffpick::counting::CountError> {
             self.0.estimate(t)
         }
         fn model_hash(&self) -> String {

@@ -335,7 +335,7 @@ impl FreqEstimator {
 }
 
 impl CountEstimator for FreqEstimator {
-    fn estimate(&self, trace: &Trace) -> Result<CountEstimate, String> {
+    fn estimate(&self, trace: &Trace) -> Result<CountEstimate, ffpick::counting::CountError> {
         let x = trace.channel(2);
         let tail = &x[x.len() * 35 / 100..x.len() * 75 / 100];
         let mean = tail.iter().sum::<f64>() / tail.len() as f64;

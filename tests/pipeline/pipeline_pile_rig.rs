@@ -596,10 +596,13 @@ impl CountEstimator for WithEvidence {
     fn estimate(
         &self,
         trace: &ffpick::trace::Trace,
-    ) -> Result<ffpick::counting::CountEstimate, String> {
+    ) -> Result<ffpick::counting::CountEstimate, ffpick::counting::CountError> {
         self.0.estimate(trace)
     }
-    fn decide(&self, trace: &ffpick::trace::Trace) -> Result<ffpick::counting::Decided, String> {
+    fn decide(
+        &self,
+        trace: &ffpick::trace::Trace,
+    ) -> Result<ffpick::counting::Decided, ffpick::counting::CountError> {
         Ok(ffpick::counting::Decided {
             estimate: self.0.estimate(trace)?,
             decisions: None,

@@ -377,13 +377,16 @@ impl CountEstimator for Unsure {
     fn estimate(
         &self,
         trace: &ffpick::trace::Trace,
-    ) -> Result<ffpick::counting::CountEstimate, String> {
+    ) -> Result<ffpick::counting::CountEstimate, ffpick::counting::CountError> {
         self.0.estimate(trace)
     }
     fn model_hash(&self) -> String {
         "unsure".into()
     }
-    fn decide(&self, trace: &ffpick::trace::Trace) -> Result<ffpick::counting::Decided, String> {
+    fn decide(
+        &self,
+        trace: &ffpick::trace::Trace,
+    ) -> Result<ffpick::counting::Decided, ffpick::counting::CountError> {
         let e = self.0.estimate(trace)?;
         // Signs that elect e.count, magnitudes under the margin.
         let d = [[0u32, 1], [0, 2], [1, 2]]

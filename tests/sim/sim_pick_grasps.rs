@@ -20,7 +20,7 @@ use std::sync::{Arc, Mutex};
 /// last trace so the probe can pair it with what was really held.
 struct AlwaysTwo(Arc<Mutex<Option<Trace>>>);
 impl CountEstimator for AlwaysTwo {
-    fn estimate(&self, t: &Trace) -> Result<CountEstimate, String> {
+    fn estimate(&self, t: &Trace) -> Result<CountEstimate, ffpick::counting::CountError> {
         *self.0.lock().unwrap() = Some(t.clone());
         Ok(CountEstimate {
             count: 2,

@@ -41,7 +41,7 @@ fn fake_rig(pose: Pose, shut: Arc<AtomicBool>) -> Box<dyn Rig> {
 
 struct Always1;
 impl CountEstimator for Always1 {
-    fn estimate(&self, _: &Trace) -> Result<CountEstimate, String> {
+    fn estimate(&self, _: &Trace) -> Result<CountEstimate, ffpick::counting::CountError> {
         Ok(CountEstimate {
             count: 1,
             votes: [0, 2, 1],

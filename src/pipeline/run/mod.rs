@@ -125,7 +125,7 @@ pub fn run_task(
 /// Why the state machine left early.
 enum Halt {
     Rig(RigError),
-    Estimator(String),
+    Estimator(crate::counting::CountError),
 }
 
 impl From<RigError> for Halt {
