@@ -41,6 +41,16 @@ pub enum AppError {
     /// Every staged attempt of a sample lost its grasp before the end of the move-and-stop.
     #[error("{what} did not hold in {attempts} staged attempts")]
     NeverHeld { what: String, attempts: u64 },
+    /// Samples of another kind of rig than the profile's would train its model.
+    #[error(
+        "dataset {dataset} holds samples {found}, the profile's rig is {want}: a model is trained \
+         on its own rig's samples (pass --mixed-rigs to train on them anyway)"
+    )]
+    MixedRigs {
+        dataset: String,
+        found: String,
+        want: &'static str,
+    },
     #[error("the dataset {0} is empty")]
     EmptyDataset(String),
     #[error("no estimation campaign for {object} in {root}")]

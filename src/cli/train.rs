@@ -1,5 +1,6 @@
 use anyhow::Context;
-use ffpick::app::{Workspace, train::train_and_save};
+use ffpick::app::Workspace;
+use ffpick::app::train::{self, TrainOptions};
 use ffpick::estimate::{self, TrainReport};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -24,22 +25,33 @@ pub struct Args {
     /// Write the model here (default: the profile's estimator.model).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Train even on samples from another kind of rig than the profile's (e.g. a sim dataset
+    /// for a COBOTTA profile), or from several.
+    #[arg(long)]
+    pub mixed_rigs: bool,
+    /// Train nothing: put the newest kept version of the model (--out, else the profile's)
+    /// back, byte for byte.
+    #[arg(long, conflicts_with_all = ["dataset", "search", "plot", "mixed_rigs"])]
+    pub rollback: bool,
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let profile = super::load_profile(&args.profile)?;
+    if args.rollback {
+        return rollback(&profile, &args);
+    }
     let name = args
         .dataset
         .clone()
         .unwrap_or_else(|| profile.estimator().dataset.clone());
-    let t = train_and_save(
-        &Workspace::default(),
-        &profile,
-        Some(&name),
-        args.search,
-        args.out.as_deref(),
-    )
-    .with_context(|| format!("training on dataset {name}"))?;
+    let opts = TrainOptions {
+        dataset: Some(&name),
+        search: args.search,
+        out: args.out.as_deref(),
+        mixed_rigs: args.mixed_rigs,
+    };
+    let t = train::train_with(&Workspace::default(), &profile, &opts)
+        .with_context(|| format!("training on dataset {name}"))?;
     let (samples, report, model, out) = (&t.samples, &t.report, &t.model, &t.path);
     if let Some(plot) = &args.plot {
         let svg = estimate::plot::spectra_svg(samples, &profile, Some(report.suggested_band_hz))?;
@@ -50,8 +62,38 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     } else {
         print_report(&name, &profile, report);
         println!("model -> {} (hash {})", out.display(), model.content_hash());
+        if let Some(kept) = &t.kept {
+            println!(
+                "previous model kept -> {} (`ffpick train --rollback` puts it back)",
+                kept.display()
+            );
+        }
         if let Some(plot) = &args.plot {
             println!("spectra -> {}", plot.display());
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn rollback(profile: &ffpick::profile::Profile, args: &Args) -> anyhow::Result<ExitCode> {
+    let r = train::rollback(profile, args.out.as_deref())?;
+    if args.json {
+        println!(
+            "{}",
+            serde_json::json!({
+                "model": r.path,
+                "restored_from": r.restored_from,
+                "set_aside": r.set_aside,
+            })
+        );
+    } else {
+        println!(
+            "model {} <- {}",
+            r.path.display(),
+            r.restored_from.display()
+        );
+        if let Some(aside) = &r.set_aside {
+            println!("the replaced model was set aside -> {}", aside.display());
         }
     }
     Ok(ExitCode::SUCCESS)

@@ -23,7 +23,7 @@ pub use teach::{
     campaign_key, capture_from_picks,
 };
 
-use crate::profile::Profile;
+use crate::profile::{Profile, RigKind};
 use crate::rig::GraspPose;
 use crate::trace::Trace;
 use serde::{Deserialize, Serialize};
@@ -136,6 +136,10 @@ pub struct Labels {
     /// ([`campaign_key`]); adding the same campaign twice skips what is already here.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub source: Option<String>,
+    /// The kind of rig that recorded it (the profile's `rig.kind`); absent in samples from
+    /// before it was recorded, whose kind [`Labels::rig_kind`] reads off `rig`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rig_kind: Option<RigKind>,
 }
 
 impl Labels {
@@ -152,7 +156,15 @@ impl Labels {
             origin: None,
             outcome: None,
             source: None,
+            rig_kind: Some(profile.rig().kind),
         }
+    }
+
+    /// The recording rig's kind: as recorded, else `sim` for a simulated rig's description
+    /// (`sim M6 60 bolts seed 1`), else unknown.
+    pub fn rig_kind(&self) -> Option<RigKind> {
+        self.rig_kind
+            .or_else(|| self.rig.starts_with("sim ").then_some(RigKind::Sim))
     }
 
     pub fn with_origin(mut self, origin: Origin) -> Labels {
@@ -454,6 +466,19 @@ impl Dataset {
         let bytes = read_bounded(&self.dir.join(file), "sample", MAX_SAMPLE_BYTES)
             .map_err(|e| e.to_string())?;
         String::from_utf8(bytes).map_err(|_| "not UTF-8 text".to_string())
+    }
+
+    /// How many samples each kind of rig recorded (`None`: unknown), in a fixed order.
+    pub fn rig_kinds(&self) -> Vec<(Option<RigKind>, usize)> {
+        let mut out: Vec<(Option<RigKind>, usize)> = Vec::new();
+        for m in &self.entries {
+            let k = m.labels.rig_kind();
+            match out.iter_mut().find(|(have, _)| *have == k) {
+                Some((_, n)) => *n += 1,
+                None => out.push((k, 1)),
+            }
+        }
+        out
     }
 
     /// Keys ([`Labels::source`]) of the samples already added from campaigns.

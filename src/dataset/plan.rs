@@ -198,6 +198,7 @@ mod tests {
                 origin: None,
                 outcome: None,
                 source: None,
+                rig_kind: None,
             };
             if picked {
                 labels.origin = Some(crate::estimate::Origin::Picked);

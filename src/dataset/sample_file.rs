@@ -45,6 +45,9 @@ pub(super) fn sample_text(trace: &Trace, l: &Labels) -> String {
     if let Some(o) = l.outcome {
         extra.push_str(&format!("# outcome: {}\n", o.name()));
     }
+    if let Some(k) = l.rig_kind {
+        extra.push_str(&format!("# rig_kind: {}\n", k.name()));
+    }
     if let Some(s) = &l.source {
         extra.push_str(&format!("# source: {}\n", s.replace('\n', " ")));
     }

@@ -13,6 +13,7 @@
 pub mod features;
 pub mod fisher;
 mod model_file;
+pub mod model_history;
 pub mod ovo;
 pub mod plausible;
 pub mod plot;

@@ -11,17 +11,9 @@ pub const MAX_WINDOW_LEN: usize = 1 << 16;
 pub const MAX_SAMPLE_RATE_HZ: f64 = 2000.0;
 
 impl Model {
-    /// Write the model as JSON, one top-level key per line (numbers kept compact), atomically.
-    pub fn save(&self, path: impl AsRef<Path>) -> Result<(), EstimateError> {
-        let path = path.as_ref();
-        let io = |e: std::io::Error| EstimateError::Io {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        };
-        let value = serde_json::to_value(self).map_err(|e| EstimateError::Format {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        })?;
+    /// The model as JSON, one top-level key per line (numbers kept compact).
+    pub fn to_json_text(&self) -> Result<String, String> {
+        let value = serde_json::to_value(self).map_err(|e| e.to_string())?;
         let mut text = String::from("{\n");
         if let serde_json::Value::Object(map) = &value {
             let n = map.len();
@@ -34,12 +26,13 @@ impl Model {
             }
         }
         text.push_str("}\n");
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(io)?;
-        }
-        let tmp = path.with_extension("json.tmp");
-        std::fs::write(&tmp, text).map_err(io)?;
-        std::fs::rename(&tmp, path).map_err(io)
+        Ok(text)
+    }
+
+    /// Write the model atomically (a temporary file, read back and compared, then renamed over
+    /// `path`): a model that would not load back as itself is refused and `path` is untouched.
+    pub fn save(&self, path: impl AsRef<Path>) -> Result<(), EstimateError> {
+        super::model_history::save_verified(self, path.as_ref(), false).map(|_| ())
     }
 
     pub fn load(path: impl AsRef<Path>) -> Result<Model, EstimateError> {

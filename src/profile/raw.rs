@@ -378,6 +378,16 @@ pub enum RigKind {
     Cobotta,
 }
 
+impl RigKind {
+    /// The name profiles and sample files spell it with.
+    pub fn name(self) -> &'static str {
+        match self {
+            RigKind::Sim => "sim",
+            RigKind::Cobotta => "cobotta",
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RigSection {

@@ -12,5 +12,6 @@ mod dataset_manifest;
 mod estimate_dataset;
 mod estimate_model;
 mod model_files;
+mod model_rollback;
 mod report_breakdown;
 mod train_refuses;
