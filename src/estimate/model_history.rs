@@ -95,15 +95,16 @@ pub fn save_verified(model: &Model, path: &Path, keep: bool) -> Result<Saved, Es
         )));
     }
     let mut kept = None;
-    if keep && let Ok(old) = std::fs::read(path) {
-        if old != text.as_bytes() {
-            let (dir, stem) = history_of(path);
-            std::fs::create_dir_all(&dir).map_err(io(&dir))?;
-            let n = history(path)?.last().map_or(1, |(n, _)| n + 1);
-            let to = dir.join(format!("{stem}.{n}.json"));
-            write_synced(&to, &old)?;
-            kept = Some(to);
-        }
+    if keep
+        && let Ok(old) = std::fs::read(path)
+        && old != text.as_bytes()
+    {
+        let (dir, stem) = history_of(path);
+        std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+        let n = history(path)?.last().map_or(1, |(n, _)| n + 1);
+        let to = dir.join(format!("{stem}.{n}.json"));
+        write_synced(&to, &old)?;
+        kept = Some(to);
     }
     std::fs::rename(&tmp, path).map_err(io(path))?;
     Ok(Saved {
