@@ -111,6 +111,24 @@ pub fn rollback(profile: &Profile, out: Option<&Path>) -> Result<RolledBack, App
     Ok(model_history::rollback(&model_path(profile, out))?)
 }
 
+/// For a real rig's profile, how to rehearse with the simulation's model instead of its own
+/// (empty for a simulated rig): a real cell never falls back to it unless told.
+pub fn own_model_hint(profile: &Profile) -> String {
+    if profile.rig().kind == RigKind::Sim {
+        return String::new();
+    }
+    let sim = format!(
+        "recordings/models/{}-sim.model.json",
+        profile.object().name.to_lowercase()
+    );
+    format!(
+        "; a {} profile runs on its own cell's model, trained on its own samples (dataset {}); \
+         to use the simulation's instead, say so: --set estimator.model={sim}",
+        profile.rig().kind.name(),
+        profile.estimator().dataset
+    )
+}
+
 /// The model file the profile names, checked against the profile; `None` if there is no file.
 pub fn load_model(profile: &Profile) -> Result<Option<Model>, AppError> {
     let path = Path::new(&profile.estimator().model);

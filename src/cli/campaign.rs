@@ -61,9 +61,11 @@ pub fn load_estimator(profile: &Profile) -> anyhow::Result<Option<Box<dyn CountE
 fn estimator_for(profile: &Profile) -> anyhow::Result<Box<dyn CountEstimator>> {
     let missing = || {
         format!(
-            "estimation needs the trained model {} (train it with `ffpick train --profile {}`, or run with --no-estimation)",
+            "estimation needs the trained model {} (train it with `ffpick train --profile {}`, or \
+             run with --no-estimation){}",
             profile.estimator().model,
-            profile.source.display()
+            profile.source.display(),
+            ffpick::app::train::own_model_hint(profile)
         )
     };
     let model = ffpick::app::train::load_model(profile)

@@ -13,5 +13,6 @@ mod estimate_dataset;
 mod estimate_model;
 mod model_files;
 mod model_rollback;
+mod own_cell_data;
 mod report_breakdown;
 mod train_refuses;
