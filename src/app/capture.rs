@@ -146,10 +146,29 @@ pub fn open_for_placing(rig: &mut dyn Rig, profile: &Profile) -> Result<(), AppE
     Ok(())
 }
 
-/// Take the newest sample out of `ds` (its file is kept under `discarded/`).
-pub fn discard_last(ds: &mut Dataset) -> Result<SampleMeta, AppError> {
+/// Take the newest sample out of `ds` (its file is kept under `discarded/`, see
+/// [`undo_discard`]).
+pub fn discard_last(ds: &mut Dataset) -> Result<dataset::Discarded, AppError> {
     ds.discard_last()?
         .ok_or_else(|| AppError::EmptyDataset(ds.name().to_string()))
+}
+
+/// Put the most recently discarded sample of `ds` back.
+pub fn undo_discard(ds: &mut Dataset) -> Result<SampleMeta, AppError> {
+    ds.undo_discard()?
+        .ok_or_else(|| AppError::NothingDiscarded(ds.name().to_string()))
+}
+
+/// What a discard says: which sample, where it went, how to undo it.
+pub fn discard_message(ds: &Dataset, d: &dataset::Discarded) -> String {
+    format!(
+        "discarded {} ({} bolt(s)) from dataset {}: moved to {}; `ffpick dataset undo-discard` \
+         puts it back",
+        d.meta.file,
+        d.meta.labels.count,
+        ds.name(),
+        d.moved_to.display()
+    )
 }
 
 /// Picked samples from blind picks; without ground truth each sample needs the labeller (the

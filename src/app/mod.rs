@@ -51,6 +51,8 @@ pub enum AppError {
         found: String,
         want: &'static str,
     },
+    #[error("nothing was discarded from dataset {0}, or every discard is undone")]
+    NothingDiscarded(String),
     #[error("the dataset {0} is empty")]
     EmptyDataset(String),
     #[error("no estimation campaign for {object} in {root}")]

@@ -15,6 +15,21 @@ pub enum Command {
     /// Label a real-rig campaign's move-and-stops with the technician's counts (written to the
     /// record's traces/labels.jsonl, which `dataset add --from-campaign` reads).
     Label(LabelArgs),
+    /// Take the newest sample out of a dataset (its file is moved to the dataset's discarded/,
+    /// and `undo-discard` puts it back).
+    Discard(PickArgs),
+    /// Put the most recently discarded sample back (file and manifest line as they were).
+    UndoDiscard(PickArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct PickArgs {
+    /// Profile file (TOML) whose estimator.dataset is meant.
+    #[arg(long, default_value = ffpick::profile::DEFAULT_PROFILE)]
+    pub profile: PathBuf,
+    /// Dataset folder under recordings/datasets/ (default: the profile's).
+    #[arg(long)]
+    pub dataset: Option<String>,
 }
 
 #[derive(Debug, clap::Args)]
@@ -52,7 +67,28 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     match args.command {
         Command::Add(a) => add(a),
         Command::Label(a) => label(a),
+        Command::Discard(a) => discard(a, false),
+        Command::UndoDiscard(a) => discard(a, true),
     }
+}
+
+fn discard(args: PickArgs, undo: bool) -> anyhow::Result<ExitCode> {
+    let profile = super::load_profile(&args.profile)?;
+    let mut ds = Workspace::default().existing_dataset(&profile, args.dataset.as_deref())?;
+    if undo {
+        let back = capture::undo_discard(&mut ds)?;
+        println!(
+            "dataset {}: {} ({} bolt(s)) is back; {} samples now",
+            ds.name(),
+            back.file,
+            back.labels.count,
+            ds.len()
+        );
+    } else {
+        let gone = capture::discard_last(&mut ds)?;
+        println!("{}", capture::discard_message(&ds, &gone));
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn label(args: LabelArgs) -> anyhow::Result<ExitCode> {

@@ -15,7 +15,7 @@ mod teach;
 
 pub use crate::estimate::{LabelledTrace, Origin};
 pub use capture::{CaptureError, capture_one, record_move_stop, technician_sample, wait_jaws};
-pub use discard::DISCARDED_DIR;
+pub use discard::{DISCARDED_DIR, Discarded, JOURNAL as DISCARD_JOURNAL};
 pub use plan::{PickedPlan, Plan, PlanCell};
 use sample_file::{check_sample_text, file_index, sample_text};
 pub use teach::{
@@ -293,10 +293,13 @@ impl Dataset {
             .filter_map(|m| file_index(&m.file))
             .max()
             .map_or(1, |i| i + 1);
-        if let Ok(rd) = std::fs::read_dir(&dir) {
-            for e in rd.flatten() {
-                if let Some(i) = file_index(&e.file_name().to_string_lossy()) {
-                    next_index = next_index.max(i + 1);
+        // … and past the discarded ones, so an undone discard always gets its name back.
+        for d in [dir.clone(), dir.join(DISCARDED_DIR)] {
+            if let Ok(rd) = std::fs::read_dir(&d) {
+                for e in rd.flatten() {
+                    if let Some(i) = file_index(&e.file_name().to_string_lossy()) {
+                        next_index = next_index.max(i + 1);
+                    }
                 }
             }
         }
@@ -359,6 +362,19 @@ impl Dataset {
             file,
             labels: labels.clone(),
         };
+        let line = serde_json::to_string(&meta).map_err(|e| DatasetError::Io {
+            path: self.dir.join(MANIFEST).display().to_string(),
+            reason: e.to_string(),
+        })?;
+        self.append_line(&line)?;
+        self.next_index += 1;
+        self.entries.push(meta.clone());
+        Ok(meta)
+    }
+
+    /// Append one manifest line (and its newline) after the last complete one, trimming a torn
+    /// tail first, synced.
+    fn append_line(&mut self, line: &str) -> Result<(), DatasetError> {
         let manifest = self.dir.join(MANIFEST);
         let mut f = OpenOptions::new()
             .write(true)
@@ -368,20 +384,14 @@ impl Dataset {
             f.set_len(self.valid_len).map_err(io_err(&manifest))?;
             self.torn = 0;
         }
-        let mut line = serde_json::to_string(&meta).map_err(|e| DatasetError::Io {
-            path: manifest.display().to_string(),
-            reason: e.to_string(),
-        })?;
-        line.push('\n');
+        let line = format!("{line}\n");
         use std::io::{Seek, SeekFrom};
         f.seek(SeekFrom::Start(self.valid_len))
             .map_err(io_err(&manifest))?;
         f.write_all(line.as_bytes()).map_err(io_err(&manifest))?;
         f.sync_data().map_err(io_err(&manifest))?;
         self.valid_len += line.len() as u64;
-        self.next_index += 1;
-        self.entries.push(meta.clone());
-        Ok(meta)
+        Ok(())
     }
 
     /// Read every listed sample. Entries whose file is missing or unreadable are skipped and

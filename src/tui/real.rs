@@ -179,7 +179,7 @@ impl Services for RealServices {
     fn discard_last(&self, profile: &Profile) -> Result<(String, DatasetView), AppError> {
         let mut ds = self.ws.dataset(profile, None)?;
         let gone = capture::discard_last(&mut ds)?;
-        Ok((gone.file, view(&ds)))
+        Ok((capture::discard_message(&ds, &gone), view(&ds)))
     }
 
     fn load_model(&self, profile: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, AppError> {

@@ -122,7 +122,10 @@ fn discarding_moves_the_newest_sample_aside_and_keeps_the_rest() {
         .to_string();
 
     let gone = capture::discard_last(&mut ds).unwrap();
-    assert_eq!((gone.file.as_str(), gone.labels.count), ("0002-c2.csv", 2));
+    assert_eq!(
+        (gone.meta.file.as_str(), gone.meta.labels.count),
+        ("0002-c2.csv", 2)
+    );
     assert_eq!(ds.len(), 1);
     assert_eq!(
         std::fs::read_to_string(ds.dir().join(MANIFEST)).unwrap(),
@@ -135,7 +138,10 @@ fn discarding_moves_the_newest_sample_aside_and_keeps_the_rest() {
     );
     // The dataset on disk says the same, and a second discard empties it.
     assert_eq!(Dataset::open(&root, "ds").unwrap().len(), 1);
-    assert_eq!(capture::discard_last(&mut ds).unwrap().file, "0001-c0.csv");
+    assert_eq!(
+        capture::discard_last(&mut ds).unwrap().meta.file,
+        "0001-c0.csv"
+    );
     let e = capture::discard_last(&mut ds).unwrap_err();
     assert!(
         matches!(&e, AppError::EmptyDataset(n) if n == "ds"),
