@@ -80,6 +80,10 @@ pub enum Action {
     Count(Option<u32>),
     /// Ask for the count of the newest unlabelled move-and-stop of the campaign.
     LabelAttempt,
+    /// Put the most recently discarded sample back.
+    UndoDiscard,
+    /// Put the model file's previous version back (the one the last training replaced).
+    RollbackModel,
 }
 
 /// Picked samples per press of the Capture pane's pick key.
@@ -93,7 +97,11 @@ pub enum Command {
         pose: Option<GraspPose>,
     },
     DiscardLast,
+    /// Put the most recently discarded sample back (the rig worker, like a discard).
+    UndoDiscard,
     Train,
+    /// Put the previous model back and swap it in (the file-jobs thread).
+    RollbackModel,
     /// Add the newest estimation campaign to the dataset, then train (the training thread).
     TrainFromCampaign,
     /// Capture picked samples from blind picks (the rig worker).
@@ -143,6 +151,10 @@ pub struct Input {
 pub enum Confirm {
     Overwrite(PathBuf),
     QuitWhileBusy,
+    /// Discard the newest sample of this dataset?
+    Discard(String),
+    /// Train and replace the model file at this path (the old one is kept)?
+    ReplaceModel(String),
 }
 
 impl Confirm {
@@ -152,6 +164,14 @@ impl Confirm {
             Confirm::QuitWhileBusy => {
                 "A job is running. Abandon the task in flight and quit? (y/n)".to_string()
             }
+            Confirm::Discard(ds) => format!(
+                "Discard the newest sample of dataset {ds}? Its file moves to discarded/; u puts \
+                 it back. (y/n)"
+            ),
+            Confirm::ReplaceModel(m) => format!(
+                "Train and replace the model {m} that the pipeline uses? The old one is kept; b \
+                 rolls back. (y/n)"
+            ),
         }
     }
 }

@@ -209,6 +209,16 @@ pub fn update(app: &mut App, action: Action) {
             match (c, yes) {
                 (Confirm::Overwrite(p), true) => app.save_to(p, true),
                 (Confirm::QuitWhileBusy, true) => app.quit(),
+                (Confirm::Discard(_), true) => {
+                    app.capture.busy = true;
+                    app.outbox.push(Command::DiscardLast);
+                }
+                (Confirm::ReplaceModel(_), true) => {
+                    app.train.busy = true;
+                    app.train.error = None;
+                    app.outbox.push(Command::Train);
+                    app.notice("training in the background…");
+                }
                 (_, false) => app.notice("cancelled"),
             }
         } else {
@@ -302,8 +312,25 @@ pub fn update(app: &mut App, action: Action) {
             } else if app.capture.dataset.as_ref().is_none_or(|d| d.total == 0) {
                 app.error("nothing to discard");
             } else {
+                let name = app.capture.dataset.as_ref().map(|d| d.name.clone());
+                app.confirm = Some(Confirm::Discard(name.unwrap_or_default()));
+            }
+        }
+        Action::UndoDiscard => {
+            if app.rig_busy() {
+                app.error("the rig is busy (capture or campaign running)");
+            } else {
                 app.capture.busy = true;
-                app.outbox.push(Command::DiscardLast);
+                app.outbox.push(Command::UndoDiscard);
+            }
+        }
+        Action::RollbackModel => {
+            if app.train.busy {
+                app.notice("training is running");
+            } else {
+                app.train.busy = true;
+                app.outbox.push(Command::RollbackModel);
+                app.notice("putting the previous model back…");
             }
         }
         Action::TryPick => {
@@ -340,10 +367,8 @@ pub fn update(app: &mut App, action: Action) {
             if app.train.busy {
                 app.notice("training is already running");
             } else {
-                app.train.busy = true;
-                app.train.error = None;
-                app.outbox.push(Command::Train);
-                app.notice("training in the background…");
+                let model = app.profile.estimator().model.clone();
+                app.confirm = Some(Confirm::ReplaceModel(model));
             }
         }
         Action::CampaignSetTrials => {

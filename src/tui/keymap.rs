@@ -22,14 +22,16 @@ pub const HELP: &[(&str, &str, &str)] = &[
     ("Gains", "+ -  / Right Left", "nudge one step"),
     ("Gains", "s", "save the profile (asks before overwriting)"),
     ("Capture", "Space / n", "take the next sample of the plan"),
-    ("Capture", "x / Backspace", "discard the last sample"),
+    ("Capture", "x / Backspace", "discard the last sample (asks)"),
+    ("Capture", "u", "undo the last discard"),
     ("Capture", "p", "10 samples from blind picks (labelled)"),
     ("Capture", "c", "trace channel"),
     (
         "Train",
         "t / Enter",
-        "retrain in the background, swap the model in",
+        "retrain (asks; the old model is kept)",
     ),
+    ("Train", "b", "roll the model back to the one before"),
     ("Train", "l", "add the last campaign's picks, retrain"),
     ("Campaign", "n", "number of tasks"),
     ("Campaign", "e", "with / without estimation"),
@@ -119,6 +121,7 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
         Pane::Capture => match key.code {
             KeyCode::Char(' ') | KeyCode::Char('n') => Some(Action::CaptureNext),
             KeyCode::Char('x') | KeyCode::Backspace => Some(Action::CaptureDiscard),
+            KeyCode::Char('u') => Some(Action::UndoDiscard),
             KeyCode::Char('p') => Some(Action::CapturePicks),
             KeyCode::Char('c') => Some(Action::CycleChannel),
             _ => None,
@@ -126,6 +129,7 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
         Pane::Train => match key.code {
             KeyCode::Char('t') | KeyCode::Enter => Some(Action::Retrain),
             KeyCode::Char('l') => Some(Action::RetrainFromCampaign),
+            KeyCode::Char('b') => Some(Action::RollbackModel),
             _ => None,
         },
         Pane::Campaign => match key.code {

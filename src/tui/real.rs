@@ -179,7 +179,34 @@ impl Services for RealServices {
     fn discard_last(&self, profile: &Profile) -> Result<(String, DatasetView), AppError> {
         let mut ds = self.ws.dataset(profile, None)?;
         let gone = capture::discard_last(&mut ds)?;
-        Ok((capture::discard_message(&ds, &gone), view(&ds)))
+        let id = format!(
+            "{} (moved to {}; u puts it back)",
+            gone.meta.file,
+            gone.moved_to.display()
+        );
+        Ok((id, view(&ds)))
+    }
+
+    fn undo_discard(&self, profile: &Profile) -> Result<(String, DatasetView), AppError> {
+        let mut ds = self.ws.dataset(profile, None)?;
+        let back = capture::undo_discard(&mut ds)?;
+        let msg = format!("{} is back in dataset {}", back.file, ds.name());
+        Ok((msg, view(&ds)))
+    }
+
+    fn rollback_model(
+        &self,
+        profile: &Profile,
+    ) -> Result<(String, Arc<dyn CountEstimator>), AppError> {
+        let r = app::train::rollback(profile, None)?;
+        let model = app::train::load_model(profile)?.ok_or(AppError::NoModel)?;
+        let msg = format!(
+            "model {} rolled back to {} (hash {})",
+            r.path.display(),
+            r.restored_from.display(),
+            model.content_hash()
+        );
+        Ok((msg, Arc::new(model)))
     }
 
     fn load_model(&self, profile: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, AppError> {

@@ -47,6 +47,19 @@ pub trait Services: Send + Sync + 'static {
     /// Remove the newest sample; returns its id and the dataset after.
     fn discard_last(&self, profile: &Profile) -> Result<(String, DatasetView), AppError>;
 
+    /// Put the most recently discarded sample back; what came back and the dataset after.
+    fn undo_discard(&self, _profile: &Profile) -> Result<(String, DatasetView), AppError> {
+        Err(AppError::Unavailable("undoing a discard"))
+    }
+
+    /// Put the model file's previous version back and load it; what was done and the model.
+    fn rollback_model(
+        &self,
+        _profile: &Profile,
+    ) -> Result<(String, Arc<dyn CountEstimator>), AppError> {
+        Err(AppError::Unavailable("model rollback"))
+    }
+
     /// The model file the profile names, if there is one.
     fn load_model(&self, profile: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, AppError>;
 

@@ -166,6 +166,7 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
             Command::Shutdown => break,
             // The file-jobs thread's; never routed here.
             Command::Train
+            | Command::RollbackModel
             | Command::TrainFromCampaign
             | Command::SaveProfile { .. }
             | Command::LabelAttempt { .. } => {}
@@ -189,12 +190,23 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
                     },
                 );
             }
-            Command::DiscardLast => {
+            Command::DiscardLast | Command::UndoDiscard => {
                 let p = sh.profile.get();
-                let r = shown(guarded("discarding", || sh.services.discard_last(&p)));
+                let undo = cmd == Command::UndoDiscard;
+                let r = shown(guarded("discarding", || {
+                    if undo {
+                        sh.services.undo_discard(&p)
+                    } else {
+                        sh.services.discard_last(&p)
+                    }
+                }));
                 let error = match r {
                     Ok((id, d)) => {
-                        send(AppEvent::Notice(format!("discarded {id}")));
+                        send(AppEvent::Notice(if undo {
+                            id
+                        } else {
+                            format!("discarded {id}")
+                        }));
                         send(AppEvent::Dataset(d));
                         None
                     }
@@ -315,6 +327,8 @@ pub enum TrainRequest {
     Dataset,
     /// Add the newest estimation campaign's picks to the dataset first.
     LastCampaign,
+    /// Put the previous model back and swap it in.
+    Rollback,
     /// Write the edited profile to `path`.
     SaveProfile {
         profile: Box<Profile>,
@@ -342,6 +356,7 @@ impl TrainRequest {
         match cmd {
             Command::Train => Ok(TrainRequest::Dataset),
             Command::TrainFromCampaign => Ok(TrainRequest::LastCampaign),
+            Command::RollbackModel => Ok(TrainRequest::Rollback),
             Command::SaveProfile {
                 profile,
                 path,
@@ -435,6 +450,18 @@ pub fn spawn_trainer<T: Into<TrainRequest> + Send + 'static>(
                         }
                         let _ = sh.events.send(AppEvent::JobEnded {
                             job: Job::Label,
+                            error: shown(r).err(),
+                        });
+                        continue;
+                    }
+                    TrainRequest::Rollback => {
+                        let r = guarded("rolling back", || sh.services.rollback_model(&p));
+                        let r = r.map(|(msg, model)| {
+                            sh.model.set(model);
+                            let _ = sh.events.send(AppEvent::Notice(msg));
+                        });
+                        let _ = sh.events.send(AppEvent::JobEnded {
+                            job: Job::Train,
                             error: shown(r).err(),
                         });
                         continue;

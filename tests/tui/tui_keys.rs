@@ -387,8 +387,63 @@ fn capture_keys_follow_the_plan() {
             error: None,
         },
     );
+    // A discard asks first; n keeps the sample, y discards it; u asks for it back.
     key(&mut a, KeyCode::Char('x'));
+    assert_eq!(a.outbox.len(), 1);
+    assert_eq!(a.confirm, Some(Confirm::Discard("m6-sim".into())));
+    assert!(
+        a.confirm
+            .as_ref()
+            .unwrap()
+            .question()
+            .contains("u puts it back"),
+        "{}",
+        a.confirm.as_ref().unwrap().question()
+    );
+    key(&mut a, KeyCode::Char('n'));
+    assert_eq!((a.outbox.len(), a.confirm.is_none()), (1, true));
+    key(&mut a, KeyCode::Char('x'));
+    key(&mut a, KeyCode::Char('y'));
     assert_eq!(a.outbox.last(), Some(&Command::DiscardLast));
+    assert!(a.capture.busy);
+    handle_event(
+        &mut a,
+        AppEvent::JobEnded {
+            job: ffpick::tui::event::Job::Discard,
+            error: None,
+        },
+    );
+    key(&mut a, KeyCode::Char('u'));
+    assert_eq!(a.outbox.last(), Some(&Command::UndoDiscard));
+}
+
+#[test]
+fn retraining_asks_before_replacing_the_model_in_use_and_b_rolls_back() {
+    let mut a = app();
+    key(&mut a, KeyCode::Char('4'));
+    key(&mut a, KeyCode::Char('t'));
+    assert!(a.outbox.is_empty(), "trained without asking");
+    let q = a.confirm.as_ref().expect("a question").question();
+    assert!(
+        q.contains("recordings/models/m6-sim.model.json") && q.contains("b rolls back"),
+        "{q}"
+    );
+    key(&mut a, KeyCode::Esc);
+    assert!(a.outbox.is_empty() && !a.train.busy);
+    key(&mut a, KeyCode::Enter);
+    key(&mut a, KeyCode::Char('y'));
+    assert_eq!(a.outbox, vec![Command::Train]);
+    assert!(a.train.busy);
+    handle_event(
+        &mut a,
+        AppEvent::JobEnded {
+            job: ffpick::tui::event::Job::Train,
+            error: None,
+        },
+    );
+    key(&mut a, KeyCode::Char('b'));
+    assert_eq!(a.outbox.last(), Some(&Command::RollbackModel));
+    assert!(a.train.busy);
 }
 
 #[test]

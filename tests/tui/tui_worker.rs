@@ -278,6 +278,7 @@ fn capture_train_campaign_quit() {
         "capture samples reach the Live pane"
     );
     h.key('x');
+    h.key('y');
     h.until("the discard", |a| !a.capture.busy);
     assert_eq!(h.app.capture.dataset.as_ref().unwrap().total, 0);
 
@@ -291,6 +292,7 @@ fn capture_train_campaign_quit() {
 
     h.key('4');
     h.key('t');
+    h.key('y');
     h.until("training", |a| !a.train.busy);
     assert!(h.app.train.result.is_some(), "{:?}", h.app.train.error);
 
