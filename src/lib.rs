@@ -4,7 +4,7 @@
 //!
 //! - **Pure core** — no terminal, serial, network or physics: [`pose`], [`rng`], [`hashing`],
 //!   [`sync`] (the poison-tolerant lock), [`sensor`], [`trapezoid`], [`profile`] (also reads its
-//!   TOML file), [`control`], [`grasp`], [`motion`], [`movestop`], [`trace`], [`counting`],
+//!   TOML file), [`control`], [`grasp`], [`motion`], [`movestop`], [`trace`], [`counting`], [`bin_check`],
 //!   [`estimate`] (also reads and writes its model file), [`pipeline`], [`campaign`] (runner and
 //!   Table II statistics), [`safety`].
 //! - **Rig traits and wrappers**: [`rig`] (with [`forward_rig!`]); [`rigs`] opens the profile's
@@ -21,6 +21,7 @@
 
 pub mod app;
 pub mod bench;
+pub mod bin_check;
 pub mod campaign;
 pub mod clock;
 pub mod control;

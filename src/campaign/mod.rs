@@ -8,6 +8,7 @@ mod stats;
 
 pub use stats::{Confusion, Outcomes, Placed, Summary, Tally, summarize};
 
+use crate::bin_check::{BinAnswer, BinCheck};
 use crate::counting::CountEstimator;
 use crate::pipeline::{Event, PipelineError, TaskOutcome, run_task};
 use crate::profile::Profile;
@@ -21,10 +22,25 @@ use std::sync::mpsc;
 
 /// Start/pause/stop of a running campaign, shared with the TUI or the Ctrl-C handler.
 /// Pause takes effect between tasks; stop within a sample (the task in flight is dropped).
-#[derive(Debug, Default)]
+/// On a real rig it also holds who is asked what landed in the output bin after each task.
+#[derive(Default)]
 pub struct CampaignControl {
     stop: AtomicBool,
     pause: AtomicBool,
+    verifier: std::sync::Mutex<Option<Box<Verifier>>>,
+}
+
+/// Asked after each finished task (index from 0, its outcome) with the rig at rest, before the
+/// next task starts: the technician's answer ([`crate::bin_check`]).
+pub type Verifier = dyn Fn(u64, &TaskOutcome) -> BinAnswer + Send + Sync;
+
+impl std::fmt::Debug for CampaignControl {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CampaignControl")
+            .field("stop", &self.stop)
+            .field("pause", &self.pause)
+            .finish_non_exhaustive()
+    }
 }
 
 impl CampaignControl {
@@ -46,6 +62,20 @@ impl CampaignControl {
     /// The flag the pipeline polls every sample.
     pub fn stop_flag(&self) -> &AtomicBool {
         &self.stop
+    }
+    /// Ask `verifier` after every task from now on (real rigs).
+    pub fn set_verifier(&self, verifier: Box<Verifier>) {
+        *crate::sync::lock(&self.verifier) = Some(verifier);
+    }
+    /// The bin check of a finished task: `None` without a verifier, or when the answer was
+    /// skipped; a stop answer also stops the campaign after this task.
+    fn verify(&self, index: u64, outcome: &TaskOutcome) -> Option<BinCheck> {
+        let v = crate::sync::lock(&self.verifier);
+        let answer = v.as_ref()?(index, outcome);
+        if answer == BinAnswer::Stop {
+            self.stop();
+        }
+        answer.check(outcome.pipeline_placed())
     }
 }
 
@@ -200,6 +230,12 @@ pub fn run(
                         control.stop_flag(),
                         &mut |e| on_event(index, e),
                     );
+                    let r = r.map(|mut outcome| {
+                        if !control.is_stopped() {
+                            outcome.bin_check = control.verify(index, &outcome);
+                        }
+                        outcome
+                    });
                     let r = r.map_err(|error| CampaignError::Task { index, error });
                     if tx.send((index, r)).is_err() {
                         break;

@@ -48,6 +48,11 @@ pub struct Args {
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Real rig: read the technician's answers to "what landed in the output bin?" from this
+    /// file (one per line: 0, 1, 2+, an empty line accepts the pipeline's reading unverified, s
+    /// skips, q stops) instead of asking on the terminal after each task.
+    #[arg(long)]
+    pub answers: Option<PathBuf>,
 }
 
 /// The count estimator a profile asks for (none for 5-DoF-only campaigns).
@@ -147,15 +152,26 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         ffpick::hw::signals::install();
         ffpick::hw::signals::on_stop(move || c.stop())
     };
+    if profile.rig().kind != RigKind::Sim {
+        // A real rig has no ground truth: the technician scores each task.
+        control.set_verifier(match &args.answers {
+            Some(path) => super::bin_answers::scripted(super::bin_answers::read_file(path)?),
+            None => super::bin_answers::prompt(),
+        });
+    } else if args.answers.is_some() {
+        anyhow::bail!("--answers scores a real rig's tasks; the simulation knows what landed");
+    }
     let trials = profile.campaign().trials;
     let mut on_task = |t: &TaskRecord| {
-        let placed = t
-            .outcome
-            .placed_true
-            .map_or("?".to_string(), |n| n.to_string());
+        let placed = match (t.outcome.placed(), t.outcome.bin_check) {
+            (Some(n), _) => n.to_string(),
+            (None, Some(c)) => format!("{} (unverified)", c.placed),
+            (None, None) => "?".to_string(),
+        };
+        // Numbered from 0, as in the record, labels.jsonl and `dataset label --task`.
         eprintln!(
-            "task {:>4}/{trials}: {:<15} placed {placed}  {:>5.1} s  {} attempt(s)",
-            t.index + 1,
+            "task {:>4} of {trials}: {:<15} placed {placed}  {:>5.1} s  {} attempt(s)",
+            t.index,
             ffpick::app::campaign::end_name(&t.outcome.end),
             t.outcome.time_s,
             t.outcome.attempts.len(),
@@ -177,7 +193,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         &mut on_task,
         &|_, _| {},
     )?;
-    let summary = rec.summary();
+    let summary = rec.labelled_summary()?;
     if args.json {
         println!("{}", summary.to_json_line());
     } else {

@@ -1,6 +1,7 @@
 //! One file per subcommand: argument struct and `run`.
 
 pub mod bench;
+pub mod bin_answers;
 pub mod campaign;
 pub mod capture;
 pub mod check;

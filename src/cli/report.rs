@@ -25,7 +25,7 @@ pub struct Args {
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let rec = records::open(&args.dir).with_context(|| format!("open {}", args.dir.display()))?;
-    let s = rec.summary();
+    let s = rec.labelled_summary()?;
     let m = &rec.manifest;
     if args.json {
         println!("{}", s.to_json_line());

@@ -431,6 +431,10 @@ pub struct TaskOutcome {
     /// simulated rig has none, so its records stay replayable byte for byte).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub link: Option<crate::rig::LinkHealth>,
+    /// What the technician found in the output bin after the task (real rigs; absent when the
+    /// answer was skipped or never asked, and on simulated rigs, which have `placed_true`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bin_check: Option<crate::bin_check::BinCheck>,
 }
 
 impl TaskOutcome {
@@ -438,9 +442,22 @@ impl TaskOutcome {
         (self.attempts.len() as u32).saturating_sub(1)
     }
 
-    /// Success as the paper scores it: exactly one bolt placed. `None` when unscored (real rig).
+    /// Success as the paper scores it: exactly one bolt placed. `None` when unscored (a real
+    /// rig's task without a technician's count).
     pub fn success(&self) -> Option<bool> {
-        self.placed_true.map(|n| n == 1)
+        self.placed().map(|n| n == 1)
+    }
+
+    /// Bolts that landed in the output bin: the sim's truth, else the technician's count (an
+    /// unverified reading is not one).
+    pub fn placed(&self) -> Option<u32> {
+        self.placed_true
+            .or_else(|| self.bin_check.filter(|c| c.verified).map(|c| c.placed))
+    }
+
+    /// What the pipeline believes it put in the output bin: one bolt when it placed, else none.
+    pub fn pipeline_placed(&self) -> u32 {
+        u32::from(self.end == TaskEnd::Placed)
     }
 }
 

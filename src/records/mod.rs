@@ -116,6 +116,26 @@ impl Record {
     pub fn summary(&self) -> Summary {
         summarize(self.tasks.iter().map(|t| &t.outcome))
     }
+
+    /// [`Record::summary`] with the technician's labels of the move-and-stops
+    /// (`traces/labels.jsonl`) standing in for the ground truth a real rig lacks, so they give
+    /// the in-pipeline estimation accuracy. A record without labels sums up as `summary`.
+    pub fn labelled_summary(&self) -> Result<Summary, RecordError> {
+        let labels = traces::read_labels(&self.dir)?;
+        if labels.is_empty() {
+            return Ok(self.summary());
+        }
+        let mut outcomes: Vec<crate::pipeline::TaskOutcome> =
+            self.tasks.iter().map(|t| t.outcome.clone()).collect();
+        for (t, o) in self.tasks.iter().zip(&mut outcomes) {
+            for (i, a) in o.attempts.iter_mut().enumerate() {
+                if a.true_held.is_none() {
+                    a.true_held = labels.get(&(t.index, i as u32 + 1)).copied();
+                }
+            }
+        }
+        Ok(summarize(&outcomes))
+    }
     pub fn is_complete(&self) -> bool {
         self.tasks.len() as u64 >= self.manifest.trials as u64
     }

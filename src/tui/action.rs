@@ -84,6 +84,8 @@ pub enum Action {
     UndoDiscard,
     /// Put the model file's previous version back (the one the last training replaced).
     RollbackModel,
+    /// The technician's answer to the open output-bin question.
+    Bin(crate::bin_check::BinAnswer),
 }
 
 /// Picked samples per press of the Capture pane's pick key.
@@ -130,6 +132,8 @@ pub enum Command {
         attempt: u32,
         count: u32,
     },
+    /// The technician's answer for the campaign task waiting on it (the rig worker).
+    BinAnswer(crate::bin_check::BinAnswer),
     /// Halt the rig, flush, shut down; the worker answers `WorkerStopped`.
     Shutdown,
 }
@@ -188,6 +192,9 @@ pub enum CountPrompt {
         task: u64,
         attempt: u32,
     },
+    /// A real-rig campaign task ended: what landed in the output bin? Enter accepts the
+    /// pipeline's reading (unverified), Esc skips; the campaign waits for the answer.
+    Bin { task: u64, pipeline: u32 },
 }
 
 impl CountPrompt {
@@ -197,9 +204,12 @@ impl CountPrompt {
                 "How many bolts are in the gripper? 0 / 1 / 2+ (Esc skips)".to_string()
             }
             CountPrompt::Attempt { task, attempt, .. } => format!(
-                "Task {} attempt {attempt}: how many bolts were in the gripper? 0 / 1 / 2+ \
-                 (Esc skips)",
-                task + 1
+                "Task {task} attempt {attempt}: how many bolts were in the gripper? 0 / 1 / 2+ \
+                 (Esc skips)"
+            ),
+            CountPrompt::Bin { task, pipeline } => format!(
+                "Task {task}: what landed in the output bin? 0 / 1 / 2+ (Enter: the pipeline's \
+                 {pipeline}, unverified; Esc skips)"
             ),
         }
     }

@@ -423,6 +423,16 @@ pub fn update(app: &mut App, action: Action) {
             }
             _ => app.notice("no campaign is running"),
         },
+        Action::Bin(answer) => match app.count_prompt.take() {
+            Some(CountPrompt::Bin { task, .. }) => {
+                app.outbox.push(Command::BinAnswer(answer));
+                app.notice(match answer {
+                    crate::bin_check::BinAnswer::Count(n) => format!("task {task}: {n} in the bin"),
+                    _ => format!("task {task}: unverified"),
+                });
+            }
+            other => app.count_prompt = other,
+        },
         Action::Count(answer) => match app.count_prompt.take() {
             Some(CountPrompt::Pick) => app.outbox.push(Command::PickCount(answer)),
             Some(CountPrompt::Attempt {
@@ -441,6 +451,7 @@ pub fn update(app: &mut App, action: Action) {
                 }
                 None => app.notice("not labelled"),
             },
+            Some(p @ CountPrompt::Bin { .. }) => app.count_prompt = Some(p),
             None => {}
         },
         Action::LabelAttempt => match (&app.campaign.dir, app.campaign.unlabelled) {

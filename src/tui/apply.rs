@@ -153,6 +153,9 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
         }
         AppEvent::ProfileSaved(p) => app.saved(*p),
         AppEvent::AskCount => app.count_prompt = Some(CountPrompt::Pick),
+        AppEvent::AskBin { task, pipeline } => {
+            app.count_prompt = Some(CountPrompt::Bin { task, pipeline })
+        }
         AppEvent::ProfileExists(path) => app.confirm = Some(Confirm::Overwrite(path)),
         AppEvent::Notice(n) => {
             tracing::info!("ui: {n}");

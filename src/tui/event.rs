@@ -92,6 +92,12 @@ pub enum AppEvent {
     Notice(String),
     /// A picked capture waits for the technician's count (answered with `Command::PickCount`).
     AskCount,
+    /// A real-rig campaign task ended: what landed in the output bin? (answered with
+    /// `Command::BinAnswer`; the task is numbered from 0, `pipeline` is the pipeline's reading).
+    AskBin {
+        task: u64,
+        pipeline: u32,
+    },
     /// The edited profile was written and loads back as this (its `source` is the new file).
     ProfileSaved(Box<Profile>),
     /// The file to save to exists: ask before overwriting it.

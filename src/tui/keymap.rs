@@ -44,6 +44,11 @@ pub const HELP: &[(&str, &str, &str)] = &[
         "0 1 2 / Esc",
         "bolts held (2 = two or more) / skip",
     ),
+    (
+        "bin",
+        "0 1 2 / Enter / Esc",
+        "real rig: bolts in the output bin / unverified / skip",
+    ),
     ("question", "y / n", "answer (Esc = no)"),
 ];
 
@@ -63,6 +68,18 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
         return match key.code {
             KeyCode::Char('y') | KeyCode::Char('Y') => Some(Action::Confirm(true)),
             KeyCode::Char('n') | KeyCode::Char('N') | KeyCode::Esc => Some(Action::Confirm(false)),
+            _ => None,
+        };
+    }
+    if let Some(super::app::CountPrompt::Bin { .. }) = app.count_prompt {
+        use crate::bin_check::BinAnswer;
+        return match key.code {
+            KeyCode::Char(c @ '0'..='2') => {
+                Some(Action::Bin(BinAnswer::Count(u32::from(c as u8 - b'0'))))
+            }
+            KeyCode::Enter => Some(Action::Bin(BinAnswer::Accept)),
+            KeyCode::Esc => Some(Action::Bin(BinAnswer::Skip)),
+            KeyCode::Char('q') => Some(Action::Quit),
             _ => None,
         };
     }

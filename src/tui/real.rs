@@ -262,6 +262,11 @@ impl Services for RealServices {
             estimation: ctx.estimation,
         });
         let control = CampaignControl::new();
+        if let Some(ask) = ctx.ask_bin.clone() {
+            control.set_verifier(Box::new(move |i, o: &crate::pipeline::TaskOutcome| {
+                ask(i, o.pipeline_placed())
+            }));
+        }
         {
             // Quit sets the runner's own stop flag before the rig tap refuses samples, so the
             // task in flight ends as "stopped" (dropped, resumable), not as a rig error.

@@ -27,7 +27,13 @@ pub struct CampaignCtx {
     /// For `CampaignStarted`, `CampaignTask`, `CampaignFinished`, `Phase` and `AttemptEnded`
     /// events.
     pub events: Sender<AppEvent>,
+    /// A real rig: asks the technician what landed in the output bin after each task (task
+    /// index from 0, the pipeline's own reading) and waits for the answer.
+    pub ask_bin: Option<Arc<BinAsker>>,
 }
+
+/// See [`CampaignCtx::ask_bin`].
+pub type BinAsker = dyn Fn(u64, u32) -> crate::bin_check::BinAnswer + Send + Sync;
 
 pub trait Services: Send + Sync + 'static {
     fn open_rig(&self, profile: &Profile) -> Result<Box<dyn Rig>, AppError>;

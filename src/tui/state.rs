@@ -169,7 +169,7 @@ pub fn task_log_line(t: &TaskLine) -> String {
         .collect();
     format!(
         "#{:<3} {:4} {:5.1} s {} att  {}  est/true {}",
-        t.index + 1,
+        t.index,
         if t.success { "OK" } else { "FAIL" },
         t.time_s,
         t.attempts,

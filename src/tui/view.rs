@@ -116,12 +116,25 @@ pub struct TaskLine {
 impl TaskLine {
     /// The line of task `index` (0-based) that ended with `o`.
     pub fn of(index: u32, o: &TaskOutcome) -> TaskLine {
-        let placed = o.placed_true.unwrap_or(u32::from(o.end == TaskEnd::Placed));
+        let check = o.bin_check.filter(|_| o.placed_true.is_none());
+        let placed = o
+            .placed_true
+            .or(check.map(|c| c.placed))
+            .unwrap_or(u32::from(o.end == TaskEnd::Placed));
+        // A real rig's count: the technician's, or the pipeline's own reading (unverified).
+        let by = match check {
+            _ if o.placed_true.is_some() => "",
+            Some(c) if c.verified => " (counted)",
+            _ => " (unverified)",
+        };
         TaskLine {
             index,
             success: o.success().unwrap_or(o.end == TaskEnd::Placed),
             outcome: match &o.end {
-                TaskEnd::Placed => format!("placed {placed}"),
+                TaskEnd::Placed => format!("placed {placed}{by}"),
+                _ if check.is_some_and(|c| c.verified) => {
+                    format!("{}, {placed} in the bin{by}", end_name(&o.end))
+                }
                 TaskEnd::RigFault(e) => format!("rig fault: {e}"),
                 end => end_name(end).to_string(),
             },

@@ -95,7 +95,7 @@ pub fn spawn_rig_worker(
 
 fn rig_worker(sh: Shared, commands: Receiver<Command>) {
     // Shared with the count question of a picked capture, which waits on it for the answer.
-    let commands = Mutex::new(commands);
+    let commands = Arc::new(Mutex::new(commands));
     let profile = sh.profile.get();
     let send = |ev: AppEvent| {
         let _ = sh.events.send(ev);
@@ -170,8 +170,9 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
             | Command::TrainFromCampaign
             | Command::SaveProfile { .. }
             | Command::LabelAttempt { .. } => {}
-            // An answer after its capture ended (the capture waits for it while it runs).
-            Command::PickCount(_) => {}
+            // An answer after its capture (or campaign task) ended; they wait for it while
+            // they run.
+            Command::PickCount(_) | Command::BinAnswer(_) => {}
             Command::CapturePicks { samples } => {
                 let p = sh.profile.get();
                 let mut ask = || ask_count(&sh, &commands);
@@ -248,6 +249,13 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
                 );
             }
             Command::StartCampaign { trials, estimation } => {
+                let ask_bin =
+                    (sh.profile.get().rig().kind != crate::profile::RigKind::Sim).then(|| {
+                        let (sh, commands) = (sh.clone(), commands.clone());
+                        Arc::new(move |task: u64, pipeline: u32| {
+                            ask_bin(&sh, &commands, task, pipeline)
+                        }) as Arc<super::services::BinAsker>
+                    });
                 let ctx = CampaignCtx {
                     trials,
                     estimation,
@@ -255,6 +263,7 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
                     model: sh.model.clone(),
                     control: sh.control.clone(),
                     events: sh.events.clone(),
+                    ask_bin,
                 };
                 rig_job(
                     &sh,
@@ -296,6 +305,29 @@ fn ask_count(sh: &Shared, commands: &Mutex<Receiver<Command>>) -> Option<u32> {
             Ok(Command::Shutdown) | Err(RecvTimeoutError::Disconnected) => return None,
             Ok(other) => tracing::warn!("rig busy with a picked capture; dropped {other:?}"),
             Err(RecvTimeoutError::Timeout) if sh.control.is_aborted() => return None,
+            Err(RecvTimeoutError::Timeout) => {}
+        }
+    }
+}
+
+/// Ask the UI what landed in the output bin after campaign task `task` and wait for the answer
+/// on the rig worker's command channel (the campaign holds the worker, between two tasks). A
+/// quit stops the campaign.
+fn ask_bin(
+    sh: &Shared,
+    commands: &Mutex<Receiver<Command>>,
+    task: u64,
+    pipeline: u32,
+) -> crate::bin_check::BinAnswer {
+    use crate::bin_check::BinAnswer;
+    let _ = sh.events.send(AppEvent::AskBin { task, pipeline });
+    let commands = crate::sync::lock(commands);
+    loop {
+        match commands.recv_timeout(IDLE_POLL) {
+            Ok(Command::BinAnswer(a)) => return a,
+            Ok(Command::Shutdown) | Err(RecvTimeoutError::Disconnected) => return BinAnswer::Stop,
+            Ok(other) => tracing::warn!("campaign waits for the bin count; dropped {other:?}"),
+            Err(RecvTimeoutError::Timeout) if sh.control.is_aborted() => return BinAnswer::Stop,
             Err(RecvTimeoutError::Timeout) => {}
         }
     }
@@ -443,8 +475,7 @@ pub fn spawn_trainer<T: Into<TrainRequest> + Send + 'static>(
                         });
                         if r.is_ok() {
                             let _ = sh.events.send(AppEvent::Notice(format!(
-                                "task {} attempt {attempt}: {count} bolt(s), in {}",
-                                task + 1,
+                                "task {task} attempt {attempt}: {count} bolt(s), in {}",
                                 record.display()
                             )));
                         }

@@ -37,6 +37,7 @@ fn task(index: u64, end: TaskEnd, placed: u32, attempts: Vec<Attempt>) -> TaskRe
             attempts,
             placed_true: Some(placed),
             link: None,
+            bin_check: None,
         },
     }
 }

@@ -38,6 +38,7 @@ fn the_campaign_pane_shows_what_report_json_prints() {
         model,
         control: app.control.clone(),
         events: tx,
+        ask_bin: None,
     };
     app.campaign.phase = CampaignPhase::Starting;
     RealServices::at(Workspace::at(&root))

@@ -33,5 +33,6 @@ pub fn task(time_s: f64, placed: u32, attempts: Vec<Attempt>) -> TaskOutcome {
         attempts,
         placed_true: Some(placed),
         link: None,
+        bin_check: None,
     }
 }

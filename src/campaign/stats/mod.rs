@@ -66,8 +66,15 @@ impl Outcomes {
 pub struct Summary {
     /// Tasks finished.
     pub trials: u64,
-    /// Tasks with ground truth (simulated rigs).
+    /// Tasks with a count of what landed: the sim's truth, or a technician's count (real rigs).
     pub scored: u64,
+    /// Real-rig tasks whose output bin the technician counted (scored, in `placed`).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub verified: u64,
+    /// Real-rig tasks without a technician's count (the answer skipped, or the pipeline's own
+    /// reading accepted): not scored, so never a success.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub unverified: u64,
     pub successes: u64,
     /// Fraction of scored tasks that placed exactly one bolt.
     pub success_rate: Option<f64>,
@@ -161,6 +168,10 @@ pub struct Summary {
     pub landings_near_a_wall: Landings,
 }
 
+fn is_zero(n: &u64) -> bool {
+    *n == 0
+}
+
 /// Upper edges of the seat-depth bins but the last, mm: a seat this deep or deeper falls in the
 /// next bin. The tips' way into the pile is the one reading before the close that tells holds
 /// apart (sim, M6: seats of 7 mm or more held three in four, shallower ones about half).
@@ -225,7 +236,13 @@ impl Tally {
             TaskEnd::BudgetExceeded => s.ended_budget += 1,
             TaskEnd::RigFault(_) => s.ended_rig_fault += 1,
         }
-        if let Some(n) = o.placed_true {
+        if o.placed_true.is_none() {
+            match o.bin_check {
+                Some(c) if c.verified => s.verified += 1,
+                _ => s.unverified += 1,
+            }
+        }
+        if let Some(n) = o.placed() {
             s.scored += 1;
             match n {
                 0 => s.placed.zero += 1,

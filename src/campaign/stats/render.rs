@@ -34,6 +34,12 @@ struct JsonSummary {
     too_wide: u64,
     unfamiliar: u64,
     too_heavy: u64,
+    /// Real rigs: tasks scored by the technician's count and tasks left unverified (absent for
+    /// a simulated rig, whose every task has the sim's truth).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    verified: Option<u64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    unverified: Option<u64>,
 }
 
 impl Landings {
@@ -77,7 +83,14 @@ impl Summary {
             too_wide: self.too_wide,
             unfamiliar: self.unfamiliar,
             too_heavy: self.too_heavy,
+            verified: self.real_rig().then_some(self.verified),
+            unverified: self.real_rig().then_some(self.unverified),
         }
+    }
+
+    /// Some task had no sim truth: a real rig's campaign, scored by the technician.
+    fn real_rig(&self) -> bool {
+        self.verified + self.unverified > 0
     }
 
     /// A Table II row plus the confusion matrix, as plain text.
@@ -99,6 +112,13 @@ impl Summary {
             self.picks_per_hour,
             self.mean_attempts,
         ));
+        if self.real_rig() {
+            out.push_str(&format!(
+                "  scored by the technician's count: {} of {} tasks; {} unverified (not in the \
+                 success rate)\n",
+                self.verified, self.trials, self.unverified
+            ));
+        }
         out.push_str(&format!(
             "  ended: {} placed, {} out of attempts, {} out of time, {} rig faults\n",
             self.ended_placed,

@@ -8,6 +8,7 @@ fn outcome(time_s: f64, placed: u32, est: &[(u32, u32)]) -> TaskOutcome {
         end: TaskEnd::Placed,
         time_s,
         link: None,
+        bin_check: None,
         phase_times: PhaseTimes::default(),
         attempts: est
             .iter()

@@ -119,6 +119,7 @@ pub fn run_task(
         attempts: run.attempts,
         placed_true,
         link,
+        bin_check: None,
     })
 }
 

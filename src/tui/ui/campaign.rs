@@ -117,7 +117,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
             ])
             .style(bold),
         )
-        .block(Block::bordered().title(" Table II row (mean task time in rig seconds) ")),
+        .block(Block::bordered().title(table_title(&s))),
         table,
     );
     draw_outcomes(f, outcomes, &s);
@@ -182,4 +182,15 @@ fn draw_outcomes(f: &mut Frame, area: Rect, s: &Summary) {
         Paragraph::new(lines).block(Block::bordered().title(title)),
         area,
     );
+}
+
+/// The Table II row's title; a real rig's says how many tasks the technician counted.
+fn table_title(s: &crate::campaign::Summary) -> String {
+    if s.verified + s.unverified == 0 {
+        return " Table II row (mean task time in rig seconds) ".into();
+    }
+    format!(
+        " Table II row (rig seconds) · {} counted, {} unverified ",
+        s.verified, s.unverified
+    )
 }
