@@ -521,7 +521,7 @@ fn the_technician_labels_a_real_rig_move_and_stop_from_the_campaign_pane() {
             .as_ref()
             .unwrap()
             .question()
-            .starts_with("Task 2 attempt 1: how many bolts")
+            .starts_with("Task 1 attempt 1: how many bolts")
     );
     // 3 is not an answer (nor a pane switch while the question is open); 2 is.
     key(&mut a, KeyCode::Char('3'));

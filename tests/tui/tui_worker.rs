@@ -173,9 +173,16 @@ impl Services for Fake {
                 outcome: AttemptOutcome::Held,
             });
             let a = tui_common::attempt(xy, AttemptOutcome::Held, Some((est, 1)));
+            let mut outcome = tui_common::task(10.0, 1, vec![a]);
+            // A real rig: no truth; the technician is asked, as the library's runner asks.
+            if let Some(ask) = &ctx.ask_bin {
+                outcome.placed_true = None;
+                outcome.bin_check =
+                    ask(u64::from(i), outcome.pipeline_placed()).check(outcome.pipeline_placed());
+            }
             let _ = ctx.events.send(AppEvent::CampaignTask {
                 index: i,
-                outcome: Box::new(tui_common::task(10.0, 1, vec![a])),
+                outcome: Box::new(outcome),
                 wall_s: i as f64,
             });
         }
@@ -194,8 +201,12 @@ struct Harness {
 
 impl Harness {
     fn new() -> Harness {
+        Harness::on("profiles/m6-sim.toml")
+    }
+
+    fn on(profile: &str) -> Harness {
         let (tx, rx) = mpsc::channel();
-        let app = App::new(Profile::load("profiles/m6-sim.toml").unwrap());
+        let app = App::new(Profile::load(profile).unwrap());
         let fake = Arc::new(Fake::default());
         let sh = Shared {
             services: fake.clone(),
@@ -418,4 +429,59 @@ fn at_one_times_the_tap_holds_samples_to_wall_time() {
         wall >= 0.2 - 1e-3,
         "{wall} s of wall time for 0.2 s of rig time"
     );
+}
+
+/// A real rig's campaign stops after each task on the Campaign pane for the technician's count
+/// of the output bin: a count is verified, Enter accepts the pipeline's reading unverified, Esc
+/// skips — neither of those two is a success in the Table II row.
+#[test]
+fn a_real_rig_campaign_asks_what_landed_and_a_skip_is_unverified() {
+    use ffpick::tui::app::CountPrompt;
+    let mut h = Harness::on("profiles/m6-cobotta.toml");
+    h.until("the rig", |a| a.rig.is_some());
+    h.app.campaign.estimation = false;
+    h.app.campaign.trials = 3;
+    // The fake campaign needs a model; the fake training gives one.
+    h.key('4');
+    h.key('t');
+    h.key('y');
+    h.until("training", |a| !a.train.busy);
+    h.key('5');
+    h.key('s');
+    let steps = [
+        (0, '1', "placed 1 (counted)"),
+        (1, '\n', "placed 1 (unverified)"),
+        (2, '\x1b', "placed 1 (unverified)"),
+    ];
+    for (task, key, shown) in steps {
+        h.until(
+            "the bin question",
+            |a| matches!(a.count_prompt, Some(CountPrompt::Bin { task: t, .. }) if t == task),
+        );
+        assert_eq!(
+            h.app.pane,
+            ffpick::tui::Pane::Campaign,
+            "left the Campaign pane"
+        );
+        let q = h.app.count_prompt.as_ref().unwrap().question();
+        assert!(
+            q.starts_with(&format!("Task {task}: what landed in the output bin?")),
+            "{q}"
+        );
+        h.key(key);
+        let head = format!("#{task} ");
+        h.until("the task line", |a| {
+            a.campaign.log.iter().any(|l| l.starts_with(&head))
+        });
+        let line = h.app.campaign.log.iter().find(|l| l.starts_with(&head));
+        assert!(line.unwrap().contains(shown), "{line:?}");
+    }
+    h.until("the campaign", |a| {
+        a.campaign.phase == CampaignPhase::Finished { stopped: false }
+    });
+    let s = h.app.campaign.tally.summary();
+    assert_eq!((s.trials, s.verified, s.unverified), (3, 1, 2));
+    assert_eq!((s.scored, s.successes, s.success_rate), (1, 1, Some(1.0)));
+    h.key('q');
+    h.until("the worker to stop", |a| a.exit);
 }
