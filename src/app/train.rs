@@ -123,7 +123,7 @@ pub fn own_model_hint(profile: &Profile) -> String {
     );
     format!(
         "; a {} profile runs on its own cell's model, trained on its own samples (dataset {}); \
-         to use the simulation's instead, say so: --set estimator.model={sim}",
+         to use the simulation's instead, say so: --set 'estimator.model=\"{sim}\"'",
         profile.rig().kind.name(),
         profile.estimator().dataset
     )
