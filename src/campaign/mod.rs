@@ -6,7 +6,7 @@
 pub mod plot;
 mod stats;
 
-pub use stats::{Confusion, Outcomes, Placed, Summary, Tally, summarize};
+pub use stats::{Confusion, Intervals, Outcomes, Placed, Summary, Tally, intervals, summarize};
 
 use crate::counting::CountEstimator;
 use crate::pipeline::{Event, PipelineError, TaskOutcome, run_task};

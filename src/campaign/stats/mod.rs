@@ -2,7 +2,10 @@
 //! (Fig. 15) and picks per hour. Computed from task outcomes alone, so a record re-summarises to
 //! the same numbers.
 
+pub mod intervals;
+
 use crate::pipeline::{AttemptOutcome, RetryReason, TaskEnd, TaskOutcome};
+use intervals::Interval;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -159,6 +162,19 @@ pub struct Summary {
     /// … of which the reckoned point lay near an output-bin wall (`landing_near_wall`).
     #[serde(default)]
     pub landings_near_a_wall: Landings,
+    /// 95 % intervals of the headline figures.
+    #[serde(default)]
+    pub intervals: Intervals,
+}
+
+/// 95 % intervals: Wilson for the rates, the bootstrap (fixed seed) for the means. `None` where
+/// the figure itself is undefined.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Intervals {
+    pub success_rate: Option<Interval>,
+    pub hold_rate: Option<Interval>,
+    pub mean_task_time_s: Option<Interval>,
+    pub mean_attempts: Option<Interval>,
 }
 
 /// Upper edges of the seat-depth bins but the last, mm: a seat this deep or deeper falls in the
@@ -211,6 +227,9 @@ pub struct Tally {
     s: Summary,
     time_s: f64,
     attempts: u64,
+    /// Per task, for the bootstrap intervals.
+    task_times_s: Vec<f64>,
+    task_attempts: Vec<f64>,
 }
 
 impl Tally {
@@ -219,6 +238,8 @@ impl Tally {
         s.trials += 1;
         self.time_s += o.time_s;
         self.attempts += o.attempts.len() as u64;
+        self.task_times_s.push(o.time_s);
+        self.task_attempts.push(o.attempts.len() as f64);
         match &o.end {
             TaskEnd::Placed => s.ended_placed += 1,
             TaskEnd::AttemptsExhausted => s.ended_attempts_exhausted += 1,
@@ -321,6 +342,15 @@ impl Tally {
         s.success_rate = (s.scored > 0).then(|| s.successes as f64 / s.scored as f64);
         s.estimation_accuracy = s.confusion.accuracy();
         s.hold_rate = s.outcomes.hold_rate();
+        s.intervals = Intervals {
+            success_rate: intervals::wilson(s.successes, s.scored),
+            hold_rate: intervals::wilson(
+                s.outcomes.get(AttemptOutcome::Held),
+                s.outcomes.with_contact(),
+            ),
+            mean_task_time_s: intervals::bootstrap_mean(&self.task_times_s),
+            mean_attempts: intervals::bootstrap_mean(&self.task_attempts),
+        };
         let good = if s.scored > 0 {
             s.successes
         } else {

@@ -1,6 +1,7 @@
 //! The printed forms of a [`Summary`]: the `--json` line and the plain-text Table II row.
 
-use super::{Landings, Outcomes, Placed, SEAT_DEPTH_EDGES_MM, Summary};
+use super::{Intervals, Landings, Outcomes, Placed, SEAT_DEPTH_EDGES_MM, Summary};
+use super::intervals::Interval;
 use crate::pipeline::AttemptOutcome;
 use serde::Serialize;
 
@@ -34,6 +35,7 @@ struct JsonSummary {
     too_wide: u64,
     unfamiliar: u64,
     too_heavy: u64,
+    intervals: Intervals,
 }
 
 impl Landings {
@@ -49,10 +51,29 @@ impl Landings {
     }
 }
 
+impl Intervals {
+    /// `  95 % intervals: success 97.5–100.0 %, time 9.8–10.9 s, …` (`None` with nothing to say).
+    fn to_text(self) -> Option<String> {
+        let pct = |i: Interval| format!("{:.1}–{:.1} %", i.lo * 100.0, i.hi * 100.0);
+        let num = |i: Interval, unit: &str| format!("{:.2}–{:.2}{unit}", i.lo, i.hi);
+        let parts: Vec<String> = [
+            self.success_rate.map(|i| format!("success {}", pct(i))),
+            self.mean_task_time_s.map(|i| format!("mean time {}", num(i, " s"))),
+            self.mean_attempts.map(|i| format!("attempts {}", num(i, ""))),
+            self.hold_rate.map(|i| format!("held after the lift {}", pct(i))),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        (!parts.is_empty()).then(|| format!("  95 % intervals: {}\n", parts.join(", ")))
+    }
+}
+
 impl Summary {
     /// The `--json` form as a value, with exactly the keys `trials`, `success_rate`,
     /// `mean_task_time_s`, `placed`, `estimation_accuracy`, `picks_per_hour`, `mean_attempts`,
-    /// `hold_rate` and `attempt_outcomes` (a `serde_json::Value` sorts them).
+    /// `hold_rate`, `attempt_outcomes`, `too_wide`, `unfamiliar`, `too_heavy` and `intervals`
+    /// (each `{"lo", "hi"}` or null; a `serde_json::Value` sorts them).
     pub fn to_json(&self) -> serde_json::Value {
         serde_json::to_value(self.json_form()).expect("plain numbers")
     }
@@ -77,6 +98,7 @@ impl Summary {
             too_wide: self.too_wide,
             unfamiliar: self.unfamiliar,
             too_heavy: self.too_heavy,
+            intervals: self.intervals,
         }
     }
 
@@ -99,6 +121,9 @@ impl Summary {
             self.picks_per_hour,
             self.mean_attempts,
         ));
+        if let Some(line) = self.intervals.to_text() {
+            out.push_str(&line);
+        }
         out.push_str(&format!(
             "  ended: {} placed, {} out of attempts, {} out of time, {} rig faults\n",
             self.ended_placed,

@@ -127,7 +127,7 @@ fn too_wide_drop_backs_are_counted_with_the_singles_among_them() {
     assert_eq!((s.too_wide, s.too_wide_not_many), (3, 1));
     assert!(
         s.to_json_line()
-            .ends_with(r#","too_wide":3,"unfamiliar":0,"too_heavy":0}"#)
+            .contains(r#","too_wide":3,"unfamiliar":0,"too_heavy":0,"intervals":{"#)
     );
     assert!(
         s.to_text("M3")
@@ -188,7 +188,7 @@ fn too_heavy_drop_backs_are_counted_with_the_singles_among_them() {
     o[0].attempts[2].retry = Some(RetryReason::TooWide);
     let s = summarize(&o);
     assert_eq!((s.too_heavy, s.too_heavy_not_many), (2, 1));
-    assert!(s.to_json_line().ends_with(r#","too_heavy":2}"#));
+    assert!(s.to_json_line().contains(r#","too_heavy":2,"intervals":{"#));
     assert!(
         s.to_text("M6")
             .contains("heavier than one bolt: 2 (1 held fewer than two)")
@@ -312,4 +312,29 @@ fn seats_are_counted_by_depth_with_the_holds_among_them() {
             .to_text("x")
             .contains("by depth")
     );
+}
+
+#[test]
+fn every_summary_carries_95_percent_intervals_in_json_and_text() {
+    let o = [
+        outcome(10.0, 1, &[(1, 1)]),
+        outcome(14.0, 0, &[(1, 0), (1, 0)]),
+        outcome(12.0, 1, &[(1, 1)]),
+        outcome(20.0, 1, &[(1, 1), (1, 1), (1, 1)]),
+    ];
+    let s = summarize(&o);
+    let i = s.intervals;
+    let success = i.success_rate.unwrap();
+    // 3 of 4 scored: Wilson [0.301, 0.954].
+    assert!((success.lo - 0.3006).abs() < 1e-3 && (success.hi - 0.9544).abs() < 1e-3);
+    let time = i.mean_task_time_s.unwrap();
+    assert!(time.contains(s.mean_task_time_s) && time.lo >= 10.0 && time.hi <= 20.0);
+    assert!(i.mean_attempts.unwrap().contains(s.mean_attempts));
+    let json = s.to_json();
+    assert_eq!(json["intervals"]["success_rate"]["lo"], success.lo);
+    assert!(s.to_text("M6").contains("95 % intervals: success 30.1–95.4 %, mean time "));
+    // Nothing to bound, nothing printed.
+    let none = summarize(&o[..0]);
+    assert_eq!(none.intervals, Default::default());
+    assert!(!none.to_text("M6").contains("intervals"));
 }
