@@ -38,6 +38,8 @@ enum Command {
     Replay(cli::replay::Args),
     /// Print a campaign record's summary and draw its charts.
     Report(cli::report::Args),
+    /// Compare two campaign records of the same tasks pair by pair (McNemar, paired bootstrap).
+    Compare(cli::compare::Args),
     /// Search the control gains, d_ref, tolerances and the grasp threshold on simulated campaigns.
     Tune(cli::tune::Args),
     /// Measure control, estimation, simulation and campaign speed on this machine.
@@ -72,6 +74,7 @@ fn main() -> ExitCode {
         Command::Campaign(a) => cli::campaign::run(a),
         Command::Replay(a) => cli::replay::run(a),
         Command::Report(a) => cli::report::run(a),
+        Command::Compare(a) => cli::compare::run(a),
         Command::Bench(a) => cli::bench::run(a),
         Command::Tune(a) => cli::tune::run(a),
         Command::Sim(a) => cli::sim::run(a),

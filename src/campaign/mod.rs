@@ -3,6 +3,7 @@
 //! a sink strictly in task-index order — so the record is the same for any number of workers and
 //! an interrupted campaign resumes by skipping the tasks already written.
 
+pub mod compare;
 pub mod plot;
 mod stats;
 

@@ -4,6 +4,7 @@ pub mod bench;
 pub mod campaign;
 pub mod capture;
 pub mod check;
+pub mod compare;
 pub mod dataset;
 pub mod estimate;
 pub mod logging;

@@ -8,6 +8,7 @@ mod bench_cli;
 mod campaign_cli;
 mod campaign_records;
 mod cli_profiles;
+mod compare_cli;
 mod dataset_manifest;
 mod estimate_dataset;
 mod estimate_model;

@@ -69,7 +69,12 @@ fn bootstrap_means(n: usize, value: impl Fn(usize) -> f64) -> Option<Vec<f64>> {
     }
     let mut rng = Rng::new(BOOTSTRAP_SEED ^ n as u64);
     let means = (0..BOOTSTRAP_RESAMPLES)
-        .map(|_| (0..n).map(|_| value(rng.below(n as u64) as usize)).sum::<f64>() / n as f64)
+        .map(|_| {
+            (0..n)
+                .map(|_| value(rng.below(n as u64) as usize))
+                .sum::<f64>()
+                / n as f64
+        })
         .collect();
     Some(means)
 }
@@ -146,7 +151,10 @@ mod tests {
     fn wilson_matches_the_textbook_values_and_stays_in_the_unit_interval() {
         // 95 of 100: Wilson gives [0.888, 0.978] (Newcombe 1998's method 3 table).
         let w = wilson(95, 100).unwrap();
-        assert!((w.lo - 0.8883).abs() < 5e-4 && (w.hi - 0.9785).abs() < 5e-4, "{w:?}");
+        assert!(
+            (w.lo - 0.8883).abs() < 5e-4 && (w.hi - 0.9785).abs() < 5e-4,
+            "{w:?}"
+        );
         let all = wilson(200, 200).unwrap();
         assert_eq!(all.hi, 1.0);
         assert!((all.lo - 0.9812).abs() < 5e-4, "{all:?}");
@@ -159,10 +167,16 @@ mod tests {
         let v: Vec<f64> = (0..200).map(|i| 10.0 + (i % 7) as f64).collect();
         let mean = v.iter().sum::<f64>() / v.len() as f64;
         let a = bootstrap_mean(&v).unwrap();
-        assert!(a.contains(mean) && a.hi - a.lo < 1.0 && a.hi - a.lo > 0.1, "{a:?}");
+        assert!(
+            a.contains(mean) && a.hi - a.lo < 1.0 && a.hi - a.lo > 0.1,
+            "{a:?}"
+        );
         assert_eq!(Some(a), bootstrap_mean(&v));
         let same = vec![3.0; 20];
-        assert_eq!(bootstrap_mean(&same).unwrap(), Interval { lo: 3.0, hi: 3.0 });
+        assert_eq!(
+            bootstrap_mean(&same).unwrap(),
+            Interval { lo: 3.0, hi: 3.0 }
+        );
         assert!(bootstrap_mean(&[]).is_none());
     }
 
@@ -172,7 +186,10 @@ mod tests {
         let a: Vec<f64> = (0..50).map(|i| 5.0 + (i * 37 % 11) as f64).collect();
         let b: Vec<f64> = a.iter().map(|x| x + 0.5).collect();
         let (d, i) = paired_bootstrap_diff(&a, &b).unwrap();
-        assert!((d - 0.5).abs() < 1e-12 && i.lo > 0.49 && i.hi < 0.51, "{d} {i:?}");
+        assert!(
+            (d - 0.5).abs() < 1e-12 && i.lo > 0.49 && i.hi < 0.51,
+            "{d} {i:?}"
+        );
         assert!(paired_bootstrap_diff(&a, &b[1..]).is_none());
     }
 

@@ -1,7 +1,7 @@
 //! The printed forms of a [`Summary`]: the `--json` line and the plain-text Table II row.
 
-use super::{Intervals, Landings, Outcomes, Placed, SEAT_DEPTH_EDGES_MM, Summary};
 use super::intervals::Interval;
+use super::{Intervals, Landings, Outcomes, Placed, SEAT_DEPTH_EDGES_MM, Summary};
 use crate::pipeline::AttemptOutcome;
 use serde::Serialize;
 
@@ -58,9 +58,12 @@ impl Intervals {
         let num = |i: Interval, unit: &str| format!("{:.2}–{:.2}{unit}", i.lo, i.hi);
         let parts: Vec<String> = [
             self.success_rate.map(|i| format!("success {}", pct(i))),
-            self.mean_task_time_s.map(|i| format!("mean time {}", num(i, " s"))),
-            self.mean_attempts.map(|i| format!("attempts {}", num(i, ""))),
-            self.hold_rate.map(|i| format!("held after the lift {}", pct(i))),
+            self.mean_task_time_s
+                .map(|i| format!("mean time {}", num(i, " s"))),
+            self.mean_attempts
+                .map(|i| format!("attempts {}", num(i, ""))),
+            self.hold_rate
+                .map(|i| format!("held after the lift {}", pct(i))),
         ]
         .into_iter()
         .flatten()

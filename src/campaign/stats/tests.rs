@@ -332,7 +332,10 @@ fn every_summary_carries_95_percent_intervals_in_json_and_text() {
     assert!(i.mean_attempts.unwrap().contains(s.mean_attempts));
     let json = s.to_json();
     assert_eq!(json["intervals"]["success_rate"]["lo"], success.lo);
-    assert!(s.to_text("M6").contains("95 % intervals: success 30.1–95.4 %, mean time "));
+    assert!(
+        s.to_text("M6")
+            .contains("95 % intervals: success 30.1–95.4 %, mean time ")
+    );
     // Nothing to bound, nothing printed.
     let none = summarize(&o[..0]);
     assert_eq!(none.intervals, Default::default());
