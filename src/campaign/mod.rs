@@ -5,6 +5,7 @@
 
 pub mod compare;
 pub mod plot;
+pub mod shard;
 mod stats;
 
 pub use stats::{Confusion, Intervals, Outcomes, Placed, Summary, Tally, intervals, summarize};

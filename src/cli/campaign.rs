@@ -3,6 +3,7 @@
 
 use anyhow::Context;
 use ffpick::app::Workspace;
+use ffpick::campaign::shard::Shard;
 use ffpick::campaign::{CampaignControl, RigFactory, TaskRecord};
 use ffpick::counting::CountEstimator;
 use ffpick::profile::{Profile, RigKind};
@@ -13,7 +14,10 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 #[derive(Debug, clap::Args)]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct Args {
+    #[command(subcommand)]
+    pub action: Option<Action>,
     /// Profile file (TOML).
     #[arg(long, default_value = ffpick::profile::DEFAULT_PROFILE)]
     pub profile: PathBuf,
@@ -48,6 +52,55 @@ pub struct Args {
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Run only shard K of N (0 ≤ K < N) of the campaign's tasks into its own record; join the
+    /// shards with `ffpick campaign merge`.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+}
+
+#[derive(Debug, clap::Subcommand)]
+pub enum Action {
+    /// Join the shard records of one campaign (`--shard K/N`) into the whole campaign's record.
+    Merge(MergeArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// The shard record folders (all N of them, any order).
+    #[arg(required = true)]
+    pub shards: Vec<PathBuf>,
+    /// The merged record's folder (must not hold a record).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn merge(args: MergeArgs) -> anyhow::Result<ExitCode> {
+    let dirs: Vec<&std::path::Path> = args.shards.iter().map(PathBuf::as_path).collect();
+    let rec = records::merge(&dirs, &args.out)?;
+    let summary = rec.summary();
+    if args.json {
+        println!("{}", summary.to_json_line());
+    } else {
+        print!("{}", summary.to_text(&condition_label(&rec.profile)));
+        println!(
+            "record: {} ({} shards merged)",
+            args.out.display(),
+            dirs.len()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn condition_label(profile: &Profile) -> String {
+    let cond = if profile.campaign().estimation {
+        "5-DoF control + estimation"
+    } else {
+        "5-DoF control only"
+    };
+    format!("{} — {cond}", profile.object().name)
 }
 
 /// The count estimator a profile asks for (none for 5-DoF-only campaigns).
@@ -82,7 +135,10 @@ pub fn rig_factory(profile: &Profile) -> anyhow::Result<Box<RigFactory<'static>>
     Ok(ffpick::rigs::factory(profile))
 }
 
-pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
+    if let Some(Action::Merge(m)) = args.action.take() {
+        return merge(m);
+    }
     let profile = match &args.resume {
         Some(dir) => {
             if args.trials.is_some()
@@ -91,6 +147,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                 || !args.set.is_empty()
                 || args.no_estimation
                 || args.out.is_some()
+                || args.shard.is_some()
             {
                 eprintln!(
                     "ffpick campaign: --resume uses the record's own settings; other flags ignored"
@@ -123,6 +180,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             })?
         }
     };
+    let shard = match (&args.resume, args.shard.as_deref()) {
+        (None, Some(s)) => Some(Shard::parse(s, profile.campaign().trials)?),
+        _ => None,
+    };
     let estimator = load_estimator(&profile)?;
     let factory = rig_factory(&profile)?;
     let (dir, start) = match &args.resume {
@@ -135,6 +196,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                 estimator.as_deref(),
                 rig.describe(),
                 args.out.clone(),
+                shard,
             )
         }
     };
@@ -179,15 +241,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if args.json {
         println!("{}", summary.to_json_line());
     } else {
-        let cond = if profile.campaign().estimation {
-            "5-DoF control + estimation"
-        } else {
-            "5-DoF control only"
-        };
-        print!(
-            "{}",
-            summary.to_text(&format!("{} — {cond}", profile.object().name))
-        );
+        print!("{}", summary.to_text(&condition_label(&profile)));
         println!("record: {}", dir.display());
     }
     if stopped {

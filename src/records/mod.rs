@@ -10,11 +10,15 @@
 //! A crash can only leave a torn last line, which [`open`] drops, so resuming loses at most the
 //! task that was being written. Task lines hold no wall-clock time: same seed ⇒ same bytes.
 
+mod merge;
 mod replay;
 pub mod traces;
 
+pub use merge::merge;
+
 pub use replay::{Mismatch, ReplayVerdict, compare_line, replay};
 
+use crate::campaign::shard::Shard;
 use crate::campaign::{Summary, TaskRecord, TaskSink, summarize};
 use crate::clock::{unix_now, utc_timestamp};
 use crate::profile::{Profile, ProfileError};
@@ -71,6 +75,10 @@ pub struct Manifest {
     /// Wall-clock start, seconds since the Unix epoch, and the same in UTC.
     pub created_unix_s: u64,
     pub created_utc: String,
+    /// The share of the campaign's tasks this record runs (`ffpick campaign --shard K/N`);
+    /// absent for a whole campaign.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<Shard>,
 }
 
 impl Manifest {
@@ -89,6 +97,7 @@ impl Manifest {
             rig,
             created_unix_s: now,
             created_utc: utc_timestamp(now),
+            shard: None,
         }
     }
 }
@@ -117,7 +126,22 @@ impl Record {
         summarize(self.tasks.iter().map(|t| &t.outcome))
     }
     pub fn is_complete(&self) -> bool {
-        self.tasks.len() as u64 >= self.manifest.trials as u64
+        self.tasks.len() as u64 >= self.manifest.task_count()
+    }
+}
+
+impl Manifest {
+    /// The first task index the record holds (0 but for a shard).
+    pub fn first_task(&self) -> u64 {
+        self.shard.map_or(0, |s| s.first)
+    }
+    /// One past the last task index the record is to hold.
+    pub fn end_task(&self) -> u64 {
+        self.shard.map_or(self.trials as u64, |s| s.end)
+    }
+    /// Tasks the record is to hold.
+    pub fn task_count(&self) -> u64 {
+        self.end_task() - self.first_task()
     }
 }
 
@@ -148,14 +172,18 @@ pub fn open(dir: &Path) -> Result<Record, RecordError> {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
         Err(e) => return Err(io(&tpath, e)),
     };
-    let (tasks, lines) = parse_tasks(&tpath, &bytes)?;
-    if tasks.len() as u64 > manifest.trials as u64 {
+    let (tasks, lines) = parse_tasks(&tpath, &bytes, manifest.first_task())?;
+    if tasks.len() as u64 > manifest.task_count() {
         return Err(RecordError::Invalid(format!(
-            "{}: {} task lines, but the campaign has {} trials; the record is not this \
+            "{}: {} task lines, but the campaign has {} trials{}; the record is not this \
              campaign's (or was edited)",
             tpath.display(),
             tasks.len(),
-            manifest.trials
+            manifest.trials,
+            manifest.shard.map_or(String::new(), |s| format!(
+                " and this shard {} of them",
+                s.len()
+            ))
         )));
     }
     Ok(Record {
@@ -167,10 +195,14 @@ pub fn open(dir: &Path) -> Result<Record, RecordError> {
     })
 }
 
-fn parse_tasks(path: &Path, bytes: &[u8]) -> Result<(Vec<TaskRecord>, Vec<String>), RecordError> {
+fn parse_tasks(
+    path: &Path,
+    bytes: &[u8],
+    first: u64,
+) -> Result<(Vec<TaskRecord>, Vec<String>), RecordError> {
     let mut tasks = Vec::new();
     let mut lines = Vec::new();
-    let split = split_tasks(bytes);
+    let split = split_tasks(bytes, first);
     for (i, raw) in split.lines.iter().enumerate() {
         let bad = |reason: String| RecordError::BadLine {
             path: path.display().to_string(),
@@ -179,9 +211,10 @@ fn parse_tasks(path: &Path, bytes: &[u8]) -> Result<(Vec<TaskRecord>, Vec<String
         };
         let line = std::str::from_utf8(raw).map_err(|e| bad(e.to_string()))?;
         let rec: TaskRecord = serde_json::from_str(line).map_err(|e| bad(e.to_string()))?;
-        if rec.index != i as u64 {
+        let expected = first + i as u64;
+        if rec.index != expected {
             return Err(bad(format!(
-                "task index {} where {i} was expected",
+                "task index {} where {expected} was expected",
                 rec.index
             )));
         }
@@ -203,7 +236,7 @@ struct Split<'a> {
 
 /// A crash mid-write leaves at most one torn line (possibly cut inside a multi-byte character);
 /// a crash between the JSON and its newline leaves a whole task without one, which is kept.
-fn split_tasks(bytes: &[u8]) -> Split<'_> {
+fn split_tasks(bytes: &[u8], first: u64) -> Split<'_> {
     let complete = bytes.iter().rposition(|b| *b == b'\n').map_or(0, |i| i + 1);
     let mut lines: Vec<&[u8]> = bytes[..complete]
         .split(|b| *b == b'\n')
@@ -214,7 +247,7 @@ fn split_tasks(bytes: &[u8]) -> Split<'_> {
         && std::str::from_utf8(tail)
             .ok()
             .and_then(|t| serde_json::from_str::<TaskRecord>(t).ok())
-            .is_some_and(|r| r.index == lines.len() as u64);
+            .is_some_and(|r| r.index == first + lines.len() as u64);
     if whole {
         lines.push(tail);
     }
@@ -223,6 +256,14 @@ fn split_tasks(bytes: &[u8]) -> Split<'_> {
         keep: if whole { bytes.len() } else { complete },
         needs_newline: whole,
     }
+}
+
+/// The first task index of the record in `dir` by its manifest (0 if it has none yet).
+fn first_task(dir: &Path) -> u64 {
+    traces::read_bounded(&dir.join(MANIFEST_FILE), 1 << 16)
+        .ok()
+        .and_then(|t| serde_json::from_str::<Manifest>(&t).ok())
+        .map_or(0, |m| m.first_task())
 }
 
 /// Appends task lines, flushing each.
@@ -237,7 +278,7 @@ impl Writer {
         let path = dir.join(TASKS_FILE);
         let mut finish_line = false;
         if let Ok(bytes) = std::fs::read(&path) {
-            let split = split_tasks(&bytes);
+            let split = split_tasks(&bytes, first_task(dir));
             if split.keep < bytes.len() {
                 tracing::warn!("{}: dropping a torn last line", path.display());
                 let f = OpenOptions::new()
@@ -336,6 +377,8 @@ pub fn latest_estimation(root: &Path, object: &str) -> Result<Option<PathBuf>, R
 }
 
 /// How [`run_campaign`] begins.
+// Made once per campaign and consumed at once: the size of the manifest costs nothing.
+#[allow(clippy::large_enum_variant)]
 pub enum Start<'a> {
     /// A new record in an empty (or missing) folder.
     New {
@@ -378,8 +421,8 @@ pub fn run_campaign(
     }
     let opts = crate::campaign::Options {
         jobs,
-        first: before.tasks.len() as u64,
-        end: None,
+        first: m.first_task() + before.tasks.len() as u64,
+        end: Some(m.end_task()),
     };
     // A forced exit after a stop signal (see `hw::signals`) still leaves a summary that matches
     // the tasks on disk.
@@ -448,7 +491,7 @@ mod tests {
             (b"abc", 0),
             (b"a\n\xE2\x82", 2),
         ] {
-            let s = split_tasks(text);
+            let s = split_tasks(text, 0);
             assert_eq!((s.keep, s.needs_newline), (keep, false), "{text:?}");
         }
     }

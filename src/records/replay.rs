@@ -131,10 +131,11 @@ pub fn replay(
             m.profile_hash
         )));
     }
+    let first = m.first_task();
     let mut matched = 0u64;
     let mut mismatch = None;
     let mut sink = FnSink(|rec: &TaskRecord| {
-        let line = &record.lines[rec.index as usize];
+        let line = &record.lines[(rec.index - first) as usize];
         match compare_line(rec.index, line, rec) {
             None => matched += 1,
             Some(d) => {
@@ -146,8 +147,8 @@ pub fn replay(
     });
     let opts = Options {
         jobs,
-        first: 0,
-        end: Some(record.tasks.len() as u64),
+        first,
+        end: Some(first + record.tasks.len() as u64),
     };
     campaign::run(
         &record.profile,

@@ -227,8 +227,14 @@ impl Services for RealServices {
         } else {
             None
         };
-        let (dir, start) =
-            app::campaign::new_record(&self.ws, &profile, model.as_deref(), rig.describe(), None);
+        let (dir, start) = app::campaign::new_record(
+            &self.ws,
+            &profile,
+            model.as_deref(),
+            rig.describe(),
+            None,
+            None,
+        );
         let _ = ctx.events.send(AppEvent::CampaignStarted {
             dir: dir.clone(),
             trials: ctx.trials,

@@ -14,4 +14,5 @@ mod estimate_dataset;
 mod estimate_model;
 mod model_files;
 mod report_breakdown;
+mod shard_cli;
 mod train_refuses;
