@@ -5,6 +5,7 @@ pub mod bin_answers;
 pub mod campaign;
 pub mod capture;
 pub mod check;
+pub mod compare;
 pub mod dataset;
 pub mod estimate;
 pub mod logging;
