@@ -17,5 +17,6 @@ mod model_files;
 mod model_rollback;
 mod own_cell_data;
 mod report_breakdown;
+mod report_labels;
 mod shard_cli;
 mod train_refuses;

@@ -21,7 +21,7 @@ fn scripted_technician_answers_give_the_table_ii_row_and_a_skip_is_unverified() 
     let (_server, profile) = serve_kinematic(FaultPlan::default(), |raw| {
         // Short tasks: nothing to pick on the physics-free arm.
         raw.campaign.max_attempts = 1;
-        raw.campaign.task_budget_s = 4.0;
+        raw.campaign.task_budget_s = 2.0;
         // The client's own watchdog, at the most a profile allows (a shared CI machine).
         raw.safety.watchdog_ms = 50.0;
     });
