@@ -162,12 +162,13 @@ pub fn undo_discard(ds: &mut Dataset) -> Result<SampleMeta, AppError> {
 /// What a discard says: which sample, where it went, how to undo it.
 pub fn discard_message(ds: &Dataset, d: &dataset::Discarded) -> String {
     format!(
-        "discarded {} ({} bolt(s)) from dataset {}: moved to {}; `ffpick dataset undo-discard` \
-         puts it back",
+        "discarded {} ({} bolt(s)) from dataset {}: moved to {}; `ffpick dataset undo-discard \
+         --dataset {}` puts it back",
         d.meta.file,
         d.meta.labels.count,
         ds.name(),
-        d.moved_to.display()
+        d.moved_to.display(),
+        ds.name()
     )
 }
 
