@@ -114,6 +114,12 @@ fn a_retrain_keeps_the_old_model_and_rollback_restores_it_byte_for_byte() {
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert!(!text(&out.stdout).contains("previous model kept"));
     let first = std::fs::read(&model).unwrap();
+    // The same samples train the same bytes: nothing to keep.
+    let out = train(&root, "first", &model, &[]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(!text(&out.stdout).contains("previous model kept"));
+    assert!(history(&model).is_empty(), "{:?}", history(&model));
+    assert_eq!(std::fs::read(&model).unwrap(), first);
 
     let out = train(&root, "second", &model, &[]);
     assert!(out.status.success(), "{}", text(&out.stderr));
