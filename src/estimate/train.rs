@@ -105,7 +105,7 @@ struct Scores {
 /// by pick seed ([`picked_held_out`]). Training uses both training parts; the staged test split
 /// gives `test_accuracy`, the held-out picked part `picked_accuracy`. With picked samples in the
 /// training part, `search` scores a grid point by its cross-validated accuracy on those alone.
-/// A sample with a reading no TK-01 can give ([`plausible::check_trace`]) is refused by name.
+/// A sample with a reading no TK-01 can give ([`plausible::Bounds::check_trace`]) is refused by name.
 pub fn train(
     samples: &[LabelledTrace],
     profile: &Profile,
