@@ -69,7 +69,7 @@ fn train_view(t: &Trained) -> TrainView {
 fn live_event(task: Option<u64>, e: &Event) -> Option<AppEvent> {
     match e {
         Event::PhaseEntered { attempt, phase, .. } => Some(AppEvent::Phase(match task {
-            Some(i) => format!("task {} attempt {attempt}: {}", i + 1, phase.name()),
+            Some(i) => format!("task {i} attempt {attempt}: {}", phase.name()),
             None => format!("pick attempt {attempt}: {}", phase.name()),
         })),
         Event::AttemptEnded {
