@@ -1,6 +1,7 @@
 //! Run profiles: TOML in two steps — serde raw sections (`deny_unknown_fields`), then
 //! [`RawProfile::validate`] into a checked [`Profile`]. Every range error names file, key and value.
 
+pub mod docs;
 mod error;
 mod overrides;
 mod raw;

@@ -36,18 +36,29 @@ where
     d.deserialize_seq(Exact::<T, N>(PhantomData))
 }
 
+/// One profile file: every section of a run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawProfile {
+    /// The picked part.
     pub object: ObjectSection,
+    /// The F-Finger: sheet and fingertip.
     pub finger: FingerSection,
+    /// The TK-01 proximity sensor.
     pub sensor: SensorSection,
+    /// The 5-DoF feedback of the descent (Eqs. 1–5).
     pub control: ControlSection,
+    /// Closing, the grasp checks (Eq. 6), lifting and the count checks.
     pub grasp: GraspSection,
+    /// The move-and-stop that makes a grasp ring.
     pub move_stop: MoveStopSection,
+    /// The count estimator (FFT features, RBF SVM).
     pub estimator: EstimatorSection,
+    /// The rig: simulated or COBOTTA, and the bins.
     pub rig: RigSection,
+    /// Limits every arm move is checked against.
     pub safety: SafetySection,
+    /// Campaign defaults (paper Table II).
     pub campaign: CampaignSection,
 }
 
@@ -55,12 +66,17 @@ pub struct RawProfile {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObjectSection {
+    /// Name of the part, e.g. "M6"; models and datasets are made for one.
     pub name: String,
+    /// Shaft diameter, mm (paper Table I).
     pub screw_diameter_mm: f64,
+    /// Head diameter (across the hexagon's corners in the sim), mm.
     pub head_diameter_mm: f64,
+    /// Head height, mm.
     pub head_height_mm: f64,
-    /// Shaft length under the head.
+    /// Shaft length under the head, mm.
     pub length_mm: f64,
+    /// Mass of one part, g (paper Table I); the weighing check divides by it.
     pub mass_g: f64,
     /// Coulomb friction coefficient of the part against fingertips and other parts.
     pub friction: f64,
@@ -77,16 +93,22 @@ pub enum SheetShape {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FingerSection {
+    /// Which compliant sheet the finger carries: the bar rings more (paper §IV-A).
     pub sheet: SheetShape,
+    /// Thickness of the rubber sheet, mm (paper §III-A).
     pub sheet_thickness_mm: f64,
     /// Fingertip plate x (width), y (thickness, the grasp direction), z (height).
     #[serde(deserialize_with = "exact")]
     pub tip_size_mm: [f64; 3],
+    /// Mass of one fingertip plate, g: with its size it sets how the finger rings.
     pub tip_mass_g: f64,
     /// Distance from the sheet (sensor) down to the fingertip centre.
     pub tip_hang_mm: f64,
+    /// Coulomb friction coefficient of the fingertip against the parts.
     pub tip_friction: f64,
+    /// Spring-dampers of the bar-shaped sheet.
     pub bar: SheetSection,
+    /// Spring-dampers of the cross-shaped sheet.
     pub cross: SheetSection,
 }
 
@@ -94,14 +116,17 @@ pub struct FingerSection {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SheetSection {
-    /// Rotation about hand x (t1, the grasp-force direction), N·m/rad and N·m·s/rad.
+    /// Stiffness of the rotation about hand x (t1, the grasp-force direction), N·m/rad.
     pub t1_stiffness_nm_per_rad: f64,
+    /// Damping of t1, N·m·s/rad.
     pub t1_damping_nms_per_rad: f64,
-    /// Rotation about hand y (t2, rings on the move-and-stop).
+    /// Stiffness of the rotation about hand y (t2, rings on the move-and-stop), N·m/rad.
     pub t2_stiffness_nm_per_rad: f64,
+    /// Damping of t2, N·m·s/rad.
     pub t2_damping_nms_per_rad: f64,
-    /// Translation along hand z (d, depression).
+    /// Stiffness of the translation along hand z (d, depression), N/m.
     pub d_stiffness_n_per_m: f64,
+    /// Damping of d, N·s/m.
     pub d_damping_ns_per_m: f64,
 }
 
@@ -109,15 +134,23 @@ pub struct SheetSection {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SensorSection {
+    /// Sample period, ms (the TK-01 runs at 200 Hz: 5 ms).
     pub period_ms: f64,
+    /// Tilt reading range, ± degrees; beyond it the reading clamps and is flagged saturated.
     pub tilt_range_deg: f64,
+    /// Tilt quantisation step, degrees.
     pub tilt_step_deg: f64,
+    /// Lowest depression reading (the floor of the d range), mm.
     pub depression_min_mm: f64,
+    /// Highest depression reading, mm.
     pub depression_max_mm: f64,
+    /// Depression quantisation step, mm.
     pub depression_step_mm: f64,
     /// Reading of an unloaded finger (the sheet's rest gap seen by the sensor).
     pub depression_rest_mm: f64,
+    /// Standard deviation of the seeded tilt noise (sim), degrees.
     pub tilt_noise_deg: f64,
+    /// Standard deviation of the seeded depression noise (sim), mm.
     pub depression_noise_mm: f64,
 }
 
@@ -142,8 +175,9 @@ pub struct ControlSection {
     pub krz: f64,
     /// Target total depression d1 + d2, mm.
     pub d_ref_mm: f64,
-    /// Per-cycle limits on the commanded change.
+    /// Largest commanded translation per cycle, mm.
     pub max_step_mm: f64,
+    /// Largest commanded rotation per cycle, degrees.
     pub max_step_deg: f64,
     /// Blind descent speed, mm/s; it also caps the feedback's downward ΔDz per cycle.
     pub approach_speed_mm_s: f64,
@@ -199,6 +233,7 @@ pub struct GraspSection {
     pub close_speed_mm_s: f64,
     /// Lift after closing, mm.
     pub lift_mm: f64,
+    /// Speed of the lift after check 1, mm/s.
     pub lift_speed_mm_s: f64,
     /// Short lift after closing that takes the tips clear of the pile before check 1, mm …
     #[serde(default = "default_check_lift_mm")]
@@ -308,8 +343,11 @@ pub enum Axis {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MoveStopSection {
+    /// Cruise speed of the move, mm/s (paper §IV: 240).
     pub speed_mm_s: f64,
+    /// Length of the move, mm (paper §IV: 100).
     pub distance_mm: f64,
+    /// Acceleration and deceleration of the move's ramps, mm/s².
     pub accel_mm_s2: f64,
     /// Hand axis of the move (the paper's x, orthogonal to the grasp).
     pub axis: Axis,
@@ -330,15 +368,22 @@ pub enum Window {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EstimatorSection {
+    /// Frequency band of the spectrum features [low, high], Hz (paper: 2–20).
     #[serde(deserialize_with = "exact")]
     pub band_hz: [f64; 2],
     /// Channel names among t11, t12, t21, t22, d1, d2.
     pub channels: Vec<String>,
+    /// Window applied before the FFT.
     pub window: Window,
+    /// SVM regularisation C.
     pub c: f64,
+    /// RBF kernel gamma, per standardised feature.
     pub gamma: f64,
+    /// Share of the staged samples trained on; the rest is the test split.
     pub train_fraction: f64,
+    /// Folds of the cross-validation `ffpick train` reports.
     pub cv_folds: u32,
+    /// Seed of the train/test split.
     pub split_seed: u64,
     /// Trained model file used by the pipeline.
     pub model: String,
@@ -349,7 +394,7 @@ pub struct EstimatorSection {
     /// 0 — and decide on the mean decision values of both. Off when absent.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub remeasure: bool,
-    /// |decision value| under which the winner is unsure (default [`REMEASURE_MARGIN`]).
+    /// |decision value| under which the winner is unsure (default 0.25).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub remeasure_margin: Option<f64>,
     /// A move-and-stop whose every pairwise machine moved less than this from its offset −ρ is
@@ -378,15 +423,19 @@ pub enum RigKind {
     Cobotta,
 }
 
+/// The rig the pipeline drives and the two bins.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RigSection {
+    /// Which rig drives the pipeline: the rapier3d simulation or a DENSO COBOTTA.
     pub kind: RigKind,
-    /// The bin picked from and the bin placed into (known positions and sizes, paper §III-B).
+    /// The bin picked from (known position and size, paper §III-B).
     pub bin: BinSection,
+    /// The bin one bolt is placed into.
     pub output_bin: BinSection,
     /// The simulated world; also backs the virtual COBOTTA of a cobotta profile.
     pub sim: Option<SimRigSection>,
+    /// The real arm and sensors (needed when `kind = "cobotta"`).
     pub cobotta: Option<CobottaRigSection>,
 }
 
@@ -394,35 +443,44 @@ pub struct RigSection {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BinSection {
+    /// Centre of the bin's floor in the robot base frame [x, y, z], mm.
     #[serde(deserialize_with = "exact")]
     pub center_mm: [f64; 3],
+    /// Inner size [x, y, z (wall height)], mm.
     #[serde(deserialize_with = "exact")]
     pub size_mm: [f64; 3],
     /// Rotation of the bin about base z, degrees.
     pub yaw_deg: f64,
 }
 
+/// The simulated world (rapier3d, millimetres); optional section.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimRigSection {
+    /// Seed the pile is dropped and settled from (`ffpick campaign --pile K` overrides it).
     pub seed: u64,
+    /// Number of bolts in the pick bin.
     pub bolts: u32,
-    /// Physics step and substeps (a substep ≤ 0.25 ms keeps held bolts from creeping).
+    /// Physics step, ms: one step per sensor sample.
     pub dt_ms: f64,
+    /// Solver substeps per physics step.
     pub substeps: u32,
     /// Angular damping on bolts, a stand-in for rolling resistance that rapier lacks.
     pub bolt_angular_damping: f64,
 }
 
+/// The COBOTTA and its two TK-01 sensors; optional section, needed by `kind = "cobotta"`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CobottaRigSection {
     /// b-CAP server, host:port.
     pub bcap_addr: String,
+    /// Controller host name or address, for messages and the doctor.
     pub controller_host: String,
     /// One serial port per finger (finger 1, finger 2).
     #[serde(deserialize_with = "exact")]
     pub sensor_ports: [String; 2],
+    /// Serial speed of the TK-01 ports, baud.
     pub baud: u32,
     /// Frame format of the TK-01 stream: "csv" = one ASCII line `t1,t2,d` per sample.
     pub frame: String,
@@ -445,22 +503,29 @@ fn default_keepalive_cap_ms() -> u64 {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SafetySection {
+    /// Lower corner of the box every commanded pose must stay in [x, y, z], base frame, mm.
     #[serde(deserialize_with = "exact")]
     pub workspace_min_mm: [f64; 3],
+    /// Upper corner of that box, mm.
     #[serde(deserialize_with = "exact")]
     pub workspace_max_mm: [f64; 3],
+    /// Highest hand speed, mm/s (at most 250, the ISO 10218-1 reduced speed).
     pub max_speed_mm_s: f64,
+    /// Highest hand acceleration, mm/s².
     pub max_accel_mm_s2: f64,
     /// No fresh sensor sample for longer than this while moving ⇒ halt.
     pub watchdog_ms: f64,
 }
 
+/// What `ffpick campaign` runs unless its flags say otherwise.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CampaignSection {
+    /// Tasks per campaign (`ffpick campaign --trials` overrides it).
     pub trials: u32,
     /// Paper Table II's two conditions: 5-DoF only (false) or 5-DoF + estimation (true).
     pub estimation: bool,
+    /// Campaign seed: it draws the start points and the sensor noise (`--seed` overrides it).
     pub seed: u64,
     /// Picks attempted per task before it is given up.
     pub max_attempts: u32,

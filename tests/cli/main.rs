@@ -9,6 +9,7 @@ mod campaign_cli;
 mod campaign_records;
 mod cli_profiles;
 mod dataset_manifest;
+mod docs;
 mod estimate_dataset;
 mod estimate_model;
 mod model_files;
