@@ -3,6 +3,8 @@
 //! that one file (its layout is `pub struct`/`pub enum` blocks of `pub field: Type,` lines); a
 //! test compares the rendered text with the committed file.
 
+#![warn(missing_docs)]
+
 /// The source the reference is read from, embedded so the library needs no file access.
 const RAW_SOURCE: &str = include_str!("raw.rs");
 

@@ -1,5 +1,7 @@
 //! The profile's sections exactly as written in TOML. Units are in the key names.
 
+#![warn(missing_docs)]
+
 use serde::de::{Deserializer, Error as _, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
@@ -82,10 +84,13 @@ pub struct ObjectSection {
     pub friction: f64,
 }
 
+/// Which compliant sheet the F-Finger carries (paper Fig. 4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum SheetShape {
+    /// A bar along the grasp direction: rings more (paper §IV-A).
     Bar,
+    /// A cross with arms both ways: stiffer in t2 and better damped.
     Cross,
 }
 
@@ -332,10 +337,13 @@ pub enum GraspRule {
     BeforeMove,
 }
 
+/// A hand axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Axis {
+    /// Hand x, orthogonal to the grasp (the paper's).
     X,
+    /// Hand y, the grasp direction.
     Y,
 }
 
@@ -357,10 +365,13 @@ pub struct MoveStopSection {
     pub window_s: f64,
 }
 
+/// The window applied to a trace before its FFT.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Window {
+    /// Hann window.
     Hann,
+    /// No window (rectangular).
     Rect,
 }
 
@@ -416,10 +427,13 @@ impl EstimatorSection {
     }
 }
 
+/// Which rig a profile drives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum RigKind {
+    /// The rapier3d physics simulation.
     Sim,
+    /// A DENSO COBOTTA over b-CAP with two TK-01 sensors over serial.
     Cobotta,
 }
 

@@ -143,7 +143,7 @@ pub struct Summary {
     #[serde(default)]
     pub bolt_above_tips: Outcomes,
     /// Seated attempts by how far the tips went down from the first contact to the seat
-    /// (`Attempt::seat_depth_mm`), in [`SEAT_DEPTH_EDGES_MM`] bins …
+    /// (`Attempt::seat_depth_mm`), in `SEAT_DEPTH_EDGES_MM` bins …
     #[serde(default)]
     pub seats_by_depth: [u64; SEAT_DEPTH_BINS],
     /// … of which the close held something after the lift.
