@@ -83,7 +83,10 @@ fn the_readme_is_short_and_tells_no_history() {
         .map(str::to_lowercase)
         .filter(|w| ["round", "rounds", "above", "below"].contains(&w.as_str()))
         .collect();
-    assert!(words.is_empty(), "README.md uses {words:?}: say where, with a link");
+    assert!(
+        words.is_empty(),
+        "README.md uses {words:?}: say where, with a link"
+    );
 }
 
 /// The `sh` blocks of a markdown file that a `<!-- runnable -->` line marks.
@@ -95,7 +98,11 @@ fn runnable_blocks(markdown: &str) -> Vec<String> {
             continue;
         }
         let fence = lines.next().unwrap_or_default();
-        assert_eq!(fence.trim(), "```sh", "a runnable marker must sit right over a ```sh block");
+        assert_eq!(
+            fence.trim(),
+            "```sh",
+            "a runnable marker must sit right over a ```sh block"
+        );
         let body: Vec<&str> = lines.by_ref().take_while(|l| l.trim() != "```").collect();
         blocks.push(body.join("\n"));
     }
@@ -121,7 +128,10 @@ fn scratch_tree(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     copy_dir(&root().join("profiles"), &dir.join("profiles"));
     for sub in ["datasets", "models"] {
-        copy_dir(&root().join("recordings").join(sub), &dir.join("recordings").join(sub));
+        copy_dir(
+            &root().join("recordings").join(sub),
+            &dir.join("recordings").join(sub),
+        );
     }
     dir
 }
@@ -133,7 +143,11 @@ fn run_blocks_of(doc: &str) {
     assert!(!blocks.is_empty(), "{doc} has no runnable block");
     let dir = scratch_tree(&doc.replace('/', "-"));
     let bin_dir = Path::new(env!("CARGO_BIN_EXE_ffpick")).parent().unwrap();
-    let path = format!("{}:{}", bin_dir.display(), std::env::var("PATH").unwrap_or_default());
+    let path = format!(
+        "{}:{}",
+        bin_dir.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
     for (i, block) in blocks.iter().enumerate() {
         let out = std::process::Command::new("bash")
             .args(["-euo", "pipefail", "-c", block])
