@@ -181,3 +181,41 @@ fn a_runnable_marker_picks_only_the_block_under_it() {
     let md = "```sh\nnot this\n```\n<!-- runnable -->\n```sh\na\nb\n```\ntext\n";
     assert_eq!(runnable_blocks(md), vec!["a\nb".to_string()]);
 }
+
+/// Every markdown file of the user documentation: the README and `docs/`, recursively.
+fn markdown_files() -> Vec<PathBuf> {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|x| x == "md") {
+                out.push(p);
+            }
+        }
+    }
+    let mut files = vec![root().join("README.md")];
+    walk(&root().join("docs"), &mut files);
+    files.sort();
+    files
+}
+
+#[test]
+fn every_relative_link_in_the_docs_leads_to_a_file() {
+    let mut broken = Vec::new();
+    for file in markdown_files() {
+        let text = std::fs::read_to_string(&file).unwrap();
+        for (_, rest) in text.match_indices("](").map(|(i, _)| ((), &text[i + 2..])) {
+            let Some(end) = rest.find(')') else { continue };
+            let target = &rest[..end];
+            if target.contains("://") || target.starts_with('#') || target.contains(' ') {
+                continue;
+            }
+            let path = target.split('#').next().unwrap_or_default();
+            if !file.parent().unwrap().join(path).exists() {
+                broken.push(format!("{}: {target}", rel(&file)));
+            }
+        }
+    }
+    assert!(broken.is_empty(), "links to missing files: {broken:?}");
+}
