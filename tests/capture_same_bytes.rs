@@ -7,7 +7,7 @@ mod common;
 use ffpick::app::Workspace;
 use ffpick::profile::Profile;
 use ffpick::rig::{GraspPose, SensorStream};
-use ffpick::tui::real::RealServices;
+use ffpick::tui::library_services::RealServices;
 use ffpick::tui::rig_handle::{SharedRig, TappedRig};
 use ffpick::tui::services::Services;
 use ffpick::tui::shared::RunControl;

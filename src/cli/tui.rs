@@ -15,7 +15,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     tracing::info!("tui on {}", args.profile.display());
     ffpick::tui::run(
         profile,
-        Arc::new(ffpick::tui::real::RealServices::default()),
+        Arc::new(ffpick::tui::library_services::RealServices::default()),
     )?;
     Ok(ExitCode::SUCCESS)
 }

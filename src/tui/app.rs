@@ -1,5 +1,5 @@
-//! The UI state machine: keys become [`Action`]s, `update` applies them, `apply_event` applies what
-//! the workers report. Neither draws nor blocks nor touches a file; requests for the workers
+//! The UI's state ([`App`]) and the small edits on it that `update` (`tui::update`) and
+//! `apply_event` share. Neither draws nor blocks nor touches a file; requests for the workers
 //! (saving the profile included) go to `outbox`.
 
 pub use super::action::*;
@@ -50,7 +50,7 @@ pub fn nudge_step(g: Gain) -> f64 {
 }
 
 /// Round to a multiple of `step`, without binary noise (0.025, not 0.025000000000000001).
-fn snap(v: f64, step: f64) -> f64 {
+pub(crate) fn snap(v: f64, step: f64) -> f64 {
     let decimals = (-step.log10()).ceil().max(0.0) as i32 + 1;
     let scale = 10f64.powi(decimals);
     ((v / step).round() * step * scale).round() / scale
@@ -140,7 +140,7 @@ impl App {
         self.notice("stopping the rig…");
     }
 
-    fn save_to(&mut self, path: PathBuf, overwrite: bool) {
+    pub(crate) fn save_to(&mut self, path: PathBuf, overwrite: bool) {
         self.notice(format!("saving {}…", path.display()));
         self.outbox.push(Command::SaveProfile {
             profile: Box::new(self.profile.clone()),
@@ -159,7 +159,7 @@ impl App {
         self.gains.saved_to = Some(path);
     }
 
-    fn submit_input(&mut self, input: Input) {
+    pub(crate) fn submit_input(&mut self, input: Input) {
         let text = input.buffer.trim().to_string();
         match input.target {
             InputTarget::Gain(g) => match text.parse::<f64>() {
@@ -198,244 +198,6 @@ impl App {
                     "trials must be a whole number 1–100000, not {text:?}"
                 )),
             },
-        }
-    }
-}
-
-/// Apply one user action.
-pub fn update(app: &mut App, action: Action) {
-    if let Some(c) = app.confirm.take() {
-        if let Action::Confirm(yes) = action {
-            match (c, yes) {
-                (Confirm::Overwrite(p), true) => app.save_to(p, true),
-                (Confirm::QuitWhileBusy, true) => app.quit(),
-                (_, false) => app.notice("cancelled"),
-            }
-        } else {
-            app.confirm = Some(c);
-        }
-        return;
-    }
-    if let Some(mut input) = app.input.take() {
-        match action {
-            Action::Char(ch) => {
-                if input.buffer.len() < 200 {
-                    input.buffer.push(ch);
-                }
-                app.input = Some(input);
-            }
-            Action::Backspace => {
-                input.buffer.pop();
-                app.input = Some(input);
-            }
-            Action::Submit => app.submit_input(input),
-            Action::Cancel => {
-                app.gains.refusal = None;
-                app.notice("edit cancelled");
-            }
-            Action::Quit => app.input = Some(input),
-            _ => app.input = Some(input),
-        }
-        return;
-    }
-    match action {
-        Action::Quit => {
-            if app.quitting {
-                return;
-            }
-            if app.rig_busy() {
-                app.confirm = Some(Confirm::QuitWhileBusy);
-            } else {
-                app.quit();
-            }
-        }
-        Action::Confirm(_) | Action::Char(_) | Action::Backspace | Action::Submit => {}
-        Action::Cancel => app.help = false,
-        Action::ToggleHelp => app.help = !app.help,
-        Action::NextPane => app.pane = Pane::ALL[(app.pane.index() + 1) % Pane::ALL.len()],
-        Action::PrevPane => {
-            app.pane = Pane::ALL[(app.pane.index() + Pane::ALL.len() - 1) % Pane::ALL.len()]
-        }
-        Action::Goto(p) => app.pane = p,
-        Action::TogglePace => app.toggle_pace(),
-        Action::Up => app.gains.selected = app.gains.selected.saturating_sub(1),
-        Action::Down => app.gains.selected = (app.gains.selected + 1).min(Gain::ALL.len() - 1),
-        Action::Edit => {
-            let g = app.selected_gain();
-            app.input = Some(Input {
-                target: InputTarget::Gain(g),
-                buffer: format!("{}", app.profile.gain(g)),
-            });
-        }
-        Action::Nudge(dir) => {
-            let g = app.selected_gain();
-            let step = nudge_step(g);
-            let v = snap(app.profile.gain(g) + dir as f64 * step, step);
-            app.set_gain(g, v);
-        }
-        Action::SaveProfile => {
-            app.input = Some(Input {
-                target: InputTarget::SavePath,
-                buffer: default_save_path(&app.profile.source).display().to_string(),
-            });
-        }
-        Action::CycleChannel => match app.pane {
-            Pane::Capture => app.capture.channel = (app.capture.channel + 1) % 6,
-            _ => app.live.channel = (app.live.channel + 1) % CHART_CHANNELS.len(),
-        },
-        Action::CaptureNext => {
-            if app.rig_busy() {
-                app.error("the rig is busy (capture or campaign running)");
-            } else if app.capture.dataset.is_none() {
-                app.error("the dataset is not loaded yet");
-            } else if let Some((count, pose)) = app.capture.next_step() {
-                app.capture.busy = true;
-                app.outbox.push(Command::Capture { count, pose });
-                app.notice("capturing…");
-            } else {
-                app.notice("the plan is complete; press t on the Train pane to retrain");
-            }
-        }
-        Action::CaptureDiscard => {
-            if app.rig_busy() {
-                app.error("the rig is busy (capture or campaign running)");
-            } else if app.capture.dataset.as_ref().is_none_or(|d| d.total == 0) {
-                app.error("nothing to discard");
-            } else {
-                app.capture.busy = true;
-                app.outbox.push(Command::DiscardLast);
-            }
-        }
-        Action::TryPick => {
-            if app.rig_busy() {
-                app.error("the rig is busy (capture, pick or campaign running)");
-            } else {
-                app.live.trying = true;
-                app.outbox.push(Command::TryPick);
-                app.notice("one pick with the current gains…");
-            }
-        }
-        Action::CapturePicks => {
-            if app.rig_busy() {
-                app.error("the rig is busy (capture or campaign running)");
-            } else {
-                app.capture.busy = true;
-                app.outbox.push(Command::CapturePicks {
-                    samples: PICK_CAPTURE_SAMPLES,
-                });
-                app.notice("capturing from blind picks…");
-            }
-        }
-        Action::RetrainFromCampaign => {
-            if app.train.busy {
-                app.notice("training is already running");
-            } else {
-                app.train.busy = true;
-                app.train.error = None;
-                app.outbox.push(Command::TrainFromCampaign);
-                app.notice("adding the last campaign's picks, then training…");
-            }
-        }
-        Action::Retrain => {
-            if app.train.busy {
-                app.notice("training is already running");
-            } else {
-                app.train.busy = true;
-                app.train.error = None;
-                app.outbox.push(Command::Train);
-                app.notice("training in the background…");
-            }
-        }
-        Action::CampaignSetTrials => {
-            if app.campaign.active() {
-                app.error("stop the campaign first");
-            } else {
-                app.input = Some(Input {
-                    target: InputTarget::Trials,
-                    buffer: app.campaign.trials.to_string(),
-                });
-            }
-        }
-        Action::CampaignToggleEstimation => {
-            if app.campaign.active() {
-                app.error("stop the campaign first");
-            } else {
-                app.campaign.estimation = !app.campaign.estimation;
-            }
-        }
-        Action::CampaignStart => {
-            if app.campaign.active() {
-                app.notice("the campaign is already running");
-            } else if app.rig_busy() {
-                app.error("the rig is busy (capture running)");
-            } else {
-                let c = &mut app.campaign;
-                c.phase = CampaignPhase::Starting;
-                c.total = c.trials;
-                c.tally = crate::campaign::Tally::default();
-                c.log.clear();
-                c.wall_s = 0.0;
-                c.dir = None;
-                c.unlabelled = None;
-                app.control.reset();
-                app.outbox.push(Command::StartCampaign {
-                    trials: c.trials,
-                    estimation: c.estimation,
-                });
-                app.notice("starting the campaign…");
-            }
-        }
-        Action::CampaignPause => match app.campaign.phase {
-            CampaignPhase::Running | CampaignPhase::Starting => {
-                app.control.pause(true);
-                app.campaign.phase = CampaignPhase::Paused;
-                app.notice("paused after the task in flight");
-            }
-            CampaignPhase::Paused => {
-                app.control.pause(false);
-                app.campaign.phase = CampaignPhase::Running;
-                app.notice("resumed");
-            }
-            _ => app.notice("no campaign is running"),
-        },
-        Action::Count(answer) => match app.count_prompt.take() {
-            Some(CountPrompt::Pick) => app.outbox.push(Command::PickCount(answer)),
-            Some(CountPrompt::Attempt {
-                record,
-                task,
-                attempt,
-            }) => match answer {
-                Some(count) => {
-                    app.campaign.unlabelled = None;
-                    app.outbox.push(Command::LabelAttempt {
-                        record,
-                        task,
-                        attempt,
-                        count,
-                    });
-                }
-                None => app.notice("not labelled"),
-            },
-            None => {}
-        },
-        Action::LabelAttempt => match (&app.campaign.dir, app.campaign.unlabelled) {
-            (Some(dir), Some((task, attempt))) => {
-                app.count_prompt = Some(CountPrompt::Attempt {
-                    record: dir.clone(),
-                    task,
-                    attempt,
-                });
-            }
-            _ => app.notice("no move-and-stop to label (the rig's ground truth labels them)"),
-        },
-        Action::CampaignStop => {
-            if app.campaign.active() {
-                app.control.stop();
-                app.campaign.phase = CampaignPhase::Stopping;
-                app.notice("stopping after the task in flight…");
-            } else {
-                app.notice("no campaign is running");
-            }
         }
     }
 }

@@ -1,9 +1,9 @@
 //! The teach-and-run terminal UI (ratatui): Live, Gains, Capture, Train and Campaign panes.
 //!
-//! Shape: keys become [`action::Action`]s ([`keymap::map_key`]); [`app::update`] changes the
+//! Shape: keys become [`action::Action`]s ([`keymap::map_key`]); [`update::update`] changes the
 //! state; [`ui::draw`] reads it. The rig (behind [`rig_handle::SharedRig`]) and the long jobs run
 //! on worker threads ([`worker`]) behind the [`services::Services`] seam, whose real side
-//! ([`real`]) calls the application layer (`crate::app`) as the CLI does, and report through one
+//! ([`library_services`]) calls the application layer (`crate::app`) as the CLI does, and report through one
 //! [`event::AppEvent`] channel with plain [`view`] data; the run loop ([`run::run_loop`]) is
 //! generic over the ratatui backend, so tests drive it on a `TestBackend`. Files are read and
 //! written by the application layer and the library, never by TUI code itself.
@@ -14,8 +14,8 @@ pub mod apply;
 pub mod binmap;
 pub mod event;
 pub mod keymap;
+pub mod library_services;
 pub mod pacing;
-pub mod real;
 pub mod rig_handle;
 pub mod run;
 pub mod services;
@@ -23,12 +23,17 @@ pub mod shared;
 pub mod spectrum;
 pub mod state;
 pub mod ui;
+pub mod update;
 pub mod view;
 pub mod worker;
 
-pub use app::{Action, App, Command, Pane, update};
+pub use app::{Action, App, Command, Pane};
 pub use apply::{apply_event, live_l2};
 pub use event::AppEvent;
 pub use keymap::map_key;
+/// The old name of [`library_services`], kept while branches that use it merge.
+#[doc(hidden)]
+pub use library_services as real;
 pub use run::{handle_event, run, run_loop};
 pub use services::Services;
+pub use update::update;

@@ -1,13 +1,14 @@
 //! The event loop (generic over the ratatui backend, so tests drive it on a `TestBackend`) and the
 //! terminal session around it.
 
-use super::app::{App, Command, Pane, update};
+use super::app::{App, Command, Pane};
 use super::apply::apply_event;
 use super::event::AppEvent;
 use super::keymap::map_key;
 use super::services::Services;
 use super::shared::ModelSlot;
 use super::ui;
+use super::update::update;
 use super::worker::{Shared, TrainRequest, spawn_rig_worker, spawn_trainer};
 use crate::profile::Profile;
 use ratatui::Terminal;

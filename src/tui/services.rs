@@ -1,5 +1,5 @@
 //! The seam between the UI workers and the rest of ffpick: opening a rig, capture and datasets,
-//! training, campaigns. `RealServices` (in `tui::real`) wires the library;
+//! training, campaigns. `RealServices` (in `tui::library_services`) wires the library;
 //! tests plug in doubles, so the UI is tested without physics.
 
 use super::event::AppEvent;

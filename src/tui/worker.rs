@@ -93,90 +93,131 @@ pub fn spawn_rig_worker(
         .spawn(move || rig_worker(sh, commands))
 }
 
+/// The rig worker's state between commands.
+struct RigWorker {
+    sh: Shared,
+    /// Shared with the count question of a picked capture, which waits on it for the answer.
+    commands: Mutex<Receiver<Command>>,
+    /// `None` when it failed to open (every rig job then ends with that error).
+    rig: Option<SharedRig>,
+    /// A real sensor link streams continuously (reading it paces the loop); a simulated one
+    /// is polled slowly while idle so that idling costs next to nothing.
+    stream_idle: bool,
+    /// Single picks so far, for their seeds.
+    tries: u64,
+}
+
 fn rig_worker(sh: Shared, commands: Receiver<Command>) {
-    // Shared with the count question of a picked capture, which waits on it for the answer.
-    let commands = Mutex::new(commands);
-    let profile = sh.profile.get();
-    let send = |ev: AppEvent| {
-        let _ = sh.events.send(ev);
-    };
-    match shown(guarded("loading the dataset", || {
-        sh.services.dataset(&profile)
-    })) {
-        Ok(d) => send(AppEvent::Dataset(d)),
-        Err(e) => send(AppEvent::JobEnded {
-            job: Job::Capture,
-            error: Some(e),
-        }),
-    }
-    match shown(guarded("loading the model", || {
-        sh.services.load_model(&profile)
-    })) {
-        Ok(Some(m)) => {
-            send(AppEvent::Notice(format!("model {} loaded", m.model_hash())));
-            sh.model.set(m);
-        }
-        Ok(None) => {}
-        Err(e) => send(AppEvent::Notice(format!("no model yet: {e}"))),
-    }
-    let rig = match shown(guarded("opening the rig", || {
-        sh.services.open_rig(&profile)
-    })) {
-        Ok(r) => {
-            send(AppEvent::RigReady {
-                describe: r.describe(),
-            });
-            Some(SharedRig::new(TappedRig::new(
-                r,
-                sh.events.clone(),
-                sh.control.clone(),
-            )))
-        }
-        Err(e) => {
-            send(AppEvent::JobEnded {
-                job: Job::Rig,
-                error: Some(e),
-            });
-            None
-        }
-    };
-    // A real sensor link streams continuously (reading it paces the loop); a simulated one
-    // is polled slowly while idle so that idling costs next to nothing.
-    let stream_idle = profile.rig().kind == crate::profile::RigKind::Cobotta;
-    send(AppEvent::Phase("idle".into()));
-    let mut tries = 0u64;
+    let mut w = RigWorker::start(sh, commands);
     loop {
-        let timeout = if stream_idle {
+        let timeout = if w.stream_idle {
             Duration::ZERO
         } else {
             IDLE_POLL
         };
-        let next = crate::sync::lock(&commands).recv_timeout(timeout);
+        let next = crate::sync::lock(&w.commands).recv_timeout(timeout);
         let cmd = match next {
             Ok(c) => c,
             Err(RecvTimeoutError::Timeout) => {
-                if let Some(r) = rig.as_ref() {
-                    idle_sample(&mut r.lock(), &sh);
+                if let Some(r) = w.rig.as_ref() {
+                    idle_sample(&mut r.lock(), &w.sh);
                 }
                 continue;
             }
             Err(RecvTimeoutError::Disconnected) => Command::Shutdown,
         };
+        if cmd == Command::Shutdown {
+            break;
+        }
+        w.handle(cmd);
+        if w.sh.control.is_aborted() {
+            break;
+        }
+    }
+    w.shut_down();
+}
+
+impl RigWorker {
+    fn send(&self, ev: AppEvent) {
+        let _ = self.sh.events.send(ev);
+    }
+
+    /// Start-up: report the dataset and the model, open the rig (each failure is reported and
+    /// the worker goes on without it).
+    fn start(sh: Shared, commands: Receiver<Command>) -> RigWorker {
+        let profile = sh.profile.get();
+        let send = |ev: AppEvent| {
+            let _ = sh.events.send(ev);
+        };
+        match shown(guarded("loading the dataset", || {
+            sh.services.dataset(&profile)
+        })) {
+            Ok(d) => send(AppEvent::Dataset(d)),
+            Err(e) => send(AppEvent::JobEnded {
+                job: Job::Capture,
+                error: Some(e),
+            }),
+        }
+        match shown(guarded("loading the model", || {
+            sh.services.load_model(&profile)
+        })) {
+            Ok(Some(m)) => {
+                send(AppEvent::Notice(format!("model {} loaded", m.model_hash())));
+                sh.model.set(m);
+            }
+            Ok(None) => {}
+            Err(e) => send(AppEvent::Notice(format!("no model yet: {e}"))),
+        }
+        let rig = match shown(guarded("opening the rig", || {
+            sh.services.open_rig(&profile)
+        })) {
+            Ok(r) => {
+                send(AppEvent::RigReady {
+                    describe: r.describe(),
+                });
+                Some(SharedRig::new(TappedRig::new(
+                    r,
+                    sh.events.clone(),
+                    sh.control.clone(),
+                )))
+            }
+            Err(e) => {
+                send(AppEvent::JobEnded {
+                    job: Job::Rig,
+                    error: Some(e),
+                });
+                None
+            }
+        };
+        send(AppEvent::Phase("idle".into()));
+        RigWorker {
+            stream_idle: profile.rig().kind == crate::profile::RigKind::Cobotta,
+            sh,
+            commands: Mutex::new(commands),
+            rig,
+            tries: 0,
+        }
+    }
+
+    /// One command, run to its end.
+    fn handle(&mut self, cmd: Command) {
+        let sh = &self.sh;
+        let rig = self.rig.as_ref();
+        let p = sh.profile.get();
         match cmd {
-            Command::Shutdown => break,
-            // The file-jobs thread's; never routed here.
-            Command::Train
+            // Handled by the loop; the file-jobs thread's commands are never routed here.
+            Command::Shutdown
+            | Command::Train
             | Command::TrainFromCampaign
             | Command::SaveProfile { .. }
             | Command::LabelAttempt { .. } => {}
             // An answer after its capture ended (the capture waits for it while it runs).
             Command::PickCount(_) => {}
             Command::CapturePicks { samples } => {
-                let p = sh.profile.get();
-                let mut ask = || ask_count(&sh, &commands);
+                let mut ask = || ask_count(sh, &self.commands);
                 rig_job(
-                    &sh,
-                    rig.as_ref(),
+                    sh,
+                    rig,
                     Job::Capture,
                     Some("capture: blind picks".into()),
                     |h| {
@@ -184,55 +225,36 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
                             .capture_picks(h, &p, samples, &sh.control, &mut ask)
                     },
                     |(msg, d)| {
-                        send(AppEvent::Notice(msg));
-                        send(AppEvent::Dataset(d));
+                        self.send(AppEvent::Notice(msg));
+                        self.send(AppEvent::Dataset(d));
                     },
                 );
             }
-            Command::DiscardLast => {
-                let p = sh.profile.get();
-                let r = shown(guarded("discarding", || sh.services.discard_last(&p)));
-                let error = match r {
-                    Ok((id, d)) => {
-                        send(AppEvent::Notice(format!("discarded {id}")));
-                        send(AppEvent::Dataset(d));
-                        None
-                    }
-                    Err(e) => Some(e),
-                };
-                send(AppEvent::JobEnded {
-                    job: Job::Discard,
-                    error,
-                });
-            }
-            Command::Capture { count, pose } => {
-                let p = sh.profile.get();
-                rig_job(
-                    &sh,
-                    rig.as_ref(),
-                    Job::Capture,
-                    Some(format!("capture: {count} bolt(s)")),
-                    |h| sh.services.capture(h, &p, count, pose),
-                    |(c, d)| {
-                        send(AppEvent::Captured(c));
-                        send(AppEvent::Dataset(d));
-                    },
-                );
-            }
+            Command::DiscardLast => self.discard(&p),
+            Command::Capture { count, pose } => rig_job(
+                sh,
+                rig,
+                Job::Capture,
+                Some(format!("capture: {count} bolt(s)")),
+                |h| sh.services.capture(h, &p, count, pose),
+                |(c, d)| {
+                    self.send(AppEvent::Captured(c));
+                    self.send(AppEvent::Dataset(d));
+                },
+            ),
             Command::TryPick => {
-                tries += 1;
-                let p = sh.profile.get();
-                let seed = crate::rng::Rng::derive(p.campaign().seed ^ TRY_SALT, tries);
+                self.tries += 1;
+                let seed = crate::rng::Rng::derive(p.campaign().seed ^ TRY_SALT, self.tries);
                 rig_job(
-                    &sh,
-                    rig.as_ref(),
+                    sh,
+                    rig,
                     Job::Try,
                     None,
                     |h| {
                         sh.services
                             .try_pick(h, &p, sh.model.get(), seed, &sh.control, &sh.events)
                     },
-                    |line| send(AppEvent::Tried(line)),
+                    |line| self.send(AppEvent::Tried(line)),
                 );
             }
             Command::StartCampaign { trials, estimation } => {
@@ -245,8 +267,8 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
                     events: sh.events.clone(),
                 };
                 rig_job(
-                    &sh,
-                    rig.as_ref(),
+                    sh,
+                    rig,
                     Job::Campaign,
                     None,
                     |h| sh.services.campaign(h.clone(), &ctx),
@@ -254,22 +276,39 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
                 );
             }
         }
-        if sh.control.is_aborted() {
-            break;
-        }
     }
-    if let Some(mut r) = rig {
-        r.lock().flush();
-        // Halt first so the arm stops even if the orderly shutdown fails.
-        if let Err(e) = r.halt() {
-            tracing::warn!("halt on quit: {e}");
-        }
-        if let Err(e) = r.shutdown() {
-            tracing::warn!("shutdown on quit: {e}");
-        }
+
+    fn discard(&self, p: &Profile) {
+        let r = shown(guarded("discarding", || self.sh.services.discard_last(p)));
+        let error = match r {
+            Ok((id, d)) => {
+                self.send(AppEvent::Notice(format!("discarded {id}")));
+                self.send(AppEvent::Dataset(d));
+                None
+            }
+            Err(e) => Some(e),
+        };
+        self.send(AppEvent::JobEnded {
+            job: Job::Discard,
+            error,
+        });
     }
-    tracing::info!("rig worker stopped");
-    send(AppEvent::WorkerStopped);
+
+    /// Shut-down: flush, halt, shut the rig down, then say so.
+    fn shut_down(self) {
+        if let Some(mut r) = self.rig {
+            r.lock().flush();
+            // Halt first so the arm stops even if the orderly shutdown fails.
+            if let Err(e) = r.halt() {
+                tracing::warn!("halt on quit: {e}");
+            }
+            if let Err(e) = r.shutdown() {
+                tracing::warn!("shutdown on quit: {e}");
+            }
+        }
+        tracing::info!("rig worker stopped");
+        let _ = self.sh.events.send(AppEvent::WorkerStopped);
+    }
 }
 
 /// Ask the UI for the technician's count and wait for the answer on the rig worker's own

@@ -7,7 +7,7 @@ use crate::common;
 use crate::common::pile_rig::{FreqEstimator, PileRig, small_campaign};
 use ffpick::app::Workspace;
 use ffpick::tui::event::AppEvent;
-use ffpick::tui::real::RealServices;
+use ffpick::tui::library_services::RealServices;
 use ffpick::tui::rig_handle::{SharedRig, TappedRig};
 use ffpick::tui::services::{CampaignCtx, Services};
 use ffpick::tui::shared::ModelSlot;

@@ -136,7 +136,7 @@ fn tmp_dir(name: &str) -> PathBuf {
 
 /// Do what the file-jobs thread does with the app's save requests, and apply its answers.
 fn run_saves(app: &mut App) {
-    let services = ffpick::tui::real::RealServices::default();
+    let services = ffpick::tui::library_services::RealServices::default();
     let saves: Vec<Command> = app
         .outbox
         .iter()

@@ -1,0 +1,311 @@
+//! `update`: one user action applied to the [`App`]. First by mode (an open question, a text
+//! field), then by what the action is about (navigation, gains, capture, training, campaign,
+//! counts). One guard refuses every action that needs the rig while a job holds it, and says
+//! what holds it. A new action is one arm in [`update`] and, if it moves the arm, one line in
+//! [`needs_rig`].
+
+use super::app::{Action, App, Command, Confirm, CountPrompt, Input, InputTarget, Pane};
+use super::app::{PICK_CAPTURE_SAMPLES, default_save_path, nudge_step, snap};
+use super::state::{CHART_CHANNELS, CampaignPhase};
+use crate::profile::Gain;
+
+/// Apply one user action.
+pub fn update(app: &mut App, action: Action) {
+    if app.confirm.is_some() {
+        return on_confirm(app, action);
+    }
+    if app.input.is_some() {
+        return on_input(app, action);
+    }
+    if needs_rig(action)
+        && let Some(holder) = app.rig_holder()
+    {
+        app.error(format!(
+            "the rig is busy: {holder} (wait for it, or stop it)"
+        ));
+        return;
+    }
+    match action {
+        Action::Up | Action::Down | Action::Edit | Action::Nudge(_) | Action::SaveProfile => {
+            gains(app, action)
+        }
+        Action::CaptureNext | Action::CaptureDiscard | Action::CapturePicks => capture(app, action),
+        Action::TryPick => try_pick(app),
+        Action::Retrain | Action::RetrainFromCampaign => train(app, action),
+        Action::CampaignSetTrials
+        | Action::CampaignToggleEstimation
+        | Action::CampaignStart
+        | Action::CampaignPause
+        | Action::CampaignStop
+        | Action::LabelAttempt => campaign(app, action),
+        Action::Count(answer) => count(app, answer),
+        _ => global(app, action),
+    }
+}
+
+/// Actions that start a job on the rig (or change the dataset a rig job writes).
+fn needs_rig(action: Action) -> bool {
+    matches!(
+        action,
+        Action::CaptureNext
+            | Action::CaptureDiscard
+            | Action::CapturePicks
+            | Action::TryPick
+            | Action::CampaignStart
+    )
+}
+
+impl App {
+    /// What holds the rig now, in words (`None`: it is free).
+    pub fn rig_holder(&self) -> Option<&'static str> {
+        if self.campaign.active() {
+            Some("a campaign is running")
+        } else if self.capture.busy {
+            Some("a capture is running")
+        } else if self.live.trying {
+            Some("a pick is running")
+        } else {
+            None
+        }
+    }
+}
+
+/// A yes/no question is open: only its answer counts.
+fn on_confirm(app: &mut App, action: Action) {
+    let Action::Confirm(yes) = action else { return };
+    let Some(c) = app.confirm.take() else { return };
+    match (c, yes) {
+        (Confirm::Overwrite(p), true) => app.save_to(p, true),
+        (Confirm::QuitWhileBusy, true) => app.quit(),
+        (_, false) => app.notice("cancelled"),
+    }
+}
+
+/// A text field is open: it takes the keys until Enter or Esc.
+fn on_input(app: &mut App, action: Action) {
+    let Some(mut input) = app.input.take() else {
+        return;
+    };
+    match action {
+        Action::Char(ch) => {
+            if input.buffer.len() < 200 {
+                input.buffer.push(ch);
+            }
+            app.input = Some(input);
+        }
+        Action::Backspace => {
+            input.buffer.pop();
+            app.input = Some(input);
+        }
+        Action::Submit => app.submit_input(input),
+        Action::Cancel => {
+            app.gains.refusal = None;
+            app.notice("edit cancelled");
+        }
+        _ => app.input = Some(input),
+    }
+}
+
+/// Keys that mean the same on every pane.
+fn global(app: &mut App, action: Action) {
+    let n = Pane::ALL.len();
+    match action {
+        Action::Quit if app.quitting => {}
+        Action::Quit if app.rig_busy() => app.confirm = Some(Confirm::QuitWhileBusy),
+        Action::Quit => app.quit(),
+        Action::Cancel => app.help = false,
+        Action::ToggleHelp => app.help = !app.help,
+        Action::NextPane => app.pane = Pane::ALL[(app.pane.index() + 1) % n],
+        Action::PrevPane => app.pane = Pane::ALL[(app.pane.index() + n - 1) % n],
+        Action::Goto(p) => app.pane = p,
+        Action::TogglePace => app.toggle_pace(),
+        Action::CycleChannel => match app.pane {
+            Pane::Capture => app.capture.channel = (app.capture.channel + 1) % 6,
+            _ => app.live.channel = (app.live.channel + 1) % CHART_CHANNELS.len(),
+        },
+        // Answers and typing with nothing open to take them.
+        _ => {}
+    }
+}
+
+fn gains(app: &mut App, action: Action) {
+    match action {
+        Action::Up => app.gains.selected = app.gains.selected.saturating_sub(1),
+        Action::Down => app.gains.selected = (app.gains.selected + 1).min(Gain::ALL.len() - 1),
+        Action::Edit => {
+            let g = app.selected_gain();
+            app.input = Some(Input {
+                target: InputTarget::Gain(g),
+                buffer: format!("{}", app.profile.gain(g)),
+            });
+        }
+        Action::Nudge(dir) => {
+            let g = app.selected_gain();
+            let step = nudge_step(g);
+            let v = snap(app.profile.gain(g) + dir as f64 * step, step);
+            app.set_gain(g, v);
+        }
+        Action::SaveProfile => {
+            app.input = Some(Input {
+                target: InputTarget::SavePath,
+                buffer: default_save_path(&app.profile.source).display().to_string(),
+            });
+        }
+        _ => {}
+    }
+}
+
+fn capture(app: &mut App, action: Action) {
+    match action {
+        Action::CaptureNext => {
+            if app.capture.dataset.is_none() {
+                app.error("the dataset is not loaded yet");
+            } else if let Some((count, pose)) = app.capture.next_step() {
+                app.capture.busy = true;
+                app.outbox.push(Command::Capture { count, pose });
+                app.notice("capturing…");
+            } else {
+                app.notice("the plan is complete; press t on the Train pane to retrain");
+            }
+        }
+        Action::CaptureDiscard => {
+            if app.capture.dataset.as_ref().is_none_or(|d| d.total == 0) {
+                app.error("nothing to discard");
+            } else {
+                app.capture.busy = true;
+                app.outbox.push(Command::DiscardLast);
+            }
+        }
+        Action::CapturePicks => {
+            app.capture.busy = true;
+            app.outbox.push(Command::CapturePicks {
+                samples: PICK_CAPTURE_SAMPLES,
+            });
+            app.notice("capturing from blind picks…");
+        }
+        _ => {}
+    }
+}
+
+fn try_pick(app: &mut App) {
+    app.live.trying = true;
+    app.outbox.push(Command::TryPick);
+    app.notice("one pick with the current gains…");
+}
+
+fn train(app: &mut App, action: Action) {
+    if app.train.busy {
+        app.notice("training is already running");
+        return;
+    }
+    let (cmd, what) = match action {
+        Action::RetrainFromCampaign => (
+            Command::TrainFromCampaign,
+            "adding the last campaign's picks, then training…",
+        ),
+        _ => (Command::Train, "training in the background…"),
+    };
+    app.train.busy = true;
+    app.train.error = None;
+    app.outbox.push(cmd);
+    app.notice(what);
+}
+
+fn campaign(app: &mut App, action: Action) {
+    let settings = matches!(
+        action,
+        Action::CampaignSetTrials | Action::CampaignToggleEstimation
+    );
+    if settings && app.campaign.active() {
+        app.error("stop the campaign first");
+        return;
+    }
+    match action {
+        Action::CampaignSetTrials => {
+            app.input = Some(Input {
+                target: InputTarget::Trials,
+                buffer: app.campaign.trials.to_string(),
+            });
+        }
+        Action::CampaignToggleEstimation => app.campaign.estimation = !app.campaign.estimation,
+        Action::CampaignStart => start_campaign(app),
+        Action::CampaignPause => pause_campaign(app),
+        Action::CampaignStop => {
+            if app.campaign.active() {
+                app.control.stop();
+                app.campaign.phase = CampaignPhase::Stopping;
+                app.notice("stopping after the task in flight…");
+            } else {
+                app.notice("no campaign is running");
+            }
+        }
+        Action::LabelAttempt => match (&app.campaign.dir, app.campaign.unlabelled) {
+            (Some(dir), Some((task, attempt))) => {
+                app.count_prompt = Some(CountPrompt::Attempt {
+                    record: dir.clone(),
+                    task,
+                    attempt,
+                });
+            }
+            _ => app.notice("no move-and-stop to label (the rig's ground truth labels them)"),
+        },
+        _ => {}
+    }
+}
+
+fn start_campaign(app: &mut App) {
+    let c = &mut app.campaign;
+    c.phase = CampaignPhase::Starting;
+    c.total = c.trials;
+    c.tally = crate::campaign::Tally::default();
+    c.log.clear();
+    c.wall_s = 0.0;
+    c.dir = None;
+    c.unlabelled = None;
+    app.control.reset();
+    app.outbox.push(Command::StartCampaign {
+        trials: c.trials,
+        estimation: c.estimation,
+    });
+    app.notice("starting the campaign…");
+}
+
+fn pause_campaign(app: &mut App) {
+    match app.campaign.phase {
+        CampaignPhase::Running | CampaignPhase::Starting => {
+            app.control.pause(true);
+            app.campaign.phase = CampaignPhase::Paused;
+            app.notice("paused after the task in flight");
+        }
+        CampaignPhase::Paused => {
+            app.control.pause(false);
+            app.campaign.phase = CampaignPhase::Running;
+            app.notice("resumed");
+        }
+        _ => app.notice("no campaign is running"),
+    }
+}
+
+/// The technician's answer to the open count question.
+fn count(app: &mut App, answer: Option<u32>) {
+    match app.count_prompt.take() {
+        Some(CountPrompt::Pick) => app.outbox.push(Command::PickCount(answer)),
+        Some(CountPrompt::Attempt {
+            record,
+            task,
+            attempt,
+        }) => match answer {
+            Some(count) => {
+                app.campaign.unlabelled = None;
+                app.outbox.push(Command::LabelAttempt {
+                    record,
+                    task,
+                    attempt,
+                    count,
+                });
+            }
+            None => app.notice("not labelled"),
+        },
+        None => {}
+    }
+}
