@@ -80,6 +80,12 @@ pub enum Action {
     Count(Option<u32>),
     /// Ask for the count of the newest unlabelled move-and-stop of the campaign.
     LabelAttempt,
+    /// Open / close the Messages view (every status message, whole).
+    ToggleMessages,
+    /// Clear the attempt marks off the Live pane's bin map.
+    ClearMarks,
+    /// Scroll the open overlay (help, messages) by this many lines.
+    Scroll(i16),
 }
 
 /// Picked samples per press of the Capture pane's pick key.

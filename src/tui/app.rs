@@ -3,6 +3,7 @@
 //! (saving the profile included) go to `outbox`.
 
 pub use super::action::*;
+use super::messages::{Level, MessageLog};
 use super::shared::{LiveProfile, RunControl};
 use super::state::*;
 use crate::profile::{Gain, Profile};
@@ -21,6 +22,12 @@ pub struct App {
     /// The count question open, if any (it takes the keys 0, 1, 2 and Esc).
     pub count_prompt: Option<CountPrompt>,
     pub status: Option<Status>,
+    /// Every status message, whole; the unacknowledged error banner.
+    pub messages: MessageLog,
+    /// The Messages view is open, scrolled this many messages down from the newest.
+    pub messages_view: Option<usize>,
+    /// Lines the help overlay is scrolled down.
+    pub help_scroll: usize,
     /// The rig's description once the worker has opened it.
     pub rig: Option<String>,
     pub live: LiveState,
@@ -79,6 +86,9 @@ impl App {
             confirm: None,
             count_prompt: None,
             status: None,
+            messages: MessageLog::default(),
+            messages_view: None,
+            help_scroll: 0,
             rig: None,
             live: LiveState::default(),
             gains: GainsState::default(),
@@ -96,11 +106,15 @@ impl App {
     }
 
     pub fn notice(&mut self, text: impl Into<String>) {
-        self.status = Some(Status::Notice(text.into()));
+        let text = text.into();
+        self.messages.push(Level::Info, text.clone());
+        self.status = Some(Status::Notice(text));
     }
 
     pub fn error(&mut self, text: impl Into<String>) {
-        self.status = Some(Status::Error(text.into()));
+        let text = text.into();
+        self.messages.push(Level::Error, text.clone());
+        self.status = Some(Status::Error(text));
     }
 
     /// A capture or campaign holds the rig.

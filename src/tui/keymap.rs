@@ -8,11 +8,18 @@ use crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 pub const HELP: &[(&str, &str, &str)] = &[
     ("any", "Tab / Shift-Tab", "next / previous pane"),
     ("any", "1 2 3 4 5", "Live, Gains, Capture, Train, Campaign"),
-    ("any", "?", "this help (Esc closes)"),
+    ("any", "?", "this help (↑↓ PgUp PgDn scroll, Esc closes)"),
+    (
+        "any",
+        "m",
+        "messages: every status message whole, newest first",
+    ),
+    ("any", "Esc", "acknowledge the error banner"),
     ("any", "q / Ctrl-C", "quit: halt the rig, flush records"),
     ("any", "r", "sim: 1× real time / as fast as possible"),
     ("Live", "c", "chart channel (t11…d2, l2)"),
     ("Live", "t", "try one pick with the current gains"),
+    ("Live", "z", "clear the attempt marks off the bin map"),
     ("Gains", "Up Down / k j", "select a value"),
     (
         "Gains",
@@ -81,10 +88,17 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
             _ => None,
         };
     }
-    if app.help {
+    if app.help || app.messages_view.is_some() {
         return match key.code {
+            KeyCode::Esc if app.messages_view.is_some() => Some(Action::ToggleMessages),
+            KeyCode::Char('m') if app.messages_view.is_some() => Some(Action::ToggleMessages),
             KeyCode::Esc | KeyCode::Char('?') => Some(Action::ToggleHelp),
             KeyCode::Char('q') => Some(Action::Quit),
+            KeyCode::Up | KeyCode::Char('k') => Some(Action::Scroll(-1)),
+            KeyCode::Down | KeyCode::Char('j') => Some(Action::Scroll(1)),
+            KeyCode::PageUp => Some(Action::Scroll(-10)),
+            KeyCode::PageDown | KeyCode::Char(' ') => Some(Action::Scroll(10)),
+            KeyCode::Home => Some(Action::Scroll(i16::MIN)),
             _ => None,
         };
     }
@@ -96,6 +110,7 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
         KeyCode::Char(d @ '1'..='5') => Some(Action::Goto(Pane::ALL[(d as u8 - b'1') as usize])),
         KeyCode::Esc => Some(Action::Cancel),
         KeyCode::Char('r') => Some(Action::TogglePace),
+        KeyCode::Char('m') => Some(Action::ToggleMessages),
         _ => None,
     };
     if global.is_some() {
@@ -105,6 +120,7 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
         Pane::Live => match key.code {
             KeyCode::Char('c') => Some(Action::CycleChannel),
             KeyCode::Char('t') => Some(Action::TryPick),
+            KeyCode::Char('z') => Some(Action::ClearMarks),
             _ => None,
         },
         Pane::Gains => match key.code {

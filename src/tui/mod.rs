@@ -15,6 +15,7 @@ pub mod binmap;
 pub mod event;
 pub mod keymap;
 pub mod library_services;
+pub mod messages;
 pub mod pacing;
 pub mod rig_handle;
 pub mod run;

@@ -113,8 +113,30 @@ fn global(app: &mut App, action: Action) {
         Action::Quit if app.quitting => {}
         Action::Quit if app.rig_busy() => app.confirm = Some(Confirm::QuitWhileBusy),
         Action::Quit => app.quit(),
-        Action::Cancel => app.help = false,
-        Action::ToggleHelp => app.help = !app.help,
+        Action::Cancel => {
+            app.help = false;
+            app.messages_view = None;
+            app.messages.acknowledge();
+        }
+        Action::ToggleHelp => {
+            app.help = !app.help;
+            app.help_scroll = 0;
+        }
+        Action::ToggleMessages => {
+            app.messages_view = match app.messages_view {
+                Some(_) => None,
+                // Reading the messages acknowledges the error banner.
+                None => {
+                    app.messages.acknowledge();
+                    Some(0)
+                }
+            };
+        }
+        Action::Scroll(by) => scroll(app, by),
+        Action::ClearMarks => {
+            app.live.map.recent.clear();
+            app.notice("bin map: attempt marks cleared");
+        }
         Action::NextPane => app.pane = Pane::ALL[(app.pane.index() + 1) % n],
         Action::PrevPane => app.pane = Pane::ALL[(app.pane.index() + n - 1) % n],
         Action::Goto(p) => app.pane = p,
@@ -125,6 +147,19 @@ fn global(app: &mut App, action: Action) {
         },
         // Answers and typing with nothing open to take them.
         _ => {}
+    }
+}
+
+/// Scroll the open overlay, within its content.
+fn scroll(app: &mut App, by: i16) {
+    let step = |at: usize, len: usize| {
+        at.saturating_add_signed(by as isize)
+            .min(len.saturating_sub(1))
+    };
+    if let Some(at) = app.messages_view {
+        app.messages_view = Some(step(at, app.messages.len()));
+    } else if app.help {
+        app.help_scroll = step(app.help_scroll, super::keymap::HELP.len());
     }
 }
 

@@ -1,4 +1,5 @@
-//! Every pane drawn on a `TestBackend` at 80×24 and 120×40, from fixed (seedless, synthetic)
+//! Every pane, the help and the messages view drawn on a `TestBackend` at 80×24, 120×40 and
+//! 60×18 (below the minimum: the "too small" notice), from fixed (seedless, synthetic)
 //! state, so any layout change shows up in review.
 
 use ffpick::pipeline::AttemptOutcome;
@@ -9,6 +10,7 @@ use ffpick::sensor::{FingerReading, Sample};
 use ffpick::trace::Trace;
 use ffpick::tui::app::{Action, Pane};
 use ffpick::tui::event::AppEvent;
+use ffpick::tui::messages::Stamp;
 use ffpick::tui::view::{CapturedView, DatasetView, TrainView, plan_rows};
 use ffpick::tui::{App, apply_event, ui, update};
 use ratatui::Terminal;
@@ -16,7 +18,7 @@ use ratatui::backend::TestBackend;
 
 use crate::tui_common;
 
-const SIZES: [(u16, u16); 2] = [(80, 24), (120, 40)];
+const SIZES: [(u16, u16); 3] = [(80, 24), (120, 40), (60, 18)];
 
 fn sample(k: u64) -> Sample {
     let t = k as f64 * 0.005;
@@ -53,6 +55,7 @@ fn saturated(k: u64) -> Sample {
 
 fn base() -> App {
     let mut app = App::new(Profile::load("profiles/m6-sim.toml").unwrap());
+    app.messages.stamp = Stamp::Fixed("12:00:00".into());
     apply_event(
         &mut app,
         AppEvent::RigReady {
@@ -273,4 +276,52 @@ fn help_overlay() {
     let mut app = base();
     update(&mut app, Action::ToggleHelp);
     snap("help", &app);
+}
+
+#[test]
+fn help_scrolls_to_its_last_row() {
+    let mut app = base();
+    update(&mut app, Action::ToggleHelp);
+    update(&mut app, Action::Scroll(1000));
+    let t = render(&app, 80, 24);
+    let screen = format!("{:?}", t.backend());
+    let (_, _, last) = ffpick::tui::keymap::HELP.last().unwrap();
+    assert!(screen.contains(last), "{screen}");
+    snap("help_scrolled", &app);
+}
+
+/// A 300-character error: cut in the banner (which says so), whole in the messages view.
+#[test]
+fn messages_view_shows_a_long_error_whole() {
+    let mut app = base();
+    let words = "the sensor link on /dev/ttyUSB0 did not answer within the timeout; are the \
+                 TK-01s plugged in, or is ffpick sim-cobotta running? ";
+    let long: String = words.chars().cycle().take(300).collect::<String>() + "END";
+    apply_event(
+        &mut app,
+        AppEvent::JobEnded {
+            job: ffpick::tui::event::Job::Rig,
+            error: Some(long.clone()),
+        },
+    );
+    apply_event(&mut app, AppEvent::Notice("a later notice".into()));
+    snap("error_banner", &app);
+    update(&mut app, Action::ToggleMessages);
+    assert_eq!(
+        app.messages.banner, None,
+        "reading the messages acknowledges the banner"
+    );
+    let t = render(&app, 80, 24);
+    // The view's inside, row by row (the wrap breaks lines at spaces).
+    let buf = t.backend().buffer();
+    let rows: Vec<String> = (0..24)
+        .map(|y| (1..79).map(|x| buf[(x, y)].symbol()).collect::<String>())
+        .collect();
+    let words = |s: &str| s.split_whitespace().collect::<Vec<_>>().join(" ");
+    let inside = words(&rows.join(" "));
+    assert!(
+        inside.contains(&words(&format!("ERROR rig: {long}"))),
+        "{inside}"
+    );
+    snap("messages", &app);
 }

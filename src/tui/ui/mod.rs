@@ -6,20 +6,31 @@ mod capture;
 mod gains;
 mod help;
 mod live;
+mod messages;
 mod train;
 pub mod widgets;
 
 use super::app::{App, InputTarget, Pane, Status};
+use crate::profile::RigKind;
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph, Wrap};
 
+/// The smallest terminal every pane is laid out for.
+pub const MIN_SIZE: (u16, u16) = (80, 24);
+
 pub fn draw(f: &mut Frame, app: &App) {
-    let [tabs, body, prompt, status] = Layout::vertical([
+    let (w, h) = (f.area().width, f.area().height);
+    if w < MIN_SIZE.0 || h < MIN_SIZE.1 {
+        return too_small(f, app);
+    }
+    let banner_h = u16::from(app.messages.banner.is_some());
+    let [tabs, body, banner, prompt, status] = Layout::vertical([
         Constraint::Length(1),
         Constraint::Min(8),
+        Constraint::Length(banner_h),
         Constraint::Length(1),
         Constraint::Length(1),
     ])
@@ -32,10 +43,14 @@ pub fn draw(f: &mut Frame, app: &App) {
         Pane::Train => train::draw(f, body, app),
         Pane::Campaign => campaign::draw(f, body, app),
     }
+    draw_banner(f, banner, app);
     draw_prompt(f, prompt, app);
     draw_status(f, status, app);
     if app.help {
-        help::draw(f, f.area());
+        help::draw(f, f.area(), app);
+    }
+    if let Some(at) = app.messages_view {
+        messages::draw(f, f.area(), app, at);
     }
     if let Some(p) = &app.count_prompt {
         draw_question(f, p.question(), " Count ");
@@ -45,12 +60,60 @@ pub fn draw(f: &mut Frame, app: &App) {
     }
 }
 
+/// Below 80×24 the panes would be empty boxes: say so, and still show the newest message whole.
+fn too_small(f: &mut Frame, app: &App) {
+    let a = f.area();
+    let mut lines = vec![
+        Line::from(Span::styled(
+            format!(
+                "terminal too small ({}×{}, needs {}×{})",
+                a.width, a.height, MIN_SIZE.0, MIN_SIZE.1
+            ),
+            Style::default().add_modifier(Modifier::BOLD),
+        )),
+        Line::from("enlarge the window; q quits (the rig is halted first)"),
+        Line::from(""),
+    ];
+    if let Some(m) = app.messages.newest_first().next() {
+        lines.push(Line::from(format!(
+            "{} {} {}",
+            m.at,
+            m.level.label(),
+            m.text
+        )));
+    }
+    f.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), a);
+}
+
+/// The unacknowledged error, on one line; `m` shows it whole.
+fn draw_banner(f: &mut Frame, area: Rect, app: &App) {
+    let Some(m) = &app.messages.banner else {
+        return;
+    };
+    let text = widgets::fit(
+        &format!(" ERROR {}", m.text),
+        area.width as usize,
+        " … [m whole · Esc ok]",
+        " [Esc ok]",
+    );
+    f.render_widget(
+        Paragraph::new(Span::styled(
+            text,
+            Style::default().add_modifier(Modifier::REVERSED | Modifier::BOLD),
+        )),
+        area,
+    );
+}
+
 /// A question in a box in the middle of the screen.
 fn draw_question(f: &mut Frame, q: String, title: &str) {
-    let w = (q.chars().count() as u16 + 4).min(f.area().width);
+    let n = q.chars().count() as u16;
+    let w = (n + 4).min(f.area().width);
+    // Wrapped whole: a long question gets more lines, never a cut.
+    let h = (n.div_ceil(w.saturating_sub(4).max(1)) + 3).min(f.area().height);
     let area = f
         .area()
-        .centered(Constraint::Length(w), Constraint::Length(3));
+        .centered(Constraint::Length(w), Constraint::Length(h));
     f.render_widget(Clear, area);
     f.render_widget(
         Paragraph::new(q)
@@ -98,20 +161,52 @@ fn draw_prompt(f: &mut Frame, area: Rect, app: &App) {
                 Span::raw("   (Enter apply, Esc cancel)"),
             ])
         }
-        None => Line::from(Span::raw(hint(app))),
+        None => Line::from(Span::raw(widgets::fit(
+            &hint(app),
+            area.width as usize,
+            "…",
+            "",
+        ))),
     };
     f.render_widget(Paragraph::new(line), area);
 }
 
-/// The keys of the open pane, in one line.
-fn hint(app: &App) -> &'static str {
-    match app.pane {
-        Pane::Live => " t try one pick · c chart channel · r 1×/max speed · Tab next pane · q quit",
-        Pane::Gains => " ↑↓ select · Enter type · +/- nudge · s save · q quit",
-        Pane::Capture => " Space next sample · x discard last · c channel · q quit",
-        Pane::Train => " t retrain (background) · q quit",
-        Pane::Campaign => " n tasks · e estimation · s start · p pause · x stop · q quit",
-    }
+/// The keys of the open pane that work on this rig, in one line.
+fn hint(app: &App) -> String {
+    let sim = app.profile.rig().kind == RigKind::Sim;
+    let keys: &[(&str, bool)] = match app.pane {
+        Pane::Live => &[
+            ("t try a pick", true),
+            ("c channel", true),
+            ("z clear marks", true),
+            ("r 1×/max speed", sim),
+        ],
+        Pane::Gains => &[
+            ("↑↓ select", true),
+            ("Enter type", true),
+            ("+/- nudge", true),
+            ("s save", true),
+        ],
+        Pane::Capture => &[
+            ("Space next sample", true),
+            ("x discard last", true),
+            ("p picks", true),
+            ("c channel", true),
+        ],
+        Pane::Train => &[("t retrain", true), ("l add last campaign", true)],
+        Pane::Campaign => &[
+            ("n tasks", true),
+            ("e estimation", true),
+            ("s start", true),
+            ("p pause", true),
+            ("x stop", true),
+            ("l label", !sim),
+        ],
+    };
+    let mut parts: Vec<&str> = keys.iter().filter(|(_, on)| *on).map(|(k, _)| *k).collect();
+    // `? help` stands in the tab bar.
+    parts.extend(["m messages", "q quit"]);
+    format!(" {}", parts.join(" · "))
 }
 
 fn draw_status(f: &mut Frame, area: Rect, app: &App) {
@@ -120,21 +215,20 @@ fn draw_status(f: &mut Frame, area: Rect, app: &App) {
         Some(pace) => format!("{pace} · {rig}"),
         None => rig.to_string(),
     };
-    let (text, style) = match &app.status {
-        Some(Status::Error(e)) => (
-            format!(" ERROR {e}"),
-            Style::default().add_modifier(Modifier::REVERSED | Modifier::BOLD),
-        ),
-        Some(Status::Notice(n)) => (format!(" {n}"), Style::default()),
-        None => (" ready".to_string(), Style::default()),
-    };
     let rig_w = (rig.chars().count() as u16 + 2).min(area.width / 2);
     let [left, right] =
         Layout::horizontal([Constraint::Min(10), Constraint::Length(rig_w)]).areas(area);
-    f.render_widget(Paragraph::new(Span::styled(text, style)), left);
+    let text = match &app.status {
+        Some(Status::Error(e)) => format!(" ERROR {e}"),
+        Some(Status::Notice(n)) => format!(" {n}"),
+        None => " ready".to_string(),
+    };
+    // A cut message says where to read it whole.
+    let text = widgets::fit(&text, left.width as usize, " … (m)", "");
+    f.render_widget(Paragraph::new(Span::raw(text)), left);
     f.render_widget(
         Paragraph::new(Span::styled(
-            format!("{rig} "),
+            widgets::fit(&format!("{rig} "), right.width as usize, "… ", ""),
             Style::default().add_modifier(Modifier::DIM),
         ))
         .alignment(ratatui::layout::Alignment::Right),

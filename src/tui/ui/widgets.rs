@@ -102,9 +102,33 @@ pub fn duration(s: f64) -> String {
     }
 }
 
+/// `text` in at most `width` columns (characters): whole with `tail` after it if that fits,
+/// else cut with `cut` at the end (so a cut is never silent).
+pub fn fit(text: &str, width: usize, cut: &str, tail: &str) -> String {
+    let n = text.chars().count();
+    if n + tail.chars().count() <= width {
+        return format!("{text}{tail}");
+    }
+    if n <= width && tail.is_empty() {
+        return text.to_string();
+    }
+    let keep = width.saturating_sub(cut.chars().count());
+    let mut out: String = text.chars().take(keep).collect();
+    out.push_str(cut);
+    out.chars().take(width).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_cut_text_says_so() {
+        assert_eq!(fit("abc", 10, "…", "!"), "abc!");
+        assert_eq!(fit("abcdefghij", 10, "…", ""), "abcdefghij");
+        assert_eq!(fit("abcdefghijk", 10, " … (m)", ""), "abcd … (m)");
+        assert_eq!(fit("abcdefghij", 10, "…", "!"), "abcdefghi…");
+    }
 
     #[test]
     fn bars_grow_from_their_origin() {
