@@ -4,6 +4,7 @@
 mod error;
 mod overrides;
 mod raw;
+pub mod tunables;
 mod validate;
 
 pub use error::ProfileError;

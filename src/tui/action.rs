@@ -2,7 +2,7 @@
 //! key means), [`Command`]s (what the workers are asked), and the questions and inputs the UI
 //! can have open.
 
-use crate::profile::{Gain, Profile};
+use crate::profile::Profile;
 use crate::rig::GraspPose;
 use std::path::PathBuf;
 
@@ -134,7 +134,8 @@ pub enum Command {
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum InputTarget {
-    Gain(Gain),
+    /// A tunable profile key (`section.name`).
+    Key(String),
     SavePath,
     Trials,
 }
@@ -149,6 +150,12 @@ pub struct Input {
 pub enum Confirm {
     Overwrite(PathBuf),
     QuitWhileBusy,
+    /// A value far outside the key's plausible band: apply it anyway?
+    SoftRange {
+        key: String,
+        value: f64,
+        band: (f64, f64),
+    },
 }
 
 impl Confirm {
@@ -158,6 +165,11 @@ impl Confirm {
             Confirm::QuitWhileBusy => {
                 "A job is running. Abandon the task in flight and quit? (y/n)".to_string()
             }
+            Confirm::SoftRange { key, value, band } => format!(
+                "{key} = {value} is far outside {} … {} (10× around the value the TUI started \
+                 with). Use it? (y/n)",
+                band.0, band.1
+            ),
         }
     }
 }

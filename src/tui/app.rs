@@ -6,7 +6,7 @@ pub use super::action::*;
 use super::messages::{Level, MessageLog};
 use super::shared::{LiveProfile, RunControl};
 use super::state::*;
-use crate::profile::{Gain, Profile};
+use crate::profile::Profile;
 use std::path::{Path, PathBuf};
 
 pub struct App {
@@ -44,24 +44,7 @@ pub struct App {
     pub exit: bool,
 }
 
-/// Nudge step of each gain (same unit as the gain).
-pub fn nudge_step(g: Gain) -> f64 {
-    match g {
-        Gain::Kx | Gain::Ky => 0.005,
-        Gain::Kz => 0.05,
-        Gain::Krx => 0.05,
-        Gain::Krz => 0.01,
-        Gain::DRef => 0.05,
-        Gain::GraspThreshold => 0.1,
-    }
-}
-
-/// Round to a multiple of `step`, without binary noise (0.025, not 0.025000000000000001).
-pub(crate) fn snap(v: f64, step: f64) -> f64 {
-    let decimals = (-step.log10()).ceil().max(0.0) as i32 + 1;
-    let scale = 10f64.powi(decimals);
-    ((v / step).round() * step * scale).round() / scale
-}
+pub use super::tuning::{nudge_step, snap};
 
 /// Where Save proposes to write: `<stem>-tuned.toml` beside the source.
 pub fn default_save_path(source: &Path) -> PathBuf {
@@ -77,6 +60,7 @@ impl App {
     pub fn new(profile: Profile) -> App {
         let campaign = CampaignState::new(profile.campaign().trials, profile.campaign().estimation);
         App {
+            gains: GainsState::of(&profile),
             live_profile: LiveProfile::new(profile.clone()),
             profile,
             control: RunControl::default(),
@@ -91,7 +75,6 @@ impl App {
             help_scroll: 0,
             rig: None,
             live: LiveState::default(),
-            gains: GainsState::default(),
             capture: CaptureState {
                 channel: 2,
                 ..CaptureState::default()
@@ -122,29 +105,6 @@ impl App {
         self.capture.busy || self.live.trying || self.campaign.active()
     }
 
-    pub fn selected_gain(&self) -> Gain {
-        Gain::ALL[self.gains.selected.min(Gain::ALL.len() - 1)]
-    }
-
-    /// Try a new gain value: validated by the profile, published to the workers at once.
-    pub fn set_gain(&mut self, g: Gain, v: f64) -> bool {
-        match self.profile.set_gain(g, v) {
-            Ok(()) => {
-                self.live_profile.set(self.profile.clone());
-                self.gains.refusal = None;
-                self.gains.unsaved = true;
-                self.notice(format!("{} = {v} (in use from the next cycle)", g.key()));
-                true
-            }
-            Err(e) => {
-                let reason = e.to_string();
-                self.error(format!("refused {} = {v}: {reason}", g.key()));
-                self.gains.refusal = Some(reason);
-                false
-            }
-        }
-    }
-
     pub(crate) fn quit(&mut self) {
         // The abort below ends a picked capture that waits for a count.
         self.count_prompt = None;
@@ -163,39 +123,31 @@ impl App {
         });
     }
 
-    /// The profile was written and loads back from its new file.
+    /// The profile was written and loads back from its new file, which the TUI edits from now
+    /// on (it says so: the values in use do not change).
     pub(crate) fn saved(&mut self, profile: Profile) {
         let path = profile.source.clone();
-        self.profile.source = path.clone();
+        let from = std::mem::replace(&mut self.profile.source, path.clone());
         self.live_profile.set(self.profile.clone());
         self.gains.unsaved = self.profile.to_toml() != profile.to_toml();
-        self.notice(format!("saved {}", path.display()));
+        tracing::info!(
+            "gains: saved {} (edited from {})",
+            path.display(),
+            from.display()
+        );
+        self.notice(format!(
+            "saved {} (edited from {}); the TUI edits {} from now on",
+            path.display(),
+            from.display(),
+            path.display()
+        ));
         self.gains.saved_to = Some(path);
     }
 
     pub(crate) fn submit_input(&mut self, input: Input) {
         let text = input.buffer.trim().to_string();
         match input.target {
-            InputTarget::Gain(g) => match text.parse::<f64>() {
-                Ok(v) if v.is_finite() => {
-                    if !self.set_gain(g, v) {
-                        // Keep the field open so the value can be corrected.
-                        self.input = Some(Input {
-                            target: InputTarget::Gain(g),
-                            buffer: text,
-                        });
-                    }
-                }
-                _ => {
-                    let reason = format!("not a number: {text:?}");
-                    self.error(format!("refused {}: {reason}", g.key()));
-                    self.gains.refusal = Some(reason);
-                    self.input = Some(Input {
-                        target: InputTarget::Gain(g),
-                        buffer: text,
-                    });
-                }
-            },
+            InputTarget::Key(key) => self.submit_value(key, &text),
             InputTarget::SavePath => {
                 if text.is_empty() {
                     self.error("save: no file name");

@@ -23,6 +23,7 @@ pub mod services;
 pub mod shared;
 pub mod spectrum;
 pub mod state;
+pub mod tuning;
 pub mod ui;
 pub mod update;
 pub mod view;

@@ -4,6 +4,8 @@ use super::binmap::BinMap;
 use super::view::{CapturedView, DatasetView, TaskLine, TrainView};
 use crate::campaign::Tally;
 use crate::pose::Pose;
+use crate::profile::Profile;
+use crate::profile::tunables::{Tunable, tunables};
 use crate::rig::{GraspPose, LinkHealth};
 use crate::sensor::Sample;
 use std::collections::VecDeque;
@@ -35,13 +37,34 @@ pub struct LiveState {
 
 #[derive(Debug, Clone, Default)]
 pub struct GainsState {
-    /// Index into `Gain::ALL`.
+    /// The tunable keys of the profile (gains first, then by section).
+    pub keys: Vec<Tunable>,
+    /// Each key's value when the TUI started: the centre of its soft band.
+    pub reference: Vec<f64>,
+    /// Each key's validated range, as `validate()` words it (refreshed after every change).
+    pub rules: Vec<Option<String>>,
+    /// Index into `keys`.
     pub selected: usize,
     /// Why the last edit was refused.
     pub refusal: Option<String>,
     /// Edits not yet saved to a file.
     pub unsaved: bool,
     pub saved_to: Option<PathBuf>,
+}
+
+impl GainsState {
+    pub fn of(p: &Profile) -> GainsState {
+        let keys = tunables(p);
+        GainsState {
+            reference: keys
+                .iter()
+                .map(|t| p.number(&t.key).unwrap_or(0.0))
+                .collect(),
+            rules: keys.iter().map(|t| p.rule_of(&t.key)).collect(),
+            keys,
+            ..GainsState::default()
+        }
+    }
 }
 
 #[derive(Debug, Clone, Default)]

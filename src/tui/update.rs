@@ -5,9 +5,8 @@
 //! [`needs_rig`].
 
 use super::app::{Action, App, Command, Confirm, CountPrompt, Input, InputTarget, Pane};
-use super::app::{PICK_CAPTURE_SAMPLES, default_save_path, nudge_step, snap};
+use super::app::{PICK_CAPTURE_SAMPLES, default_save_path};
 use super::state::{CHART_CHANNELS, CampaignPhase};
-use crate::profile::Gain;
 
 /// Apply one user action.
 pub fn update(app: &mut App, action: Action) {
@@ -77,6 +76,9 @@ fn on_confirm(app: &mut App, action: Action) {
     match (c, yes) {
         (Confirm::Overwrite(p), true) => app.save_to(p, true),
         (Confirm::QuitWhileBusy, true) => app.quit(),
+        (Confirm::SoftRange { key, value, .. }, true) => {
+            app.set_key(&key, value);
+        }
         (_, false) => app.notice("cancelled"),
     }
 }
@@ -166,20 +168,20 @@ fn scroll(app: &mut App, by: i16) {
 fn gains(app: &mut App, action: Action) {
     match action {
         Action::Up => app.gains.selected = app.gains.selected.saturating_sub(1),
-        Action::Down => app.gains.selected = (app.gains.selected + 1).min(Gain::ALL.len() - 1),
+        Action::Down => {
+            app.gains.selected =
+                (app.gains.selected + 1).min(app.gains.keys.len().saturating_sub(1))
+        }
         Action::Edit => {
-            let g = app.selected_gain();
-            app.input = Some(Input {
-                target: InputTarget::Gain(g),
-                buffer: format!("{}", app.profile.gain(g)),
-            });
+            if let Some(key) = app.selected_key().map(str::to_string) {
+                let v = app.profile.number(&key).unwrap_or(0.0);
+                app.input = Some(Input {
+                    target: InputTarget::Key(key),
+                    buffer: format!("{v}"),
+                });
+            }
         }
-        Action::Nudge(dir) => {
-            let g = app.selected_gain();
-            let step = nudge_step(g);
-            let v = snap(app.profile.gain(g) + dir as f64 * step, step);
-            app.set_gain(g, v);
-        }
+        Action::Nudge(dir) => app.nudge(dir),
         Action::SaveProfile => {
             app.input = Some(Input {
                 target: InputTarget::SavePath,

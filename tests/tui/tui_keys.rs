@@ -94,7 +94,7 @@ fn a_bad_value_is_refused_with_the_reason() {
     // The field stays open for a correction; Esc leaves it.
     assert!(matches!(
         a.input.as_ref().map(|i| &i.target),
-        Some(InputTarget::Gain(Gain::Kz))
+        Some(InputTarget::Key(k)) if k == "control.kz"
     ));
     key(&mut a, KeyCode::Esc);
     assert!(a.input.is_none());
@@ -498,4 +498,97 @@ fn a_picked_capture_question_takes_the_count_keys() {
     key(&mut a, KeyCode::Esc);
     assert_eq!(a.outbox.pop(), Some(Command::PickCount(None)));
     assert_eq!(a.pane, Pane::Capture);
+}
+
+/// Down until `key` is selected on the Gains pane.
+fn select(a: &mut App, wanted: &str) {
+    key(a, KeyCode::Char('2'));
+    let i = a
+        .gains
+        .keys
+        .iter()
+        .position(|t| t.key == wanted)
+        .expect(wanted);
+    for _ in 0..i {
+        key(a, KeyCode::Down);
+    }
+    assert_eq!(a.selected_key(), Some(wanted));
+}
+
+#[test]
+fn kyd_edited_and_saved_changes_that_value_only_comments_included() {
+    let dir = tmp_dir("kyd");
+    let original_path = dir.join("m6-sim.toml");
+    std::fs::copy("profiles/m6-sim.toml", &original_path).unwrap();
+    let original = std::fs::read_to_string(&original_path).unwrap();
+    let mut a = App::new(Profile::load(&original_path).unwrap());
+    select(&mut a, "control.kyd");
+    let before = a.profile.control().kyd;
+    let new = if before == 0.25 { 0.3 } else { 0.25 };
+    type_gain(&mut a, &format!("{new}"));
+    assert_eq!(a.confirm, None, "{new} is inside kyd's band: no question");
+    assert_eq!(a.profile.control().kyd, new);
+    assert!(
+        a.messages
+            .newest_first()
+            .any(|m| m.text.contains("control.kyd")),
+        "the change is logged"
+    );
+    let path = dir.join("m6-sim-tuned.toml");
+    save_as(&mut a, &path);
+    let saved = std::fs::read_to_string(&path).unwrap();
+    let changed: Vec<(&str, &str)> = original
+        .lines()
+        .zip(saved.lines())
+        .filter(|(o, s)| o != s)
+        .collect();
+    assert_eq!(saved.lines().count(), original.lines().count(), "{saved}");
+    assert_eq!(changed.len(), 1, "{changed:?}");
+    let (o, s) = changed[0];
+    assert!(o.trim_start().starts_with("kyd"), "{o}");
+    assert_eq!(
+        s.replacen(&format!("{new}"), "X", 1),
+        o.replacen(&format!("{before}"), "X", 1),
+        "the same line but for the value"
+    );
+    let check = std::process::Command::new(env!("CARGO_BIN_EXE_ffpick"))
+        .args(["check", "-q"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(check.status.success(), "ffpick check: {check:?}");
+    assert_eq!(Profile::load(&path).unwrap().control().kyd, new);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn kz_of_1e9_asks_before_it_is_used() {
+    let mut a = app();
+    select(&mut a, "control.kz");
+    let before = a.profile.gain(Gain::Kz);
+    type_gain(&mut a, "1e9");
+    let Some(Confirm::SoftRange {
+        key: asked, value, ..
+    }) = a.confirm.clone()
+    else {
+        panic!("no question: {:?}", a.confirm)
+    };
+    assert_eq!((asked.as_str(), value), ("control.kz", 1e9));
+    assert!(
+        a.confirm
+            .as_ref()
+            .unwrap()
+            .question()
+            .contains("far outside")
+    );
+    assert_eq!(
+        a.profile.gain(Gain::Kz),
+        before,
+        "not used before the answer"
+    );
+    key(&mut a, KeyCode::Char('n'));
+    assert_eq!(a.profile.gain(Gain::Kz), before);
+    type_gain(&mut a, "1e9");
+    key(&mut a, KeyCode::Char('y'));
+    assert_eq!(a.profile.gain(Gain::Kz), 1e9, "the technician said yes");
 }

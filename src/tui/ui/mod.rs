@@ -148,7 +148,7 @@ fn draw_prompt(f: &mut Frame, area: Rect, app: &App) {
     let line = match &app.input {
         Some(input) => {
             let what = match &input.target {
-                InputTarget::Gain(g) => g.key().to_string(),
+                InputTarget::Key(k) => k.clone(),
                 InputTarget::SavePath => "save profile to".to_string(),
                 InputTarget::Trials => "campaign tasks".to_string(),
             };
