@@ -44,7 +44,6 @@ pub struct App {
     pub exit: bool,
 }
 
-pub use super::tuning::{nudge_step, snap};
 
 /// Where Save proposes to write: `<stem>-tuned.toml` beside the source.
 pub fn default_save_path(source: &Path) -> PathBuf {

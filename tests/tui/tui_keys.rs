@@ -68,7 +68,7 @@ fn nudging_moves_by_one_step() {
     key(&mut a, KeyCode::Char('+'));
     key(&mut a, KeyCode::Char('-'));
     // One step up, whatever the shipped value is; the workers see the same value.
-    let step = ffpick::tui::app::nudge_step(Gain::Kx);
+    let step = ffpick::tui::tuning::nudge_step(Gain::Kx);
     let now = a.profile.gain(Gain::Kx);
     assert!((now - (kx + step)).abs() < 1e-12, "{kx} + {step} -> {now}");
     assert_eq!(a.live_profile.get().gain(Gain::Kx), now);
@@ -118,7 +118,7 @@ fn nudging_below_zero_is_refused() {
         "the test needs a positive krz, got {shipped}"
     );
     // Two presses more than it takes to reach zero.
-    let presses = (shipped / ffpick::tui::app::nudge_step(Gain::Krz)).ceil() as usize + 2;
+    let presses = (shipped / ffpick::tui::tuning::nudge_step(Gain::Krz)).ceil() as usize + 2;
     for _ in 0..presses {
         key(&mut a, KeyCode::Char('-'));
     }
@@ -207,7 +207,7 @@ fn save_writes_a_profile_that_loads_and_asks_before_overwriting() {
     // In place: the file exists, so it asks; "n" keeps the file, "y" writes.
     key(&mut a, KeyCode::Char('+'));
     let nudged = a.profile.gain(Gain::Kx);
-    let step = ffpick::tui::app::nudge_step(Gain::Kx);
+    let step = ffpick::tui::tuning::nudge_step(Gain::Kx);
     assert!(
         (nudged - (kx + step)).abs() < 1e-12,
         "{kx} + {step} -> {nudged}"
