@@ -44,7 +44,6 @@ pub struct App {
     pub exit: bool,
 }
 
-
 /// Where Save proposes to write: `<stem>-tuned.toml` beside the source.
 pub fn default_save_path(source: &Path) -> PathBuf {
     let stem = source
