@@ -82,6 +82,10 @@ pub enum Action {
     LabelAttempt,
     /// Open / close the Messages view (every status message, whole).
     ToggleMessages,
+    /// Capture pane: the class Space captures next (plan → 0 → 1 → 2 → plan).
+    CaptureClass,
+    /// Capture pane: the pose Space captures next (none → 1 … 4 → none).
+    CapturePose,
     /// Clear the attempt marks off the Live pane's bin map.
     ClearMarks,
     /// Scroll the open overlay (help, messages) by this many lines.
@@ -150,6 +154,11 @@ pub struct Input {
 pub enum Confirm {
     Overwrite(PathBuf),
     QuitWhileBusy,
+    /// The chosen cell of the plan is full: capture one more beyond it?
+    BeyondPlan {
+        count: u32,
+        pose: Option<GraspPose>,
+    },
     /// A value far outside the key's plausible band: apply it anyway?
     SoftRange {
         key: String,
@@ -165,6 +174,11 @@ impl Confirm {
             Confirm::QuitWhileBusy => {
                 "A job is running. Abandon the task in flight and quit? (y/n)".to_string()
             }
+            Confirm::BeyondPlan { count, pose } => format!(
+                "The plan already has all its samples of {}. Capture one more beyond the plan? \
+                 (y/n)",
+                crate::app::capture::describe(*count, *pose)
+            ),
             Confirm::SoftRange { key, value, band } => format!(
                 "{key} = {value} is far outside {} … {} (10× around the value the TUI started \
                  with). Use it? (y/n)",

@@ -55,6 +55,7 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
                 .collect();
             app.capture.last = Some(c);
         }
+        AppEvent::PickProgress(p) => app.capture.picks = Some(p),
         AppEvent::Trained(t) => {
             app.notice(format!(
                 "model trained: test {:.1} %, swapped into the pipeline",
@@ -115,6 +116,11 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
             match job {
                 Job::Capture | Job::Discard => {
                     app.capture.busy = false;
+                    if job == Job::Discard && error.is_none() {
+                        // The trace shown was the sample discarded (the newest one).
+                        app.capture.last = None;
+                        app.capture.spectra.clear();
+                    }
                     if app.count_prompt == Some(CountPrompt::Pick) {
                         app.count_prompt = None;
                     }

@@ -1,7 +1,7 @@
 //! Everything that reaches the UI thread arrives as one [`AppEvent`] on one channel: keys from the
 //! input thread, samples and job results from the workers.
 
-use super::view::{CapturedView, DatasetView, TaskLine, TrainView};
+use super::view::{CapturedView, DatasetView, PickProgress, TaskLine, TrainView};
 use crate::pipeline::{AttemptOutcome, TaskOutcome};
 use crate::pose::Pose;
 use crate::profile::Profile;
@@ -65,6 +65,8 @@ pub enum AppEvent {
     },
     Dataset(DatasetView),
     Captured(CapturedView),
+    /// A picked capture added a sample (`p` on the Capture pane).
+    PickProgress(PickProgress),
     Trained(TrainView),
     /// The single pick of `TryPick` ended.
     Tried(TaskLine),

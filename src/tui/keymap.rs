@@ -28,7 +28,13 @@ pub const HELP: &[(&str, &str, &str)] = &[
     ),
     ("Gains", "+ -  / Right Left", "nudge one step"),
     ("Gains", "s", "save the profile (asks before overwriting)"),
-    ("Capture", "Space / n", "take the next sample of the plan"),
+    (
+        "Capture",
+        "Space / n",
+        "take the chosen sample (or the plan's next)",
+    ),
+    ("Capture", "b", "class to capture: plan, 0, 1, 2 bolts"),
+    ("Capture", "o", "pose to capture: any, 1 … 4"),
     ("Capture", "x / Backspace", "discard the last sample"),
     ("Capture", "p", "10 samples from blind picks (labelled)"),
     ("Capture", "c", "trace channel"),
@@ -137,6 +143,8 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
             KeyCode::Char('x') | KeyCode::Backspace => Some(Action::CaptureDiscard),
             KeyCode::Char('p') => Some(Action::CapturePicks),
             KeyCode::Char('c') => Some(Action::CycleChannel),
+            KeyCode::Char('b') => Some(Action::CaptureClass),
+            KeyCode::Char('o') => Some(Action::CapturePose),
             _ => None,
         },
         Pane::Train => match key.code {

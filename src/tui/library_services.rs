@@ -4,9 +4,11 @@
 
 use super::event::AppEvent;
 use super::rig_handle::SharedRig;
-use super::services::{CampaignCtx, Services};
+use super::services::{CampaignCtx, Progress, Services};
 use super::shared::RunControl;
-use super::view::{CapturedView, DatasetView, PlanRow, TaskLine, TrainView, plan_rows};
+use super::view::{
+    CapturedView, DatasetView, PickProgress, PlanRow, TaskLine, TrainView, plan_rows,
+};
 use crate::app::{self, AppError, Workspace, capture, train::Trained};
 use crate::campaign::{CampaignControl, RigFactory, RigFactoryError, TaskRecord};
 use crate::counting::CountEstimator;
@@ -40,6 +42,22 @@ fn view(ds: &Dataset) -> DatasetView {
         total: ds.len() as u32,
         picked: Some(dataset::PickedPlan::of(ds.entries())).filter(|p| p.picked != [0; 3]),
     }
+}
+
+/// The sample just appended, read back for the Last trace (`None` if it does not read: the
+/// capture goes on; the file is the dataset's own).
+fn read_sample(dir: &std::path::Path, m: &dataset::SampleMeta) -> Option<CapturedView> {
+    const MAX_BYTES: u64 = 16 << 20;
+    let path = dir.join(&m.file);
+    if std::fs::metadata(&path).ok()?.len() > MAX_BYTES {
+        return None;
+    }
+    let trace = crate::trace::Trace::from_csv(&std::fs::read_to_string(&path).ok()?).ok()?;
+    Some(CapturedView {
+        label: format!("{} (picked)", label(m.count(), m.grasp_pose())),
+        id: m.file.clone(),
+        trace,
+    })
 }
 
 fn label(count: u32, pose: Option<GraspPose>) -> String {
@@ -150,10 +168,19 @@ impl Services for RealServices {
         samples: u32,
         control: &RunControl,
         ask: &mut dataset::PickLabeller<'_>,
+        progress: &mut Progress<'_>,
     ) -> Result<(String, DatasetView), AppError> {
         let mut ds = self.ws.dataset(profile, None)?;
         let stop = AtomicBool::new(false);
-        let mut on_sample = |_: &dataset::SampleMeta| {
+        let dir = ds.dir().to_path_buf();
+        let mut done = PickProgress {
+            of: samples,
+            ..PickProgress::default()
+        };
+        let mut on_sample = |m: &dataset::SampleMeta| {
+            done.added += 1;
+            done.classes[m.count().min(2) as usize] += 1;
+            progress(done, read_sample(&dir, m));
             if control.is_stopped() {
                 stop.store(true, Ordering::SeqCst);
             }

@@ -5,7 +5,7 @@
 use super::event::AppEvent;
 use super::rig_handle::SharedRig;
 use super::shared::{LiveProfile, ModelSlot, RunControl};
-use super::view::{CapturedView, DatasetView, TaskLine, TrainView};
+use super::view::{CapturedView, DatasetView, PickProgress, TaskLine, TrainView};
 use crate::app::AppError;
 use crate::app::profile::Saved;
 use crate::counting::CountEstimator;
@@ -15,6 +15,9 @@ use crate::rig::{GraspPose, Rig};
 use std::path::Path;
 use std::sync::Arc;
 use std::sync::mpsc::Sender;
+
+/// What a picked capture reports after each sample it adds.
+pub type Progress<'a> = dyn FnMut(PickProgress, Option<CapturedView>) + Send + 'a;
 
 /// What a campaign implementation gets besides the rig.
 pub struct CampaignCtx {
@@ -64,6 +67,7 @@ pub trait Services: Send + Sync + 'static {
 
     /// Capture `samples` picked samples from blind picks, each labelled by the rig's ground
     /// truth or, on a rig without it, by `ask` (the technician's count; `None` skips it).
+    /// `progress` sees each sample as it is added, with its trace when it reads back.
     fn capture_picks(
         &self,
         _rig: &mut dyn Rig,
@@ -71,6 +75,7 @@ pub trait Services: Send + Sync + 'static {
         _samples: u32,
         _control: &RunControl,
         _ask: &mut PickLabeller<'_>,
+        _progress: &mut Progress<'_>,
     ) -> Result<(String, DatasetView), AppError> {
         Err(AppError::Unavailable("capture from picks"))
     }

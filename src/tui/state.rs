@@ -1,7 +1,7 @@
 //! Per-pane state. Drawing reads these; only `update` and `apply_event` write them.
 
 use super::binmap::BinMap;
-use super::view::{CapturedView, DatasetView, TaskLine, TrainView};
+use super::view::{CapturedView, DatasetView, PickProgress, TaskLine, TrainView};
 use crate::campaign::Tally;
 use crate::pose::Pose;
 use crate::profile::Profile;
@@ -76,6 +76,10 @@ pub struct CaptureState {
     pub busy: bool,
     /// Trace channel shown (index into the six channels); default t21.
     pub channel: usize,
+    /// The class and pose Space captures next (`None`: the plan's next cell).
+    pub choice: Option<(u32, Option<GraspPose>)>,
+    /// The running (or last) capture from blind picks.
+    pub picks: Option<PickProgress>,
 }
 
 impl CaptureState {
@@ -86,6 +90,19 @@ impl CaptureState {
             .iter()
             .find(|r| !r.done())
             .map(|r| (r.count, r.pose))
+    }
+
+    /// The plan holds all the samples it wants of this class (and pose, for one bolt), or has
+    /// no cell for it.
+    pub fn cell_full(&self, count: u32, pose: Option<GraspPose>) -> bool {
+        let Some(ds) = self.dataset.as_ref() else {
+            return false;
+        };
+        let mut cells = ds
+            .rows
+            .iter()
+            .filter(|r| r.count == count && (count != 1 || pose.is_none() || r.pose == pose));
+        cells.all(|r| r.done())
     }
 
     pub fn progress(&self) -> (u32, u32) {

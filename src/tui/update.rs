@@ -7,6 +7,7 @@
 use super::app::{Action, App, Command, Confirm, CountPrompt, Input, InputTarget, Pane};
 use super::app::{PICK_CAPTURE_SAMPLES, default_save_path};
 use super::state::{CHART_CHANNELS, CampaignPhase};
+use crate::rig::GraspPose;
 
 /// Apply one user action.
 pub fn update(app: &mut App, action: Action) {
@@ -29,6 +30,7 @@ pub fn update(app: &mut App, action: Action) {
             gains(app, action)
         }
         Action::CaptureNext | Action::CaptureDiscard | Action::CapturePicks => capture(app, action),
+        Action::CaptureClass | Action::CapturePose => choose(app, action),
         Action::TryPick => try_pick(app),
         Action::Retrain | Action::RetrainFromCampaign => train(app, action),
         Action::CampaignSetTrials
@@ -76,6 +78,7 @@ fn on_confirm(app: &mut App, action: Action) {
     match (c, yes) {
         (Confirm::Overwrite(p), true) => app.save_to(p, true),
         (Confirm::QuitWhileBusy, true) => app.quit(),
+        (Confirm::BeyondPlan { count, pose }, true) => start_capture(app, count, pose),
         (Confirm::SoftRange { key, value, .. }, true) => {
             app.set_key(&key, value);
         }
@@ -197,12 +200,19 @@ fn capture(app: &mut App, action: Action) {
         Action::CaptureNext => {
             if app.capture.dataset.is_none() {
                 app.error("the dataset is not loaded yet");
+            } else if let Some((count, pose)) = app.capture.choice {
+                if app.capture.cell_full(count, pose) {
+                    app.confirm = Some(Confirm::BeyondPlan { count, pose });
+                } else {
+                    start_capture(app, count, pose);
+                }
             } else if let Some((count, pose)) = app.capture.next_step() {
-                app.capture.busy = true;
-                app.outbox.push(Command::Capture { count, pose });
-                app.notice("capturing…");
+                start_capture(app, count, pose);
             } else {
-                app.notice("the plan is complete; press t on the Train pane to retrain");
+                app.notice(
+                    "the plan is complete: t on Train retrains; b (class) and o (pose) choose a \
+                     sample to capture beyond it",
+                );
             }
         }
         Action::CaptureDiscard => {
@@ -215,6 +225,10 @@ fn capture(app: &mut App, action: Action) {
         }
         Action::CapturePicks => {
             app.capture.busy = true;
+            app.capture.picks = Some(super::view::PickProgress {
+                of: PICK_CAPTURE_SAMPLES,
+                ..Default::default()
+            });
             app.outbox.push(Command::CapturePicks {
                 samples: PICK_CAPTURE_SAMPLES,
             });
@@ -222,6 +236,36 @@ fn capture(app: &mut App, action: Action) {
         }
         _ => {}
     }
+}
+
+fn start_capture(app: &mut App, count: u32, pose: Option<GraspPose>) {
+    app.capture.busy = true;
+    app.outbox.push(Command::Capture { count, pose });
+    app.notice(format!(
+        "capturing {}…",
+        crate::app::capture::describe(count, pose)
+    ));
+}
+
+/// Choose the class or the pose of the next capture.
+fn choose(app: &mut App, action: Action) {
+    let c = &mut app.capture;
+    c.choice = match (action, c.choice) {
+        (Action::CaptureClass, None) => Some((0, None)),
+        (Action::CaptureClass, Some((0, _))) => Some((1, None)),
+        (Action::CaptureClass, Some((1, p))) => Some((2, p)),
+        (Action::CaptureClass, Some(_)) => None,
+        (_, choice) => {
+            let (count, pose) = choice.filter(|(n, _)| *n > 0).unwrap_or((1, None));
+            let i = pose.map_or(0, |p| p.number() as usize);
+            Some((count, GraspPose::ALL.get(i).copied()))
+        }
+    };
+    let what = match c.choice {
+        None => "the plan's next sample".to_string(),
+        Some((n, p)) => crate::app::capture::describe(n, p),
+    };
+    app.notice(format!("Space captures {what}"));
 }
 
 fn try_pick(app: &mut App) {

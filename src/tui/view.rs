@@ -82,6 +82,15 @@ pub struct CapturedView {
     pub trace: Trace,
 }
 
+/// How far a capture from blind picks has come: picked samples added of those asked for, and
+/// per class (0, 1, 2+) so far.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct PickProgress {
+    pub added: u32,
+    pub of: u32,
+    pub classes: [u32; 3],
+}
+
 /// Result of one training run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrainView {

@@ -215,14 +215,27 @@ impl RigWorker {
             Command::PickCount(_) => {}
             Command::CapturePicks { samples } => {
                 let mut ask = || ask_count(sh, &self.commands);
+                let events = sh.events.clone();
+                let mut progress = move |p, c: Option<_>| {
+                    let _ = events.send(AppEvent::PickProgress(p));
+                    if let Some(c) = c {
+                        let _ = events.send(AppEvent::Captured(c));
+                    }
+                };
                 rig_job(
                     sh,
                     rig,
                     Job::Capture,
                     Some("capture: blind picks".into()),
                     |h| {
-                        sh.services
-                            .capture_picks(h, &p, samples, &sh.control, &mut ask)
+                        sh.services.capture_picks(
+                            h,
+                            &p,
+                            samples,
+                            &sh.control,
+                            &mut ask,
+                            &mut progress,
+                        )
                     },
                     |(msg, d)| {
                         self.send(AppEvent::Notice(msg));

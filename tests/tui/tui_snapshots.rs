@@ -188,6 +188,14 @@ fn capture_pane() {
             trace,
         }),
     );
+    apply_event(
+        &mut app,
+        AppEvent::PickProgress(ffpick::tui::view::PickProgress {
+            added: 4,
+            of: 10,
+            classes: [1, 3, 0],
+        }),
+    );
     snap("capture", &app);
 }
 

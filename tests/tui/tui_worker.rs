@@ -118,6 +118,7 @@ impl Services for Fake {
         _: u32,
         _: &ffpick::tui::shared::RunControl,
         ask: &mut ffpick::dataset::PickLabeller<'_>,
+        _: &mut ffpick::tui::services::Progress<'_>,
     ) -> Result<(String, DatasetView), AppError> {
         for _ in 0..2 {
             rig.next_sample()?;

@@ -11,11 +11,20 @@ use ratatui::text::Line;
 use ratatui::widgets::{Axis, Block, Chart, Dataset, Gauge, GraphType, Paragraph};
 
 pub fn draw(f: &mut Frame, area: Rect, app: &App) {
+    let lines = plan_lines(app);
+    // As wide as its longest line, leaving the charts at least 30 columns.
+    let want = lines.iter().map(|l| l.width()).max().unwrap_or(0) as u16 + 2;
+    let left_w = want.clamp(40, area.width.saturating_sub(30).max(40));
     let [left, right] =
-        Layout::horizontal([Constraint::Length(40), Constraint::Min(30)]).areas(area);
+        Layout::horizontal([Constraint::Length(left_w), Constraint::Min(30)]).areas(area);
     let [list, progress] =
         Layout::vertical([Constraint::Min(6), Constraint::Length(3)]).areas(left);
-    draw_plan(f, list, app);
+    f.render_widget(
+        Paragraph::new(lines)
+            .wrap(ratatui::widgets::Wrap { trim: false })
+            .block(Block::bordered().title(" Plan (paper §IV-B) ")),
+        list,
+    );
     let (have, want) = app.capture.progress();
     let ratio = if want > 0 {
         have as f64 / want as f64
@@ -36,51 +45,96 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
     draw_spectrum(f, spectrum, app);
 }
 
-fn draw_plan(f: &mut Frame, area: Rect, app: &App) {
+/// "2 bolts, pose 3": a class and pose in few words.
+fn short(count: u32, pose: Option<crate::rig::GraspPose>) -> String {
+    let n = if count == 1 {
+        "1 bolt".to_string()
+    } else {
+        format!("{count} bolts")
+    };
+    match pose.filter(|_| count > 0) {
+        Some(p) => format!("{n}, pose {}", p.number()),
+        None => n,
+    }
+}
+
+/// What Space captures next, in words.
+fn next_line(app: &App) -> String {
+    let c = &app.capture;
+    match (c.choice, c.next_step()) {
+        (Some((n, p)), _) => format!(
+            " Space: {}{} (b/o change)",
+            short(n, p),
+            if c.cell_full(n, p) {
+                ", beyond the plan"
+            } else {
+                ""
+            }
+        ),
+        (None, Some((n, p))) => format!(" Space: {} (plan; b/o choose)", short(n, p)),
+        (None, None) => " plan complete; b/o choose one beyond it".to_string(),
+    }
+}
+
+fn plan_lines(app: &App) -> Vec<Line<'static>> {
     let c = &app.capture;
     let mut lines = Vec::new();
-    match &c.dataset {
-        None => lines.push(Line::from(" loading the dataset…")),
-        Some(ds) => {
-            let next = ds.rows.iter().position(|r| !r.done());
-            for (i, r) in ds.rows.iter().enumerate() {
-                let mark = if r.done() { "[x]" } else { "[ ]" };
-                let arrow = if Some(i) == next { "▶" } else { " " };
-                let label = r.short_label();
-                let line = format!("{arrow}{mark} {label:<26} {:>2}/{:<2}", r.have, r.want);
-                lines.push(if Some(i) == next {
-                    Line::styled(line, Style::default().add_modifier(Modifier::BOLD))
-                } else {
-                    Line::from(line)
-                });
-            }
-            if app.profile.rig().kind == crate::profile::RigKind::Cobotta {
-                lines.push(Line::from(
-                    " place the bolts between the open fingers, then Space",
-                ));
-            }
-            if let Some(p) = &ds.picked {
-                lines.push(Line::from(format!(
-                    " picked: 0 {} · 1 {} · 2 {} (staged plan {} each)",
-                    p.picked[0], p.picked[1], p.picked[2], p.per_class
-                )));
-                lines.push(Line::from(format!(
-                    " class 2: {} staged 2-bolt samples fill it",
-                    p.staged_two_needed()
-                )));
-            }
-            lines.push(Line::from(format!(
-                " dataset {}: {} samples{}",
-                ds.name,
-                ds.total,
-                if c.busy { "  CAPTURING…" } else { "" }
-            )));
-        }
+    let Some(ds) = &c.dataset else {
+        lines.push(Line::from(" loading the dataset…"));
+        return lines;
+    };
+    let next = match c.choice {
+        Some((n, p)) => ds
+            .rows
+            .iter()
+            .position(|r| r.count == n && (n != 1 || p.is_none() || r.pose == p)),
+        None => ds.rows.iter().position(|r| !r.done()),
+    };
+    for (i, r) in ds.rows.iter().enumerate() {
+        let mark = if r.done() { "[x]" } else { "[ ]" };
+        let arrow = if Some(i) == next { "▶" } else { " " };
+        let label = r.short_label();
+        let line = format!("{arrow}{mark} {label:<26} {:>2}/{:<2}", r.have, r.want);
+        lines.push(if Some(i) == next {
+            Line::styled(line, Style::default().add_modifier(Modifier::BOLD))
+        } else {
+            Line::from(line)
+        });
     }
-    f.render_widget(
-        Paragraph::new(lines).block(Block::bordered().title(" Plan (paper §IV-B) ")),
-        area,
-    );
+    lines.push(Line::from(next_line(app)));
+    if app.profile.rig().kind == crate::profile::RigKind::Cobotta {
+        lines.push(Line::from(
+            " place the bolts between the open fingers, then Space",
+        ));
+    }
+    if let Some(p) = &c.picks {
+        lines.push(Line::from(format!(
+            " p: {}/{} picked{} · 0: {} · 1: {} · 2+: {}",
+            p.added,
+            p.of,
+            if c.busy { " so far" } else { "" },
+            p.classes[0],
+            p.classes[1],
+            p.classes[2]
+        )));
+    }
+    if let Some(p) = &ds.picked {
+        lines.push(Line::from(format!(
+            " picked: 0 {} · 1 {} · 2 {} (staged plan {} each)",
+            p.picked[0], p.picked[1], p.picked[2], p.per_class
+        )));
+        lines.push(Line::from(format!(
+            " class 2: {} staged 2-bolt samples fill it",
+            p.staged_two_needed()
+        )));
+    }
+    lines.push(Line::from(format!(
+        " dataset {}: {} samples{}",
+        ds.name,
+        ds.total,
+        if c.busy { "  CAPTURING…" } else { "" }
+    )));
+    lines
 }
 
 fn draw_trace(f: &mut Frame, area: Rect, app: &App) {
@@ -88,7 +142,7 @@ fn draw_trace(f: &mut Frame, area: Rect, app: &App) {
     let name = CHANNELS[ch];
     let Some(last) = &app.capture.last else {
         f.render_widget(
-            Paragraph::new(" no sample yet: Space takes the next one of the plan")
+            Paragraph::new(" none: no sample yet, or the last one was discarded")
                 .block(Block::bordered().title(" Last trace ")),
             area,
         );

@@ -188,8 +188,9 @@ fn hint(app: &App) -> String {
             ("s save", true),
         ],
         Pane::Capture => &[
-            ("Space next sample", true),
-            ("x discard last", true),
+            ("Space capture", true),
+            ("b/o class/pose", true),
+            ("x discard", true),
             ("p picks", true),
             ("c channel", true),
         ],
