@@ -56,11 +56,16 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
             app.capture.last = Some(c);
         }
         AppEvent::PickProgress(p) => app.capture.picks = Some(p),
+        AppEvent::ModelLoaded { hash, note } => {
+            app.train.loaded = Some(hash);
+            app.train.result = note;
+        }
         AppEvent::Trained(t) => {
             app.notice(format!(
                 "model trained: test {:.1} %, swapped into the pipeline",
                 t.test_accuracy * 100.0
             ));
+            app.train.loaded = Some(t.model_hash.clone());
             app.train.result = Some(t);
             app.train.runs += 1;
         }

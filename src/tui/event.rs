@@ -68,6 +68,12 @@ pub enum AppEvent {
     /// A picked capture added a sample (`p` on the Capture pane).
     PickProgress(PickProgress),
     Trained(TrainView),
+    /// The model the profile names was loaded at start-up: its hash, and what its training
+    /// note says (`None`: it has none).
+    ModelLoaded {
+        hash: String,
+        note: Option<TrainView>,
+    },
     /// The single pick of `TryPick` ended.
     Tried(TaskLine),
     CampaignStarted {

@@ -9,7 +9,8 @@ use super::shared::RunControl;
 use super::view::{
     CapturedView, DatasetView, PickProgress, PlanRow, TaskLine, TrainView, plan_rows,
 };
-use crate::app::{self, AppError, Workspace, capture, train::Trained};
+use crate::app::train::{Trained, TrainingNote};
+use crate::app::{self, AppError, Workspace, capture};
 use crate::campaign::{CampaignControl, RigFactory, RigFactoryError, TaskRecord};
 use crate::counting::CountEstimator;
 use crate::dataset::{self, Dataset};
@@ -71,15 +72,38 @@ fn label(count: u32, pose: Option<GraspPose>) -> String {
 }
 
 fn train_view(t: &Trained) -> TrainView {
+    let hash = t.model.model_hash();
+    let note = TrainingNote::read(&t.path, &hash);
+    note_view(
+        &t.path,
+        hash,
+        &t.report,
+        note.as_ref(),
+        t.samples.len(),
+        &t.dataset,
+    )
+}
+
+fn note_view(
+    path: &std::path::Path,
+    hash: String,
+    r: &crate::estimate::TrainReport,
+    note: Option<&TrainingNote>,
+    samples: usize,
+    dataset: &str,
+) -> TrainView {
     TrainView {
-        samples: t.samples.len(),
-        test_accuracy: t.report.test_accuracy,
-        cv_accuracy: t.report.cv_accuracy,
-        confusion: t.report.confusion,
-        c: t.report.c,
-        gamma: t.report.gamma,
-        model_path: t.path.display().to_string(),
-        model_hash: t.model.model_hash(),
+        samples,
+        test_accuracy: r.test_accuracy,
+        cv_accuracy: r.cv_accuracy,
+        confusion: r.confusion,
+        c: r.c,
+        gamma: r.gamma,
+        model_path: path.display().to_string(),
+        model_hash: hash,
+        picked_accuracy: r.picked_accuracy,
+        dataset: dataset.to_string(),
+        trained_at: note.map_or_else(|| "-".into(), |n| n.trained_at.clone()),
     }
 }
 
@@ -207,6 +231,19 @@ impl Services for RealServices {
         let mut ds = self.ws.dataset(profile, None)?;
         let gone = capture::discard_last(&mut ds)?;
         Ok((gone.file, view(&ds)))
+    }
+
+    fn model_note(&self, profile: &Profile, hash: &str) -> Option<TrainView> {
+        let path = std::path::Path::new(&profile.estimator().model);
+        let n = TrainingNote::read(path, hash)?;
+        Some(note_view(
+            path,
+            hash.to_string(),
+            &n.report,
+            Some(&n),
+            n.samples,
+            &n.dataset,
+        ))
     }
 
     fn load_model(&self, profile: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, AppError> {

@@ -53,6 +53,12 @@ pub trait Services: Send + Sync + 'static {
     /// The model file the profile names, if there is one.
     fn load_model(&self, profile: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, AppError>;
 
+    /// What the model of hash `hash` that the profile names was trained from and how it scored,
+    /// from its training note (`None`: no note for it).
+    fn model_note(&self, _profile: &Profile, _hash: &str) -> Option<TrainView> {
+        None
+    }
+
     /// Retrain on the profile's dataset, write the model file, return it.
     fn train(&self, profile: &Profile) -> Result<(TrainView, Arc<dyn CountEstimator>), AppError>;
 

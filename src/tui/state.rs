@@ -122,6 +122,8 @@ pub struct TrainState {
     pub error: Option<String>,
     /// Training runs finished in this session.
     pub runs: u32,
+    /// The hash of the model in use (loaded at start-up or trained since).
+    pub loaded: Option<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq)]

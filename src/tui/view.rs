@@ -103,6 +103,11 @@ pub struct TrainView {
     pub gamma: f64,
     pub model_path: String,
     pub model_hash: String,
+    /// Accuracy on the held-out picked samples (`None`: the dataset has none held out).
+    pub picked_accuracy: Option<f64>,
+    /// The dataset it was trained on, and when (UTC), as its training note says.
+    pub dataset: String,
+    pub trained_at: String,
 }
 
 /// One finished campaign task.

@@ -162,7 +162,10 @@ impl RigWorker {
             sh.services.load_model(&profile)
         })) {
             Ok(Some(m)) => {
-                send(AppEvent::Notice(format!("model {} loaded", m.model_hash())));
+                let hash = m.model_hash();
+                send(AppEvent::Notice(format!("model {hash} loaded")));
+                let note = sh.services.model_note(&profile, &hash);
+                send(AppEvent::ModelLoaded { hash, note });
                 sh.model.set(m);
             }
             Ok(None) => {}

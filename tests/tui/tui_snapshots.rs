@@ -204,6 +204,14 @@ fn train_pane() {
     let mut app = base();
     update(&mut app, Action::Goto(Pane::Train));
     snap("train_none", &app);
+    apply_event(
+        &mut app,
+        AppEvent::ModelLoaded {
+            hash: "51c2d0e49f3ab817".into(),
+            note: None,
+        },
+    );
+    snap("train_loaded_without_note", &app);
     apply_event(&mut app, AppEvent::Dataset(dataset(&[20, 5, 5, 5, 5, 20])));
     apply_event(
         &mut app,
@@ -216,6 +224,9 @@ fn train_pane() {
             gamma: 0.05,
             model_path: "recordings/models/m6-sim.model.json".into(),
             model_hash: "9f3a51c2d0e4b817".into(),
+            picked_accuracy: Some(0.875),
+            dataset: "m6-sim".into(),
+            trained_at: "2026-12-24T12:00:00Z".into(),
         }),
     );
     snap("train", &app);

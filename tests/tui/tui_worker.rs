@@ -145,6 +145,9 @@ impl Services for Fake {
                 gamma: 1.0,
                 model_path: "m".into(),
                 model_hash: "always1".into(),
+                picked_accuracy: None,
+                dataset: "d".into(),
+                trained_at: "-".into(),
             },
             Arc::new(Always1),
         ))

@@ -1,4 +1,5 @@
-//! Train: one key retrains in the background; accuracy and the confusion matrix.
+//! Train: the model in use (hash, when and from what it was trained, test, CV and held-out
+//! picked accuracy, from its training note); one key retrains in the background.
 
 use super::widgets::confusion_lines;
 use crate::tui::app::App;
@@ -12,12 +13,12 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
         Layout::vertical([Constraint::Length(9), Constraint::Min(6)]).areas(area);
     let t = &app.train;
     let e = app.profile.estimator();
-    let state = if t.busy {
-        "TRAINING… (the UI keeps running)"
-    } else if t.result.is_some() {
-        "done: model in use by the pipeline"
-    } else {
-        "no model trained in this session: t trains"
+    let state = match (&t.loaded, &t.result) {
+        _ if t.busy => "TRAINING… (the UI keeps running; the model below stays in use)".into(),
+        (Some(_), Some(_)) if t.runs > 0 => "model trained in this session, in use".into(),
+        (Some(_), Some(_)) => "model loaded from its file, in use (t retrains)".into(),
+        (Some(h), None) => format!("model {h} in use; it has no training note (t retrains)"),
+        (None, _) => "no model yet: t trains one".into(),
     };
     let (have, _) = app.capture.progress();
     let mut lines = vec![
@@ -39,19 +40,23 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
     match &t.result {
         Some(r) => {
             lines.push(Line::from(format!(
-                " accuracy test {:.1} %   {}-fold CV {:.1} %   ({} samples)",
+                " model    {} (hash {})",
+                r.model_path, r.model_hash
+            )));
+            lines.push(Line::from(format!(
+                " trained  {} from {} ({} samples), C {} gamma {}",
+                r.trained_at, r.dataset, r.samples, r.c, r.gamma
+            )));
+            lines.push(Line::from(format!(
+                " accuracy test {:.1} %  {}-fold CV {:.1} %  held-out picked {}",
                 r.test_accuracy * 100.0,
                 e.cv_folds,
                 r.cv_accuracy * 100.0,
-                r.samples
-            )));
-            lines.push(Line::from(format!(
-                " svm      C {}  gamma {}",
-                r.c, r.gamma
-            )));
-            lines.push(Line::from(format!(
-                " model    {} (hash {})",
-                r.model_path, r.model_hash
+                r.picked_accuracy
+                    .map_or("- (none held out)".to_string(), |a| format!(
+                        "{:.1} %",
+                        a * 100.0
+                    ))
             )));
         }
         None => lines.push(Line::from(format!(
