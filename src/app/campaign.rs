@@ -22,6 +22,38 @@ pub fn new_record<'a>(
     (dir, Start::New { profile, manifest })
 }
 
+/// A campaign record that stopped before its last task (it can be resumed).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Incomplete {
+    pub dir: PathBuf,
+    /// Tasks written so far, of `trials`.
+    pub done: u64,
+    pub trials: u32,
+    pub seed: u64,
+    pub estimation: bool,
+}
+
+/// The incomplete campaign records under the workspace whose profile picks the same object as
+/// `profile`, by folder name. Folders that do not open as records are passed over.
+pub fn incomplete_records(ws: &Workspace, profile: &Profile) -> Vec<Incomplete> {
+    let Ok(rd) = std::fs::read_dir(ws.campaigns()) else {
+        return Vec::new();
+    };
+    let mut dirs: Vec<PathBuf> = rd.flatten().map(|e| e.path()).collect();
+    dirs.sort();
+    dirs.into_iter()
+        .filter_map(|dir| records::open(&dir).ok())
+        .filter(|r| !r.is_complete() && r.profile.object().name == profile.object().name)
+        .map(|r| Incomplete {
+            done: r.tasks.len() as u64,
+            trials: r.manifest.trials,
+            seed: r.manifest.seed,
+            estimation: r.manifest.estimation,
+            dir: r.dir,
+        })
+        .collect()
+}
+
 /// How a task ended, in a few words ("placed", "out of attempts", …).
 pub fn end_name(end: &TaskEnd) -> &'static str {
     match end {

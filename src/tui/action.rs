@@ -86,6 +86,10 @@ pub enum Action {
     CaptureClass,
     /// Capture pane: the pose Space captures next (none → 1 … 4 → none).
     CapturePose,
+    /// Campaign pane: type the seed of the next new campaign.
+    CampaignSetSeed,
+    /// Campaign pane: new campaign, or resume one of the incomplete records (cycles).
+    CampaignCycleResume,
     /// Clear the attempt marks off the Live pane's bin map.
     ClearMarks,
     /// Scroll the open overlay (help, messages) by this many lines.
@@ -111,9 +115,13 @@ pub enum Command {
         samples: u32,
     },
     TryPick,
+    /// A new campaign of `trials` tasks from `seed`, or (with `resume`) the rest of that record,
+    /// which keeps its own settings.
     StartCampaign {
         trials: u32,
         estimation: bool,
+        seed: u64,
+        resume: Option<PathBuf>,
     },
     /// Write `profile` to `path` (the file-jobs thread); an existing file is only overwritten
     /// with `overwrite`, otherwise the answer is `ProfileExists` and the UI asks.
@@ -142,6 +150,7 @@ pub enum InputTarget {
     Key(String),
     SavePath,
     Trials,
+    Seed,
 }
 
 #[derive(Debug, Clone, PartialEq)]

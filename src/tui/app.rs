@@ -56,7 +56,9 @@ pub fn default_save_path(source: &Path) -> PathBuf {
 
 impl App {
     pub fn new(profile: Profile) -> App {
-        let campaign = CampaignState::new(profile.campaign().trials, profile.campaign().estimation);
+        let mut campaign =
+            CampaignState::new(profile.campaign().trials, profile.campaign().estimation);
+        campaign.seed = profile.campaign().seed;
         App {
             gains: GainsState::of(&profile),
             live_profile: LiveProfile::new(profile.clone()),
@@ -153,6 +155,13 @@ impl App {
                 }
                 self.save_to(PathBuf::from(text), false);
             }
+            InputTarget::Seed => match text.parse::<u64>() {
+                Ok(s) => {
+                    self.campaign.seed = s;
+                    self.notice(format!("campaign: seed {s} for the next new campaign"));
+                }
+                Err(_) => self.error(format!("a seed is a whole number ≥ 0, not {text:?}")),
+            },
             InputTarget::Trials => match text.parse::<u32>() {
                 Ok(n) if (1..=100_000).contains(&n) => {
                     self.campaign.trials = n;

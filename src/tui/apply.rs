@@ -32,6 +32,19 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
         } => {
             let keep = (3.0 / app.profile.period_s()).round().max(10.0) as usize;
             app.live.received += samples.len() as u64;
+            if app.campaign.active() {
+                // Rig time of the task in flight: the sum of forward steps (a new task restarts
+                // the sim's clock; a real rig's runs on).
+                let mut prev = app.live.last.map(|s| s.t);
+                for s in &samples {
+                    if let Some(p) = prev
+                        && (0.0..1.0).contains(&(s.t - p))
+                    {
+                        app.campaign.inflight_sim_s += s.t - p;
+                    }
+                    prev = Some(s.t);
+                }
+            }
             for s in samples {
                 app.live.history.push_back(s);
             }
@@ -100,7 +113,24 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
                 c.unlabelled = Some((u64::from(index), i as u32 + 1));
             }
             c.wall_s = wall_s;
+            if u64::from(index) >= c.resumed {
+                c.active_s = wall_s;
+                c.sim_done_s += outcome.time_s;
+                c.inflight_sim_s = 0.0;
+            }
             c.push_log(task_log_line(&TaskLine::of(index, &outcome)));
+        }
+        AppEvent::CampaignResumed { done } => {
+            app.campaign.resumed = done;
+            app.campaign.push_log(format!("resumed after {done} tasks"));
+        }
+        AppEvent::CampaignClock { active_s } => app.campaign.active_s = active_s,
+        AppEvent::Incomplete(list) => {
+            let c = &mut app.campaign;
+            // Keep the choice on the same record if it is still there.
+            let chosen = c.resuming().map(|r| r.dir.clone());
+            c.resume = chosen.and_then(|d| list.iter().position(|r| r.dir == d));
+            c.incomplete = list;
         }
         AppEvent::CampaignFinished { dir, stopped } => {
             tracing::info!(

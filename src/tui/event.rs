@@ -82,12 +82,24 @@ pub enum AppEvent {
         estimation: bool,
     },
     /// Task `index` (0-based) of the campaign ended with `outcome`, as recorded.
-    /// `wall_s`: wall-clock seconds since the campaign started (for the ETA).
+    /// `wall_s`: wall-clock seconds since the campaign started, paused time excluded (for the
+    /// ETA).
     CampaignTask {
         index: u32,
         outcome: Box<TaskOutcome>,
         wall_s: f64,
     },
+    /// The campaign carries on a record that already held `done` tasks (sent after
+    /// `CampaignStarted`, before those tasks are replayed as `CampaignTask`s).
+    CampaignResumed {
+        done: u64,
+    },
+    /// Seconds the campaign has run, paused time excluded (about once a second).
+    CampaignClock {
+        active_s: f64,
+    },
+    /// The incomplete records of this profile's object (at start-up and after each campaign).
+    Incomplete(Vec<crate::app::campaign::Incomplete>),
     CampaignFinished {
         dir: PathBuf,
         stopped: bool,

@@ -46,6 +46,12 @@ pub const HELP: &[(&str, &str, &str)] = &[
     ("Train", "l", "add the last campaign's picks, retrain"),
     ("Campaign", "n", "number of tasks"),
     ("Campaign", "e", "with / without estimation"),
+    ("Campaign", "d", "seed of the next new campaign"),
+    (
+        "Campaign",
+        "c",
+        "new, or resume an incomplete record (cycles)",
+    ),
     ("Campaign", "s / Enter", "start"),
     ("Campaign", "p / Space", "pause / resume"),
     ("Campaign", "x", "stop after the task in flight"),
@@ -159,6 +165,8 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
             KeyCode::Char('p') | KeyCode::Char(' ') => Some(Action::CampaignPause),
             KeyCode::Char('x') => Some(Action::CampaignStop),
             KeyCode::Char('l') => Some(Action::LabelAttempt),
+            KeyCode::Char('d') => Some(Action::CampaignSetSeed),
+            KeyCode::Char('c') => Some(Action::CampaignCycleResume),
             _ => None,
         },
     }

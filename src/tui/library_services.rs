@@ -280,24 +280,58 @@ impl Services for RealServices {
         Ok(TaskLine::of(0, &outcome?))
     }
 
+    fn incomplete(&self, profile: &Profile) -> Vec<app::campaign::Incomplete> {
+        app::campaign::incomplete_records(&self.ws, profile)
+    }
+
     fn campaign(&self, rig: SharedRig, ctx: &CampaignCtx) -> Result<(), AppError> {
-        // The record holds the profile as it is now; the campaign runs with exactly that.
-        let profile = ctx.profile.get().edited(|r| {
-            r.campaign.trials = ctx.trials;
-            r.campaign.estimation = ctx.estimation;
-        })?;
-        let model = if ctx.estimation {
+        // A new record holds the profile as it is now; the campaign runs with exactly that. A
+        // resumed one runs with the profile it holds.
+        let before = match &ctx.resume {
+            Some(dir) => Some(records::open(dir)?),
+            None => None,
+        };
+        let profile = match &before {
+            Some(r) => r.profile.clone(),
+            None => ctx.profile.get().edited(|r| {
+                r.campaign.trials = ctx.trials;
+                r.campaign.estimation = ctx.estimation;
+                r.campaign.seed = ctx.seed;
+            })?,
+        };
+        let (trials, estimation) = (profile.campaign().trials, profile.campaign().estimation);
+        let model = if estimation {
             Some(ctx.model.get().ok_or(AppError::NoModel)?)
         } else {
             None
         };
-        let (dir, start) =
-            app::campaign::new_record(&self.ws, &profile, model.as_deref(), rig.describe(), None);
+        let (dir, start) = match &ctx.resume {
+            Some(dir) => (dir.clone(), records::Start::Resume),
+            None => app::campaign::new_record(
+                &self.ws,
+                &profile,
+                model.as_deref(),
+                rig.describe(),
+                None,
+            ),
+        };
         let _ = ctx.events.send(AppEvent::CampaignStarted {
             dir: dir.clone(),
-            trials: ctx.trials,
-            estimation: ctx.estimation,
+            trials,
+            estimation,
         });
+        if let Some(r) = &before {
+            let _ = ctx.events.send(AppEvent::CampaignResumed {
+                done: r.tasks.len() as u64,
+            });
+            for t in &r.tasks {
+                let _ = ctx.events.send(AppEvent::CampaignTask {
+                    index: t.index as u32,
+                    outcome: Box::new(t.outcome.clone()),
+                    wall_s: 0.0,
+                });
+            }
+        }
         let control = CampaignControl::new();
         {
             // Quit sets the runner's own stop flag before the rig tap refuses samples, so the
@@ -306,7 +340,13 @@ impl Services for RealServices {
             ctx.control.set_abort_hook(Some(Box::new(move || c.stop())));
         }
         let done = AtomicBool::new(false);
+        // Wall time run, paused time excluded (the relay below counts the pauses).
+        let paused = std::sync::Mutex::new(Duration::ZERO);
         let started = Instant::now();
+        let active_s = || {
+            let p = *crate::sync::lock(&paused);
+            started.elapsed().saturating_sub(p).as_secs_f64()
+        };
         let one = OneRig(rig);
         let factory = |/* one per worker */| one.factory();
         let factory: &RigFactory<'_> = &factory;
@@ -319,19 +359,31 @@ impl Services for RealServices {
         let result = std::thread::scope(|s| {
             // Relay the UI's pause and quit to the runner (stop-after-task is done in on_task).
             s.spawn(|| {
+                const TICK: Duration = Duration::from_millis(20);
+                let mut ticks = 0u32;
                 while !done.load(Ordering::SeqCst) {
-                    control.set_paused(ctx.control.is_paused());
+                    let is_paused = ctx.control.is_paused();
+                    control.set_paused(is_paused);
                     if ctx.control.is_aborted() {
                         control.stop();
                     }
-                    std::thread::sleep(Duration::from_millis(20));
+                    std::thread::sleep(TICK);
+                    if is_paused {
+                        *crate::sync::lock(&paused) += TICK;
+                    }
+                    ticks += 1;
+                    if ticks.is_multiple_of(50) {
+                        let _ = ctx.events.send(AppEvent::CampaignClock {
+                            active_s: active_s(),
+                        });
+                    }
                 }
             });
             let mut on_task = |rec: &TaskRecord| {
                 let _ = ctx.events.send(AppEvent::CampaignTask {
                     index: rec.index as u32,
                     outcome: Box::new(rec.outcome.clone()),
-                    wall_s: started.elapsed().as_secs_f64(),
+                    wall_s: active_s(),
                 });
                 if ctx.control.is_stopped() {
                     control.stop();

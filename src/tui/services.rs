@@ -23,6 +23,10 @@ pub type Progress<'a> = dyn FnMut(PickProgress, Option<CapturedView>) + Send + '
 pub struct CampaignCtx {
     pub trials: u32,
     pub estimation: bool,
+    /// The campaign seed of a new record (the profile's `campaign.seed` unless changed).
+    pub seed: u64,
+    /// Carry on this incomplete record instead (its own trials, seed and condition).
+    pub resume: Option<std::path::PathBuf>,
     /// Read at every task start: edited gains apply from the next task (or cycle) on.
     pub profile: LiveProfile,
     pub model: ModelSlot,
@@ -98,6 +102,11 @@ pub trait Services: Send + Sync + 'static {
         _events: &Sender<AppEvent>,
     ) -> Result<TaskLine, AppError> {
         Err(AppError::Unavailable("single picks"))
+    }
+
+    /// The incomplete campaign records of this profile's object, for the Campaign pane.
+    fn incomplete(&self, _profile: &Profile) -> Vec<crate::app::campaign::Incomplete> {
+        Vec::new()
     }
 
     /// Run a campaign to its end, a stop, or an abort, writing its record.

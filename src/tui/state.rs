@@ -2,6 +2,7 @@
 
 use super::binmap::BinMap;
 use super::view::{CapturedView, DatasetView, PickProgress, TaskLine, TrainView};
+use crate::app::campaign::Incomplete;
 use crate::campaign::Tally;
 use crate::pose::Pose;
 use crate::profile::Profile;
@@ -157,6 +158,18 @@ pub struct CampaignState {
     /// (task, attempt) of the newest move-and-stop without ground truth (a real rig's), for the
     /// technician to label.
     pub unlabelled: Option<(u64, u32)>,
+    /// The seed of the next new campaign.
+    pub seed: u64,
+    /// This profile's incomplete records, and the one `s` resumes (`None`: a new campaign).
+    pub incomplete: Vec<Incomplete>,
+    pub resume: Option<usize>,
+    /// Tasks the record held before this run (a resume): they do not count for the ETA.
+    pub resumed: u64,
+    /// Seconds run, paused time excluded, as the worker last said.
+    pub active_s: f64,
+    /// Rig seconds of the tasks finished in this run, and of the task in flight so far.
+    pub sim_done_s: f64,
+    pub inflight_sim_s: f64,
 }
 
 impl CampaignState {
@@ -171,7 +184,38 @@ impl CampaignState {
             log: VecDeque::new(),
             wall_s: 0.0,
             unlabelled: None,
+            seed: 0,
+            incomplete: Vec::new(),
+            resume: None,
+            resumed: 0,
+            active_s: 0.0,
+            sim_done_s: 0.0,
+            inflight_sim_s: 0.0,
         }
+    }
+
+    /// The record `s` resumes, if one is chosen.
+    pub fn resuming(&self) -> Option<&Incomplete> {
+        self.resume.and_then(|i| self.incomplete.get(i))
+    }
+
+    /// Wall seconds left, paused time excluded: the rig time the remaining tasks need (the mean
+    /// of this run's finished tasks, or before the first ends, the task in flight so far: then
+    /// it is a lower bound, the `bool`) at the rate wall time has followed rig time so far.
+    pub fn eta(&self) -> Option<(f64, bool)> {
+        let done = self.tally.tasks().saturating_sub(self.resumed);
+        let sim = self.sim_done_s + self.inflight_sim_s;
+        if !self.active() || sim <= 0.0 || self.active_s <= 0.0 {
+            return None;
+        }
+        let per_task = if done > 0 {
+            self.sim_done_s / done as f64
+        } else {
+            self.inflight_sim_s
+        };
+        let left = u64::from(self.total).saturating_sub(self.tally.tasks()) as f64;
+        let remaining = (left * per_task - self.inflight_sim_s).max(0.0);
+        Some((remaining * self.active_s / sim, done == 0))
     }
 
     pub fn active(&self) -> bool {
@@ -182,13 +226,6 @@ impl CampaignState {
                 | CampaignPhase::Paused
                 | CampaignPhase::Stopping
         )
-    }
-
-    /// Wall-clock seconds left, from the mean wall time per finished task.
-    pub fn eta_s(&self) -> Option<f64> {
-        let done = self.tally.tasks() as u32;
-        (done > 0 && self.active())
-            .then(|| self.wall_s / done as f64 * self.total.saturating_sub(done) as f64)
     }
 
     pub fn push_log(&mut self, line: String) {

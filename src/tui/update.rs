@@ -38,6 +38,8 @@ pub fn update(app: &mut App, action: Action) {
         | Action::CampaignStart
         | Action::CampaignPause
         | Action::CampaignStop
+        | Action::CampaignSetSeed
+        | Action::CampaignCycleResume
         | Action::LabelAttempt => campaign(app, action),
         Action::Count(answer) => count(app, answer),
         _ => global(app, action),
@@ -295,7 +297,10 @@ fn train(app: &mut App, action: Action) {
 fn campaign(app: &mut App, action: Action) {
     let settings = matches!(
         action,
-        Action::CampaignSetTrials | Action::CampaignToggleEstimation
+        Action::CampaignSetTrials
+            | Action::CampaignToggleEstimation
+            | Action::CampaignSetSeed
+            | Action::CampaignCycleResume
     );
     if settings && app.campaign.active() {
         app.error("stop the campaign first");
@@ -309,6 +314,33 @@ fn campaign(app: &mut App, action: Action) {
             });
         }
         Action::CampaignToggleEstimation => app.campaign.estimation = !app.campaign.estimation,
+        Action::CampaignSetSeed => {
+            app.input = Some(Input {
+                target: InputTarget::Seed,
+                buffer: app.campaign.seed.to_string(),
+            });
+        }
+        Action::CampaignCycleResume => {
+            let c = &mut app.campaign;
+            c.resume = match c.resume {
+                None if !c.incomplete.is_empty() => Some(0),
+                Some(i) if i + 1 < c.incomplete.len() => Some(i + 1),
+                _ => None,
+            };
+            let what = match c.resuming() {
+                Some(r) => format!(
+                    "s resumes {} ({} of {} tasks done)",
+                    r.dir.display(),
+                    r.done,
+                    r.trials
+                ),
+                None if c.incomplete.is_empty() => {
+                    "no incomplete record of this object to resume".to_string()
+                }
+                None => "s starts a new campaign".to_string(),
+            };
+            app.notice(what);
+        }
         Action::CampaignStart => start_campaign(app),
         Action::CampaignPause => pause_campaign(app),
         Action::CampaignStop => {
@@ -336,8 +368,13 @@ fn campaign(app: &mut App, action: Action) {
 
 fn start_campaign(app: &mut App) {
     let c = &mut app.campaign;
+    let resume = c.resuming().cloned();
     c.phase = CampaignPhase::Starting;
-    c.total = c.trials;
+    c.total = resume.as_ref().map_or(c.trials, |r| r.trials);
+    c.resumed = 0;
+    c.active_s = 0.0;
+    c.sim_done_s = 0.0;
+    c.inflight_sim_s = 0.0;
     c.tally = crate::campaign::Tally::default();
     c.log.clear();
     c.wall_s = 0.0;
@@ -347,8 +384,17 @@ fn start_campaign(app: &mut App) {
     app.outbox.push(Command::StartCampaign {
         trials: c.trials,
         estimation: c.estimation,
+        seed: c.seed,
+        resume: resume.as_ref().map(|r| r.dir.clone()),
     });
-    app.notice("starting the campaign…");
+    let what = match &resume {
+        Some(r) => format!("resuming {}…", r.dir.display()),
+        None => format!(
+            "starting a campaign of {} tasks, seed {}…",
+            c.trials, c.seed
+        ),
+    };
+    app.notice(what);
 }
 
 fn pause_campaign(app: &mut App) {

@@ -192,6 +192,7 @@ impl RigWorker {
                 None
             }
         };
+        send(AppEvent::Incomplete(sh.services.incomplete(&profile)));
         send(AppEvent::Phase("idle".into()));
         RigWorker {
             stream_idle: profile.rig().kind == crate::profile::RigKind::Cobotta,
@@ -273,10 +274,17 @@ impl RigWorker {
                     |line| self.send(AppEvent::Tried(line)),
                 );
             }
-            Command::StartCampaign { trials, estimation } => {
+            Command::StartCampaign {
+                trials,
+                estimation,
+                seed,
+                resume,
+            } => {
                 let ctx = CampaignCtx {
                     trials,
                     estimation,
+                    seed,
+                    resume,
                     profile: sh.profile.clone(),
                     model: sh.model.clone(),
                     control: sh.control.clone(),
@@ -290,6 +298,7 @@ impl RigWorker {
                     |h| sh.services.campaign(h.clone(), &ctx),
                     |()| {},
                 );
+                self.send(AppEvent::Incomplete(sh.services.incomplete(&p)));
             }
         }
     }

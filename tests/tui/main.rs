@@ -6,6 +6,7 @@ mod common;
 #[path = "../tui_common/mod.rs"]
 mod tui_common;
 
+mod tui_campaign_resume;
 mod tui_campaign_row;
 mod tui_capture_choice;
 mod tui_doc_captures;

@@ -34,6 +34,8 @@ fn the_campaign_pane_shows_what_report_json_prints() {
     let ctx = CampaignCtx {
         trials: 4,
         estimation: true,
+        seed: profile.campaign().seed,
+        resume: None,
         profile: app.live_profile.clone(),
         model,
         control: app.control.clone(),

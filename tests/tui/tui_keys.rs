@@ -245,7 +245,9 @@ fn start_pause_and_stop_a_campaign() {
         a.outbox,
         vec![Command::StartCampaign {
             trials: 3,
-            estimation: false
+            estimation: false,
+            seed: a.profile.campaign().seed,
+            resume: None,
         }]
     );
     assert_eq!(a.campaign.phase, CampaignPhase::Starting);
@@ -270,7 +272,7 @@ fn start_pause_and_stop_a_campaign() {
             wall_s: 2.0,
         },
     );
-    assert_eq!(a.campaign.eta_s(), Some(4.0));
+    assert_eq!(a.campaign.eta(), Some((4.0, false)));
     key(&mut a, KeyCode::Char('p'));
     assert!(a.control.is_paused());
     assert_eq!(a.campaign.phase, CampaignPhase::Paused);

@@ -14,7 +14,7 @@ use ratatui::widgets::{Block, Cell, Gauge, Paragraph, Row, Table};
 
 pub fn draw(f: &mut Frame, area: Rect, app: &App) {
     let [settings, progress, table, outcomes, bottom] = Layout::vertical([
-        Constraint::Length(4),
+        Constraint::Length(5),
         Constraint::Length(3),
         Constraint::Length(4),
         Constraint::Length(4),
@@ -36,11 +36,29 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
     } else {
         "5-DoF only"
     };
+    let next = match c.resuming() {
+        Some(r) => format!(
+            "resume {} ({}/{} done, seed {})",
+            r.dir.display(),
+            r.done,
+            r.trials,
+            r.seed
+        ),
+        None => format!(
+            "new, seed {}{}",
+            c.seed,
+            match c.incomplete.len() {
+                0 => String::new(),
+                n => format!(" ({n} incomplete: c resumes)"),
+            }
+        ),
+    };
     let lines = vec![
         Line::from(format!(
             " tasks {}   condition {cond}   state {state}",
             c.trials
         )),
+        Line::from(format!(" next   {next}")),
         Line::from(format!(
             " record {}",
             c.dir
@@ -57,9 +75,9 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
     let done = s.trials;
     let total = u64::from(c.total.max(1));
     let ratio = (done as f64 / total as f64).clamp(0.0, 1.0);
-    let eta = c
-        .eta_s()
-        .map_or(String::new(), |s| format!("  ETA {}", duration(s)));
+    let eta = c.eta().map_or(String::new(), |(s, lower)| {
+        format!("  ETA {}{}", if lower { "≥ " } else { "" }, duration(s))
+    });
     f.render_widget(
         Gauge::default()
             .block(Block::bordered().title(" Progress "))

@@ -151,6 +151,7 @@ fn draw_prompt(f: &mut Frame, area: Rect, app: &App) {
                 InputTarget::Key(k) => k.clone(),
                 InputTarget::SavePath => "save profile to".to_string(),
                 InputTarget::Trials => "campaign tasks".to_string(),
+                InputTarget::Seed => "campaign seed".to_string(),
             };
             Line::from(vec![
                 Span::styled(
