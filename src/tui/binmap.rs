@@ -1,5 +1,5 @@
-//! The Live pane's top view of the pick bin: the last attempts' start points by outcome, and the
-//! geometry that maps the bin (profile `rig.bin`) onto an undistorted canvas.
+//! The Live pane's top view of the bins: the last attempts' start points by outcome, and the
+//! geometry that maps both bins (profile `rig.bin`, `rig.output_bin`) onto an undistorted canvas.
 
 use crate::pipeline::AttemptOutcome;
 use crate::profile::BinSection;
@@ -48,32 +48,38 @@ pub fn outline(bin: &BinSection) -> [(f64, f64); 4] {
     })
 }
 
-/// Width and height (mm) of what the map shows: the bin's footprint plus the margin.
-fn extent(bin: &BinSection) -> (f64, f64) {
-    let corners = outline(bin);
+/// Base x, y (mm) to canvas coordinates: seen from above with base y to the right and base x
+/// down the screen (the bins, side by side along y, then fill a wide terminal).
+pub fn view((x, y): (f64, f64)) -> (f64, f64) {
+    (y, -x)
+}
+
+/// Centre and size (canvas mm) of what the map shows: the bins' footprints plus the margin.
+fn extent(bins: &[&BinSection]) -> ((f64, f64), (f64, f64)) {
+    let corners: Vec<(f64, f64)> = bins.iter().flat_map(|b| outline(b)).map(view).collect();
     let span = |k: fn(&(f64, f64)) -> f64| {
         let lo = corners.iter().map(k).fold(f64::INFINITY, f64::min);
         let hi = corners.iter().map(k).fold(f64::NEG_INFINITY, f64::max);
-        hi - lo + 2.0 * MARGIN_MM
+        ((lo + hi) / 2.0, hi - lo + 2.0 * MARGIN_MM)
     };
-    (span(|p| p.0), span(|p| p.1))
+    let ((cx, w), (cy, h)) = (span(|p| p.0), span(|p| p.1));
+    ((cx, cy), (w, h))
 }
 
-/// Canvas x and y bounds (mm) that show the whole bin plus a margin in `cols` × `rows` cells at
-/// the same scale along x and y, centred on the bin.
-pub fn bounds(bin: &BinSection, cols: u16, rows: u16) -> ([f64; 2], [f64; 2]) {
-    let (w, h) = extent(bin);
+/// Canvas bounds (mm, see [`view`]) that show the whole of the bins plus a margin in `cols` × `rows`
+/// cells at the same scale along x and y, centred on them.
+pub fn bounds(bins: &[&BinSection], cols: u16, rows: u16) -> ([f64; 2], [f64; 2]) {
+    let ((cx, cy), (w, h)) = extent(bins);
     let (cols, rows) = (f64::from(cols.max(1)), f64::from(rows.max(1)));
     // mm per column; a row is CELL_ASPECT columns tall.
     let scale = (w / cols).max(h / (rows * CELL_ASPECT));
     let (hx, hy) = (cols * scale / 2.0, rows * CELL_ASPECT * scale / 2.0);
-    let (cx, cy) = (bin.center_mm[0], bin.center_mm[1]);
     ([cx - hx, cx + hx], [cy - hy, cy + hy])
 }
 
-/// Columns a map `rows` cells tall needs to show the bin at the same scale along x and y.
-pub fn columns_for(bin: &BinSection, rows: u16) -> u16 {
-    let (w, h) = extent(bin);
+/// Columns a map `rows` cells tall needs to show the bins at the same scale along x and y.
+pub fn columns_for(bins: &[&BinSection], rows: u16) -> u16 {
+    let (_, (w, h)) = extent(bins);
     (f64::from(rows) * CELL_ASPECT * w / h).ceil() as u16
 }
 
@@ -111,19 +117,24 @@ mod tests {
     }
 
     #[test]
-    fn bounds_hold_the_bin_at_one_scale() {
-        // 110 × 90 mm with margins: 20 columns × 9 rows is limited by the width.
-        let (x, y) = bounds(&bin(0.0), 20, 9);
+    fn bounds_hold_the_bins_at_one_scale_y_across_x_down() {
+        assert_eq!(view((250.0, -60.0)), (-60.0, -250.0));
+        // 90 × 70 mm with margins, seen turned: 90 mm (base y) across, 110 mm (base x) down.
+        // 20 columns × 9 rows is limited by the height: 110 mm over 18 column widths.
+        let (x, y) = bounds(&[&bin(0.0)], 20, 9);
         let per_col = (x[1] - x[0]) / 20.0;
         let per_row = (y[1] - y[0]) / 9.0;
         assert!((per_row - 2.0 * per_col).abs() < 1e-9);
-        assert!((x[1] - x[0] - 110.0).abs() < 1e-9);
-        assert!((y[1] - y[0] - 99.0).abs() < 1e-9);
-        assert_eq!(((x[0] + x[1]) / 2.0, (y[0] + y[1]) / 2.0), (250.0, -60.0));
-        // 30 columns: limited by the height, 90 mm over 18 column widths.
-        let (x, y) = bounds(&bin(0.0), 30, 9);
-        assert!((y[1] - y[0] - 90.0).abs() < 1e-9);
-        assert!((x[1] - x[0] - 150.0).abs() < 1e-9);
-        assert_eq!(columns_for(&bin(0.0), 9), 22);
+        assert!((y[1] - y[0] - 110.0).abs() < 1e-9, "{y:?}");
+        assert_eq!(((x[0] + x[1]) / 2.0, (y[0] + y[1]) / 2.0), (-60.0, -250.0));
+        assert_eq!(columns_for(&[&bin(0.0)], 9), 15);
+        // Two bins along y: side by side, centred between them, both inside.
+        let out = BinSection {
+            center_mm: [250.0, 60.0, 0.0],
+            ..bin(0.0)
+        };
+        let (x, y) = bounds(&[&bin(0.0), &out], 40, 10);
+        assert_eq!(((x[0] + x[1]) / 2.0, (y[0] + y[1]) / 2.0), (0.0, -250.0));
+        assert!(x[0] <= -105.0 && x[1] >= 105.0, "{x:?}");
     }
 }

@@ -17,8 +17,21 @@ use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType, Paragraph};
 /// Gauge order on screen, one line each: finger 1's two tilts and its depression, then finger 2's.
 const GAUGES: [&str; 6] = ["t11", "t12", "d1", "t21", "t22", "d2"];
 
+/// A real link's health takes four lines (the simulation's two).
+fn health_rows(app: &App) -> u16 {
+    let h = &app.live.health;
+    let real = h.frames_ok + h.frames_malformed + h.frames_out_of_range + h.frames_dropped > 0;
+    if real && app.rig.as_deref() != Some("no rig") {
+        6
+    } else {
+        4
+    }
+}
+
 pub fn draw(f: &mut Frame, area: Rect, app: &App) {
-    let [top, bottom] = Layout::vertical([Constraint::Length(10), Constraint::Min(5)]).areas(area);
+    let health_h = health_rows(app);
+    let [top, bottom] =
+        Layout::vertical([Constraint::Length(6 + health_h), Constraint::Min(5)]).areas(area);
     // The chart keeps at least half the row.
     let map_w = super::binmap::width(app, bottom.height, bottom.width / 2);
     let [chart, map] =
@@ -26,7 +39,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
     let [gauges, side] =
         Layout::horizontal([Constraint::Percentage(55), Constraint::Percentage(45)]).areas(top);
     let [pipe, health] =
-        Layout::vertical([Constraint::Length(6), Constraint::Length(4)]).areas(side);
+        Layout::vertical([Constraint::Length(6), Constraint::Length(health_h)]).areas(side);
     draw_gauges(f, gauges, app);
     draw_pipeline(f, pipe, app);
     draw_health(f, health, app);
@@ -155,32 +168,64 @@ fn draw_pipeline(f: &mut Frame, area: Rect, app: &App) {
     );
 }
 
+/// Loop health in words: what the figures count and against which limit, for the rig this
+/// session really has (a rig that failed to open is said so, never shown as a simulated link).
 fn draw_health(f: &mut Frame, area: Rect, app: &App) {
     let h = &app.live.health;
     let bad = h.frames_malformed + h.frames_out_of_range + h.frames_dropped;
-    let lines = if h.frames_ok == 0 && bad == 0 {
-        vec![
-            Line::from(format!(" samples {} (simulated link)", app.live.received)),
-            Line::from(" no frame statistics on this rig"),
-        ]
+    let period_ms = app.profile.sensor().period_ms;
+    let no_rig = app.rig.as_deref() == Some("no rig");
+    let (title, lines) = if no_rig {
+        (
+            " Loop health: no rig ",
+            vec![
+                Line::from(" the rig did not open: m shows why"),
+                Line::from(" nothing is measured"),
+            ],
+        )
+    } else if h.frames_ok == 0 && bad == 0 {
+        (
+            " Loop health: simulated ",
+            vec![
+                Line::from(format!(
+                    " {} samples from the simulation",
+                    app.live.received
+                )),
+                Line::from(" no serial frames to count"),
+            ],
+        )
     } else {
-        vec![
-            Line::from(format!(
-                " {:5.1} Hz  p99 {:4.2} ms  missed {}",
-                h.rate_hz, h.jitter_p99_ms, h.missed_cycles
-            )),
-            Line::from(format!(
-                " ok {} bad {} range {} drop {}{}",
-                h.frames_ok,
-                h.frames_malformed,
-                h.frames_out_of_range,
-                h.frames_dropped,
-                if bad > 0 { " !" } else { "" }
-            )),
-        ]
+        (
+            " Loop health: TK-01 link ",
+            vec![
+                Line::from(format!(
+                    " {:.1} Hz, want {:.0}",
+                    h.rate_hz,
+                    1000.0 / period_ms
+                )),
+                Line::from(format!(
+                    " gaps p99 {:.2} ms; {} late >{:.1} ms",
+                    h.jitter_p99_ms,
+                    h.missed_cycles,
+                    1.5 * period_ms
+                )),
+                Line::from(format!(
+                    " frames {} ok · {} bad",
+                    h.frames_ok, h.frames_malformed
+                )),
+                Line::from(format!(
+                    " {} out of range · {} lost{}",
+                    h.frames_out_of_range,
+                    h.frames_dropped,
+                    if bad > 0 { " ⚠" } else { "" }
+                )),
+            ],
+        )
     };
     f.render_widget(
-        Paragraph::new(lines).block(Block::bordered().title(" Loop health ")),
+        Paragraph::new(lines)
+            .wrap(ratatui::widgets::Wrap { trim: false })
+            .block(Block::bordered().title(title)),
         area,
     );
 }
