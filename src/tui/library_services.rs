@@ -313,6 +313,7 @@ impl Services for RealServices {
                 model.as_deref(),
                 rig.describe(),
                 None,
+                None,
             ),
         };
         let _ = ctx.events.send(AppEvent::CampaignStarted {
