@@ -5,6 +5,7 @@ pub mod docs;
 mod error;
 mod overrides;
 mod raw;
+pub mod tunables;
 mod validate;
 
 pub use error::ProfileError;

@@ -2,7 +2,7 @@
 //! key means), [`Command`]s (what the workers are asked), and the questions and inputs the UI
 //! can have open.
 
-use crate::profile::{Gain, Profile};
+use crate::profile::Profile;
 use crate::rig::GraspPose;
 use std::path::PathBuf;
 
@@ -80,6 +80,20 @@ pub enum Action {
     Count(Option<u32>),
     /// Ask for the count of the newest unlabelled move-and-stop of the campaign.
     LabelAttempt,
+    /// Open / close the Messages view (every status message, whole).
+    ToggleMessages,
+    /// Capture pane: the class Space captures next (plan → 0 → 1 → 2 → plan).
+    CaptureClass,
+    /// Capture pane: the pose Space captures next (none → 1 … 4 → none).
+    CapturePose,
+    /// Campaign pane: type the seed of the next new campaign.
+    CampaignSetSeed,
+    /// Campaign pane: new campaign, or resume one of the incomplete records (cycles).
+    CampaignCycleResume,
+    /// Clear the attempt marks off the Live pane's bin map.
+    ClearMarks,
+    /// Scroll the open overlay (help, messages) by this many lines.
+    Scroll(i16),
 }
 
 /// Picked samples per press of the Capture pane's pick key.
@@ -101,9 +115,13 @@ pub enum Command {
         samples: u32,
     },
     TryPick,
+    /// A new campaign of `trials` tasks from `seed`, or (with `resume`) the rest of that record,
+    /// which keeps its own settings.
     StartCampaign {
         trials: u32,
         estimation: bool,
+        seed: u64,
+        resume: Option<PathBuf>,
     },
     /// Write `profile` to `path` (the file-jobs thread); an existing file is only overwritten
     /// with `overwrite`, otherwise the answer is `ProfileExists` and the UI asks.
@@ -128,9 +146,11 @@ pub enum Command {
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum InputTarget {
-    Gain(Gain),
+    /// A tunable profile key (`section.name`).
+    Key(String),
     SavePath,
     Trials,
+    Seed,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -143,6 +163,17 @@ pub struct Input {
 pub enum Confirm {
     Overwrite(PathBuf),
     QuitWhileBusy,
+    /// The chosen cell of the plan is full: capture one more beyond it?
+    BeyondPlan {
+        count: u32,
+        pose: Option<GraspPose>,
+    },
+    /// A value far outside the key's plausible band: apply it anyway?
+    SoftRange {
+        key: String,
+        value: f64,
+        band: (f64, f64),
+    },
 }
 
 impl Confirm {
@@ -152,6 +183,16 @@ impl Confirm {
             Confirm::QuitWhileBusy => {
                 "A job is running. Abandon the task in flight and quit? (y/n)".to_string()
             }
+            Confirm::BeyondPlan { count, pose } => format!(
+                "The plan already has all its samples of {}. Capture one more beyond the plan? \
+                 (y/n)",
+                crate::app::capture::describe(*count, *pose)
+            ),
+            Confirm::SoftRange { key, value, band } => format!(
+                "{key} = {value} is far outside {} … {} (10× around the value the TUI started \
+                 with). Use it? (y/n)",
+                band.0, band.1
+            ),
         }
     }
 }

@@ -4,10 +4,13 @@
 
 use super::event::AppEvent;
 use super::rig_handle::SharedRig;
-use super::services::{CampaignCtx, Services};
+use super::services::{CampaignCtx, Progress, Services};
 use super::shared::RunControl;
-use super::view::{CapturedView, DatasetView, PlanRow, TaskLine, TrainView, plan_rows};
-use crate::app::{self, AppError, Workspace, capture, train::Trained};
+use super::view::{
+    CapturedView, DatasetView, PickProgress, PlanRow, TaskLine, TrainView, plan_rows,
+};
+use crate::app::train::{Trained, TrainingNote};
+use crate::app::{self, AppError, Workspace, capture};
 use crate::campaign::{CampaignControl, RigFactory, RigFactoryError, TaskRecord};
 use crate::counting::CountEstimator;
 use crate::dataset::{self, Dataset};
@@ -42,6 +45,22 @@ fn view(ds: &Dataset) -> DatasetView {
     }
 }
 
+/// The sample just appended, read back for the Last trace (`None` if it does not read: the
+/// capture goes on; the file is the dataset's own).
+fn read_sample(dir: &std::path::Path, m: &dataset::SampleMeta) -> Option<CapturedView> {
+    const MAX_BYTES: u64 = 16 << 20;
+    let path = dir.join(&m.file);
+    if std::fs::metadata(&path).ok()?.len() > MAX_BYTES {
+        return None;
+    }
+    let trace = crate::trace::Trace::from_csv(&std::fs::read_to_string(&path).ok()?).ok()?;
+    Some(CapturedView {
+        label: format!("{} (picked)", label(m.count(), m.grasp_pose())),
+        id: m.file.clone(),
+        trace,
+    })
+}
+
 fn label(count: u32, pose: Option<GraspPose>) -> String {
     PlanRow {
         count,
@@ -53,15 +72,38 @@ fn label(count: u32, pose: Option<GraspPose>) -> String {
 }
 
 fn train_view(t: &Trained) -> TrainView {
+    let hash = t.model.model_hash();
+    let note = TrainingNote::read(&t.path, &hash);
+    note_view(
+        &t.path,
+        hash,
+        &t.report,
+        note.as_ref(),
+        t.samples.len(),
+        &t.dataset,
+    )
+}
+
+fn note_view(
+    path: &std::path::Path,
+    hash: String,
+    r: &crate::estimate::TrainReport,
+    note: Option<&TrainingNote>,
+    samples: usize,
+    dataset: &str,
+) -> TrainView {
     TrainView {
-        samples: t.samples.len(),
-        test_accuracy: t.report.test_accuracy,
-        cv_accuracy: t.report.cv_accuracy,
-        confusion: t.report.confusion,
-        c: t.report.c,
-        gamma: t.report.gamma,
-        model_path: t.path.display().to_string(),
-        model_hash: t.model.model_hash(),
+        samples,
+        test_accuracy: r.test_accuracy,
+        cv_accuracy: r.cv_accuracy,
+        confusion: r.confusion,
+        c: r.c,
+        gamma: r.gamma,
+        model_path: path.display().to_string(),
+        model_hash: hash,
+        picked_accuracy: r.picked_accuracy,
+        dataset: dataset.to_string(),
+        trained_at: note.map_or_else(|| "-".into(), |n| n.trained_at.clone()),
     }
 }
 
@@ -150,10 +192,19 @@ impl Services for RealServices {
         samples: u32,
         control: &RunControl,
         ask: &mut dataset::PickLabeller<'_>,
+        progress: &mut Progress<'_>,
     ) -> Result<(String, DatasetView), AppError> {
         let mut ds = self.ws.dataset(profile, None)?;
         let stop = AtomicBool::new(false);
-        let mut on_sample = |_: &dataset::SampleMeta| {
+        let dir = ds.dir().to_path_buf();
+        let mut done = PickProgress {
+            of: samples,
+            ..PickProgress::default()
+        };
+        let mut on_sample = |m: &dataset::SampleMeta| {
+            done.added += 1;
+            done.classes[m.count().min(2) as usize] += 1;
+            progress(done, read_sample(&dir, m));
             if control.is_stopped() {
                 stop.store(true, Ordering::SeqCst);
             }
@@ -180,6 +231,19 @@ impl Services for RealServices {
         let mut ds = self.ws.dataset(profile, None)?;
         let gone = capture::discard_last(&mut ds)?;
         Ok((gone.file, view(&ds)))
+    }
+
+    fn model_note(&self, profile: &Profile, hash: &str) -> Option<TrainView> {
+        let path = std::path::Path::new(&profile.estimator().model);
+        let n = TrainingNote::read(path, hash)?;
+        Some(note_view(
+            path,
+            hash.to_string(),
+            &n.report,
+            Some(&n),
+            n.samples,
+            &n.dataset,
+        ))
     }
 
     fn load_model(&self, profile: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, AppError> {
@@ -216,30 +280,59 @@ impl Services for RealServices {
         Ok(TaskLine::of(0, &outcome?))
     }
 
+    fn incomplete(&self, profile: &Profile) -> Vec<app::campaign::Incomplete> {
+        app::campaign::incomplete_records(&self.ws, profile)
+    }
+
     fn campaign(&self, rig: SharedRig, ctx: &CampaignCtx) -> Result<(), AppError> {
-        // The record holds the profile as it is now; the campaign runs with exactly that.
-        let profile = ctx.profile.get().edited(|r| {
-            r.campaign.trials = ctx.trials;
-            r.campaign.estimation = ctx.estimation;
-        })?;
-        let model = if ctx.estimation {
+        // A new record holds the profile as it is now; the campaign runs with exactly that. A
+        // resumed one runs with the profile it holds.
+        let before = match &ctx.resume {
+            Some(dir) => Some(records::open(dir)?),
+            None => None,
+        };
+        let profile = match &before {
+            Some(r) => r.profile.clone(),
+            None => ctx.profile.get().edited(|r| {
+                r.campaign.trials = ctx.trials;
+                r.campaign.estimation = ctx.estimation;
+                r.campaign.seed = ctx.seed;
+            })?,
+        };
+        let (trials, estimation) = (profile.campaign().trials, profile.campaign().estimation);
+        let model = if estimation {
             Some(ctx.model.get().ok_or(AppError::NoModel)?)
         } else {
             None
         };
-        let (dir, start) = app::campaign::new_record(
-            &self.ws,
-            &profile,
-            model.as_deref(),
-            rig.describe(),
-            None,
-            None,
-        );
+        let (dir, start) = match &ctx.resume {
+            Some(dir) => (dir.clone(), records::Start::Resume),
+            None => app::campaign::new_record(
+                &self.ws,
+                &profile,
+                model.as_deref(),
+                rig.describe(),
+                None,
+                None,
+            ),
+        };
         let _ = ctx.events.send(AppEvent::CampaignStarted {
             dir: dir.clone(),
-            trials: ctx.trials,
-            estimation: ctx.estimation,
+            trials,
+            estimation,
         });
+        if let Some(r) = &before {
+            let _ = ctx.events.send(AppEvent::CampaignResumed {
+                done: r.tasks.len() as u64,
+            });
+            for t in &r.tasks {
+                let _ = ctx.events.send(AppEvent::CampaignTask {
+                    index: t.index as u32,
+                    outcome: Box::new(t.outcome.clone()),
+                    wall_s: 0.0,
+                });
+            }
+        }
         let control = CampaignControl::new();
         {
             // Quit sets the runner's own stop flag before the rig tap refuses samples, so the
@@ -248,7 +341,13 @@ impl Services for RealServices {
             ctx.control.set_abort_hook(Some(Box::new(move || c.stop())));
         }
         let done = AtomicBool::new(false);
+        // Wall time run, paused time excluded (the relay below counts the pauses).
+        let paused = std::sync::Mutex::new(Duration::ZERO);
         let started = Instant::now();
+        let active_s = || {
+            let p = *crate::sync::lock(&paused);
+            started.elapsed().saturating_sub(p).as_secs_f64()
+        };
         let one = OneRig(rig);
         let factory = |/* one per worker */| one.factory();
         let factory: &RigFactory<'_> = &factory;
@@ -261,19 +360,31 @@ impl Services for RealServices {
         let result = std::thread::scope(|s| {
             // Relay the UI's pause and quit to the runner (stop-after-task is done in on_task).
             s.spawn(|| {
+                const TICK: Duration = Duration::from_millis(20);
+                let mut ticks = 0u32;
                 while !done.load(Ordering::SeqCst) {
-                    control.set_paused(ctx.control.is_paused());
+                    let is_paused = ctx.control.is_paused();
+                    control.set_paused(is_paused);
                     if ctx.control.is_aborted() {
                         control.stop();
                     }
-                    std::thread::sleep(Duration::from_millis(20));
+                    std::thread::sleep(TICK);
+                    if is_paused {
+                        *crate::sync::lock(&paused) += TICK;
+                    }
+                    ticks += 1;
+                    if ticks.is_multiple_of(50) {
+                        let _ = ctx.events.send(AppEvent::CampaignClock {
+                            active_s: active_s(),
+                        });
+                    }
                 }
             });
             let mut on_task = |rec: &TaskRecord| {
                 let _ = ctx.events.send(AppEvent::CampaignTask {
                     index: rec.index as u32,
                     outcome: Box::new(rec.outcome.clone()),
-                    wall_s: started.elapsed().as_secs_f64(),
+                    wall_s: active_s(),
                 });
                 if ctx.control.is_stopped() {
                     control.stop();
