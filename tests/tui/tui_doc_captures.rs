@@ -86,7 +86,7 @@ fn the_documented_screen_captures_are_the_snapshots() {
             };
             if shown != snapshot_screen(&text) {
                 stale.push(format!(
-                    "{}:{line}: differs from {snap} (paste the snapshot's screen lines)",
+                    "{}:{line}: differs from {snap} (run `python3 docs/tools/refresh_captures.py`)",
                     doc.display()
                 ));
             }
