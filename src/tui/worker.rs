@@ -93,79 +93,125 @@ pub fn spawn_rig_worker(
         .spawn(move || rig_worker(sh, commands))
 }
 
+/// The rig worker's state between commands.
+struct RigWorker {
+    sh: Shared,
+    /// Shared with the count question of a picked capture, which waits on it for the answer.
+    commands: Arc<Mutex<Receiver<Command>>>,
+    /// `None` when it failed to open (every rig job then ends with that error).
+    rig: Option<SharedRig>,
+    /// A real sensor link streams continuously (reading it paces the loop); a simulated one
+    /// is polled slowly while idle so that idling costs next to nothing.
+    stream_idle: bool,
+    /// Single picks so far, for their seeds.
+    tries: u64,
+}
+
 fn rig_worker(sh: Shared, commands: Receiver<Command>) {
-    // Shared with the count question of a picked capture, which waits on it for the answer.
-    let commands = Arc::new(Mutex::new(commands));
-    let profile = sh.profile.get();
-    let send = |ev: AppEvent| {
-        let _ = sh.events.send(ev);
-    };
-    match shown(guarded("loading the dataset", || {
-        sh.services.dataset(&profile)
-    })) {
-        Ok(d) => send(AppEvent::Dataset(d)),
-        Err(e) => send(AppEvent::JobEnded {
-            job: Job::Capture,
-            error: Some(e),
-        }),
-    }
-    match shown(guarded("loading the model", || {
-        sh.services.load_model(&profile)
-    })) {
-        Ok(Some(m)) => {
-            send(AppEvent::Notice(format!("model {} loaded", m.model_hash())));
-            sh.model.set(m);
-        }
-        Ok(None) => {}
-        Err(e) => send(AppEvent::Notice(format!("no model yet: {e}"))),
-    }
-    let rig = match shown(guarded("opening the rig", || {
-        sh.services.open_rig(&profile)
-    })) {
-        Ok(r) => {
-            send(AppEvent::RigReady {
-                describe: r.describe(),
-            });
-            Some(SharedRig::new(TappedRig::new(
-                r,
-                sh.events.clone(),
-                sh.control.clone(),
-            )))
-        }
-        Err(e) => {
-            send(AppEvent::JobEnded {
-                job: Job::Rig,
-                error: Some(e),
-            });
-            None
-        }
-    };
-    // A real sensor link streams continuously (reading it paces the loop); a simulated one
-    // is polled slowly while idle so that idling costs next to nothing.
-    let stream_idle = profile.rig().kind == crate::profile::RigKind::Cobotta;
-    send(AppEvent::Phase("idle".into()));
-    let mut tries = 0u64;
+    let mut w = RigWorker::start(sh, commands);
     loop {
-        let timeout = if stream_idle {
+        let timeout = if w.stream_idle {
             Duration::ZERO
         } else {
             IDLE_POLL
         };
-        let next = crate::sync::lock(&commands).recv_timeout(timeout);
+        let next = crate::sync::lock(&w.commands).recv_timeout(timeout);
         let cmd = match next {
             Ok(c) => c,
             Err(RecvTimeoutError::Timeout) => {
-                if let Some(r) = rig.as_ref() {
-                    idle_sample(&mut r.lock(), &sh);
+                if let Some(r) = w.rig.as_ref() {
+                    idle_sample(&mut r.lock(), &w.sh);
                 }
                 continue;
             }
             Err(RecvTimeoutError::Disconnected) => Command::Shutdown,
         };
+        if cmd == Command::Shutdown {
+            break;
+        }
+        w.handle(cmd);
+        if w.sh.control.is_aborted() {
+            break;
+        }
+    }
+    w.shut_down();
+}
+
+impl RigWorker {
+    fn send(&self, ev: AppEvent) {
+        let _ = self.sh.events.send(ev);
+    }
+
+    /// Start-up: report the dataset and the model, open the rig (each failure is reported and
+    /// the worker goes on without it).
+    fn start(sh: Shared, commands: Receiver<Command>) -> RigWorker {
+        let profile = sh.profile.get();
+        let send = |ev: AppEvent| {
+            let _ = sh.events.send(ev);
+        };
+        match shown(guarded("loading the dataset", || {
+            sh.services.dataset(&profile)
+        })) {
+            Ok(d) => send(AppEvent::Dataset(d)),
+            Err(e) => send(AppEvent::JobEnded {
+                job: Job::Capture,
+                error: Some(e),
+            }),
+        }
+        match shown(guarded("loading the model", || {
+            sh.services.load_model(&profile)
+        })) {
+            Ok(Some(m)) => {
+                let hash = m.model_hash();
+                send(AppEvent::Notice(format!("model {hash} loaded")));
+                let note = sh.services.model_note(&profile, &hash);
+                send(AppEvent::ModelLoaded { hash, note });
+                sh.model.set(m);
+            }
+            Ok(None) => {}
+            Err(e) => send(AppEvent::Notice(format!("no model yet: {e}"))),
+        }
+        let rig = match shown(guarded("opening the rig", || {
+            sh.services.open_rig(&profile)
+        })) {
+            Ok(r) => {
+                send(AppEvent::RigReady {
+                    describe: r.describe(),
+                });
+                Some(SharedRig::new(TappedRig::new(
+                    r,
+                    sh.events.clone(),
+                    sh.control.clone(),
+                )))
+            }
+            Err(e) => {
+                send(AppEvent::JobEnded {
+                    job: Job::Rig,
+                    error: Some(e),
+                });
+                None
+            }
+        };
+        send(AppEvent::Incomplete(sh.services.incomplete(&profile)));
+        send(AppEvent::Phase("idle".into()));
+        RigWorker {
+            stream_idle: profile.rig().kind == crate::profile::RigKind::Cobotta,
+            sh,
+            commands: Arc::new(Mutex::new(commands)),
+            rig,
+            tries: 0,
+        }
+    }
+
+    /// One command, run to its end.
+    fn handle(&mut self, cmd: Command) {
+        let sh = &self.sh;
+        let rig = self.rig.as_ref();
+        let p = sh.profile.get();
         match cmd {
-            Command::Shutdown => break,
-            // The file-jobs thread's; never routed here.
-            Command::Train
+            // Handled by the loop; the file-jobs thread's commands are never routed here.
+            Command::Shutdown
+            | Command::Train
             | Command::RollbackModel
             | Command::TrainFromCampaign
             | Command::SaveProfile { .. }
@@ -174,91 +220,80 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
             // they run.
             Command::PickCount(_) | Command::BinAnswer(_) => {}
             Command::CapturePicks { samples } => {
-                let p = sh.profile.get();
-                let mut ask = || ask_count(&sh, &commands);
+                let mut ask = || ask_count(sh, &self.commands);
+                let events = sh.events.clone();
+                let mut progress = move |p, c: Option<_>| {
+                    let _ = events.send(AppEvent::PickProgress(p));
+                    if let Some(c) = c {
+                        let _ = events.send(AppEvent::Captured(c));
+                    }
+                };
                 rig_job(
-                    &sh,
-                    rig.as_ref(),
+                    sh,
+                    rig,
                     Job::Capture,
                     Some("capture: blind picks".into()),
                     |h| {
-                        sh.services
-                            .capture_picks(h, &p, samples, &sh.control, &mut ask)
+                        sh.services.capture_picks(
+                            h,
+                            &p,
+                            samples,
+                            &sh.control,
+                            &mut ask,
+                            &mut progress,
+                        )
                     },
                     |(msg, d)| {
-                        send(AppEvent::Notice(msg));
-                        send(AppEvent::Dataset(d));
+                        self.send(AppEvent::Notice(msg));
+                        self.send(AppEvent::Dataset(d));
                     },
                 );
             }
-            Command::DiscardLast | Command::UndoDiscard => {
-                let p = sh.profile.get();
-                let undo = cmd == Command::UndoDiscard;
-                let r = shown(guarded("discarding", || {
-                    if undo {
-                        sh.services.undo_discard(&p)
-                    } else {
-                        sh.services.discard_last(&p)
-                    }
-                }));
-                let error = match r {
-                    Ok((id, d)) => {
-                        send(AppEvent::Notice(if undo {
-                            id
-                        } else {
-                            format!("discarded {id}")
-                        }));
-                        send(AppEvent::Dataset(d));
-                        None
-                    }
-                    Err(e) => Some(e),
-                };
-                send(AppEvent::JobEnded {
-                    job: Job::Discard,
-                    error,
-                });
-            }
-            Command::Capture { count, pose } => {
-                let p = sh.profile.get();
-                rig_job(
-                    &sh,
-                    rig.as_ref(),
-                    Job::Capture,
-                    Some(format!("capture: {count} bolt(s)")),
-                    |h| sh.services.capture(h, &p, count, pose),
-                    |(c, d)| {
-                        send(AppEvent::Captured(c));
-                        send(AppEvent::Dataset(d));
-                    },
-                );
-            }
+            Command::DiscardLast => self.discard(&p, false),
+            Command::UndoDiscard => self.discard(&p, true),
+            Command::Capture { count, pose } => rig_job(
+                sh,
+                rig,
+                Job::Capture,
+                Some(format!("capture: {count} bolt(s)")),
+                |h| sh.services.capture(h, &p, count, pose),
+                |(c, d)| {
+                    self.send(AppEvent::Captured(c));
+                    self.send(AppEvent::Dataset(d));
+                },
+            ),
             Command::TryPick => {
-                tries += 1;
-                let p = sh.profile.get();
-                let seed = crate::rng::Rng::derive(p.campaign().seed ^ TRY_SALT, tries);
+                self.tries += 1;
+                let seed = crate::rng::Rng::derive(p.campaign().seed ^ TRY_SALT, self.tries);
                 rig_job(
-                    &sh,
-                    rig.as_ref(),
+                    sh,
+                    rig,
                     Job::Try,
                     None,
                     |h| {
                         sh.services
                             .try_pick(h, &p, sh.model.get(), seed, &sh.control, &sh.events)
                     },
-                    |line| send(AppEvent::Tried(line)),
+                    |line| self.send(AppEvent::Tried(line)),
                 );
             }
-            Command::StartCampaign { trials, estimation } => {
-                let ask_bin =
-                    (sh.profile.get().rig().kind != crate::profile::RigKind::Sim).then(|| {
-                        let (sh, commands) = (sh.clone(), commands.clone());
-                        Arc::new(move |task: u64, pipeline: u32| {
-                            ask_bin(&sh, &commands, task, pipeline)
-                        }) as Arc<super::services::BinAsker>
-                    });
+            Command::StartCampaign {
+                trials,
+                estimation,
+                seed,
+                resume,
+            } => {
+                let ask_bin = (p.rig().kind != crate::profile::RigKind::Sim).then(|| {
+                    let (sh, commands) = (sh.clone(), self.commands.clone());
+                    Arc::new(move |task: u64, pipeline: u32| {
+                        ask_bin(&sh, &commands, task, pipeline)
+                    }) as Arc<super::services::BinAsker>
+                });
                 let ctx = CampaignCtx {
                     trials,
                     estimation,
+                    seed,
+                    resume,
                     profile: sh.profile.clone(),
                     model: sh.model.clone(),
                     control: sh.control.clone(),
@@ -266,31 +301,61 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
                     ask_bin,
                 };
                 rig_job(
-                    &sh,
-                    rig.as_ref(),
+                    sh,
+                    rig,
                     Job::Campaign,
                     None,
                     |h| sh.services.campaign(h.clone(), &ctx),
                     |()| {},
                 );
+                self.send(AppEvent::Incomplete(sh.services.incomplete(&p)));
             }
         }
-        if sh.control.is_aborted() {
-            break;
-        }
     }
-    if let Some(mut r) = rig {
-        r.lock().flush();
-        // Halt first so the arm stops even if the orderly shutdown fails.
-        if let Err(e) = r.halt() {
-            tracing::warn!("halt on quit: {e}");
-        }
-        if let Err(e) = r.shutdown() {
-            tracing::warn!("shutdown on quit: {e}");
-        }
+
+    /// Discard the newest sample, or with `undo` put the last discarded one back.
+    fn discard(&self, p: &Profile, undo: bool) {
+        let s = &self.sh.services;
+        let r = shown(guarded("discarding", || {
+            if undo {
+                s.undo_discard(p)
+            } else {
+                s.discard_last(p)
+            }
+        }));
+        let error = match r {
+            Ok((id, d)) => {
+                self.send(AppEvent::Notice(if undo {
+                    id
+                } else {
+                    format!("discarded {id}")
+                }));
+                self.send(AppEvent::Dataset(d));
+                None
+            }
+            Err(e) => Some(e),
+        };
+        self.send(AppEvent::JobEnded {
+            job: Job::Discard,
+            error,
+        });
     }
-    tracing::info!("rig worker stopped");
-    send(AppEvent::WorkerStopped);
+
+    /// Shut-down: flush, halt, shut the rig down, then say so.
+    fn shut_down(self) {
+        if let Some(mut r) = self.rig {
+            r.lock().flush();
+            // Halt first so the arm stops even if the orderly shutdown fails.
+            if let Err(e) = r.halt() {
+                tracing::warn!("halt on quit: {e}");
+            }
+            if let Err(e) = r.shutdown() {
+                tracing::warn!("shutdown on quit: {e}");
+            }
+        }
+        tracing::info!("rig worker stopped");
+        let _ = self.sh.events.send(AppEvent::WorkerStopped);
+    }
 }
 
 /// Ask the UI for the technician's count and wait for the answer on the rig worker's own
@@ -488,7 +553,10 @@ pub fn spawn_trainer<T: Into<TrainRequest> + Send + 'static>(
                     TrainRequest::Rollback => {
                         let r = guarded("rolling back", || sh.services.rollback_model(&p));
                         let r = r.map(|(msg, model)| {
+                            let hash = model.model_hash();
+                            let note = sh.services.model_note(&p, &hash);
                             sh.model.set(model);
+                            let _ = sh.events.send(AppEvent::ModelLoaded { hash, note });
                             let _ = sh.events.send(AppEvent::Notice(msg));
                         });
                         let _ = sh.events.send(AppEvent::JobEnded {

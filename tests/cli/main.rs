@@ -11,6 +11,7 @@ mod cli_profiles;
 mod compare_cli;
 mod dataset_manifest;
 mod discard_undo;
+mod docs;
 mod estimate_dataset;
 mod estimate_model;
 mod model_files;

@@ -97,11 +97,17 @@ fn a_sample_reading_1e160_is_refused_by_name_and_the_old_model_is_untouched() {
     );
     assert_eq!(std::fs::read(&model).unwrap(), before, "the model changed");
     assert!(history(&model).is_empty(), "{:?}", history(&model));
-    let left: Vec<_> = std::fs::read_dir(model.parent().unwrap())
+    let mut left: Vec<_> = std::fs::read_dir(model.parent().unwrap())
         .unwrap()
         .map(|e| e.unwrap().file_name())
         .collect();
-    assert_eq!(left, ["m.model.json"], "a temporary file was left");
+    left.sort();
+    // The model and its training note; no temporary file.
+    assert_eq!(
+        left,
+        ["m.model.json", "m.model.train.json"],
+        "a temporary file was left"
+    );
 }
 
 #[test]
