@@ -1,9 +1,12 @@
 //! Per-pane state. Drawing reads these; only `update` and `apply_event` write them.
 
 use super::binmap::BinMap;
-use super::view::{CapturedView, DatasetView, TaskLine, TrainView};
+use super::view::{CapturedView, DatasetView, PickProgress, TaskLine, TrainView};
+use crate::app::campaign::Incomplete;
 use crate::campaign::Tally;
 use crate::pose::Pose;
+use crate::profile::Profile;
+use crate::profile::tunables::{Tunable, tunables};
 use crate::rig::{GraspPose, LinkHealth};
 use crate::sensor::Sample;
 use std::collections::VecDeque;
@@ -35,13 +38,34 @@ pub struct LiveState {
 
 #[derive(Debug, Clone, Default)]
 pub struct GainsState {
-    /// Index into `Gain::ALL`.
+    /// The tunable keys of the profile (gains first, then by section).
+    pub keys: Vec<Tunable>,
+    /// Each key's value when the TUI started: the centre of its soft band.
+    pub reference: Vec<f64>,
+    /// Each key's validated range, as `validate()` words it (refreshed after every change).
+    pub rules: Vec<Option<String>>,
+    /// Index into `keys`.
     pub selected: usize,
     /// Why the last edit was refused.
     pub refusal: Option<String>,
     /// Edits not yet saved to a file.
     pub unsaved: bool,
     pub saved_to: Option<PathBuf>,
+}
+
+impl GainsState {
+    pub fn of(p: &Profile) -> GainsState {
+        let keys = tunables(p);
+        GainsState {
+            reference: keys
+                .iter()
+                .map(|t| p.number(&t.key).unwrap_or(0.0))
+                .collect(),
+            rules: keys.iter().map(|t| p.rule_of(&t.key)).collect(),
+            keys,
+            ..GainsState::default()
+        }
+    }
 }
 
 #[derive(Debug, Clone, Default)]
@@ -53,6 +77,10 @@ pub struct CaptureState {
     pub busy: bool,
     /// Trace channel shown (index into the six channels); default t21.
     pub channel: usize,
+    /// The class and pose Space captures next (`None`: the plan's next cell).
+    pub choice: Option<(u32, Option<GraspPose>)>,
+    /// The running (or last) capture from blind picks.
+    pub picks: Option<PickProgress>,
 }
 
 impl CaptureState {
@@ -63,6 +91,19 @@ impl CaptureState {
             .iter()
             .find(|r| !r.done())
             .map(|r| (r.count, r.pose))
+    }
+
+    /// The plan holds all the samples it wants of this class (and pose, for one bolt), or has
+    /// no cell for it.
+    pub fn cell_full(&self, count: u32, pose: Option<GraspPose>) -> bool {
+        let Some(ds) = self.dataset.as_ref() else {
+            return false;
+        };
+        let mut cells = ds
+            .rows
+            .iter()
+            .filter(|r| r.count == count && (count != 1 || pose.is_none() || r.pose == pose));
+        cells.all(|r| r.done())
     }
 
     pub fn progress(&self) -> (u32, u32) {
@@ -82,6 +123,8 @@ pub struct TrainState {
     pub error: Option<String>,
     /// Training runs finished in this session.
     pub runs: u32,
+    /// The hash of the model in use (loaded at start-up or trained since).
+    pub loaded: Option<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -115,6 +158,18 @@ pub struct CampaignState {
     /// (task, attempt) of the newest move-and-stop without ground truth (a real rig's), for the
     /// technician to label.
     pub unlabelled: Option<(u64, u32)>,
+    /// The seed of the next new campaign.
+    pub seed: u64,
+    /// This profile's incomplete records, and the one `s` resumes (`None`: a new campaign).
+    pub incomplete: Vec<Incomplete>,
+    pub resume: Option<usize>,
+    /// Tasks the record held before this run (a resume): they do not count for the ETA.
+    pub resumed: u64,
+    /// Seconds run, paused time excluded, as the worker last said.
+    pub active_s: f64,
+    /// Rig seconds of the tasks finished in this run, and of the task in flight so far.
+    pub sim_done_s: f64,
+    pub inflight_sim_s: f64,
 }
 
 impl CampaignState {
@@ -129,7 +184,38 @@ impl CampaignState {
             log: VecDeque::new(),
             wall_s: 0.0,
             unlabelled: None,
+            seed: 0,
+            incomplete: Vec::new(),
+            resume: None,
+            resumed: 0,
+            active_s: 0.0,
+            sim_done_s: 0.0,
+            inflight_sim_s: 0.0,
         }
+    }
+
+    /// The record `s` resumes, if one is chosen.
+    pub fn resuming(&self) -> Option<&Incomplete> {
+        self.resume.and_then(|i| self.incomplete.get(i))
+    }
+
+    /// Wall seconds left, paused time excluded: the rig time the remaining tasks need (the mean
+    /// of this run's finished tasks, or before the first ends, the task in flight so far: then
+    /// it is a lower bound, the `bool`) at the rate wall time has followed rig time so far.
+    pub fn eta(&self) -> Option<(f64, bool)> {
+        let done = self.tally.tasks().saturating_sub(self.resumed);
+        let sim = self.sim_done_s + self.inflight_sim_s;
+        if !self.active() || sim <= 0.0 || self.active_s <= 0.0 {
+            return None;
+        }
+        let per_task = if done > 0 {
+            self.sim_done_s / done as f64
+        } else {
+            self.inflight_sim_s
+        };
+        let left = u64::from(self.total).saturating_sub(self.tally.tasks()) as f64;
+        let remaining = (left * per_task - self.inflight_sim_s).max(0.0);
+        Some((remaining * self.active_s / sim, done == 0))
     }
 
     pub fn active(&self) -> bool {
@@ -140,13 +226,6 @@ impl CampaignState {
                 | CampaignPhase::Paused
                 | CampaignPhase::Stopping
         )
-    }
-
-    /// Wall-clock seconds left, from the mean wall time per finished task.
-    pub fn eta_s(&self) -> Option<f64> {
-        let done = self.tally.tasks() as u32;
-        (done > 0 && self.active())
-            .then(|| self.wall_s / done as f64 * self.total.saturating_sub(done) as f64)
     }
 
     pub fn push_log(&mut self, line: String) {
