@@ -27,6 +27,7 @@ pub mod control;
 pub mod counting;
 pub mod dataset;
 pub mod estimate;
+pub mod fsio;
 pub mod grasp;
 pub mod hashing;
 pub mod hw;

@@ -56,8 +56,8 @@ pub enum AppError {
         task: u64,
         attempt: u32,
     },
-    #[error("{path}: {reason}")]
-    Io { path: String, reason: String },
+    #[error(transparent)]
+    File(#[from] crate::fsio::FileError),
     /// The front-end offers no such job (a test double, or a rig that cannot do it).
     #[error("{0} is not available here")]
     Unavailable(&'static str),
@@ -68,10 +68,7 @@ pub enum AppError {
 
 impl AppError {
     pub(crate) fn io(path: &Path, e: std::io::Error) -> AppError {
-        AppError::Io {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        }
+        AppError::File(crate::fsio::FileError::new(path, e))
     }
 }
 

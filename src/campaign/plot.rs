@@ -63,6 +63,7 @@ fn histogram(o: &mut String, tasks: &[TaskRecord]) {
     let max_t = tasks
         .iter()
         .map(|t| t.outcome.time_s)
+        .filter(|t| t.is_finite())
         .fold(0.0_f64, f64::max)
         .max(1.0);
     let bw = bin_width(max_t);
@@ -70,6 +71,7 @@ fn histogram(o: &mut String, tasks: &[TaskRecord]) {
     let mut ok = vec![0u32; nb];
     let mut bad = vec![0u32; nb];
     for t in tasks {
+        // `as usize` saturates (NaN and negatives to 0), so any stored time lands in a bin.
         let b = ((t.outcome.time_s / bw).floor() as usize).min(nb - 1);
         if t.outcome.success() == Some(true) {
             ok[b] += 1;
@@ -211,11 +213,34 @@ fn y_ends(o: &mut String, x0: f64, y0: f64, ph: f64, top: &str, bottom: &str) {
     );
 }
 
+/// A round bin width giving at most 30 bins up to `max` (at most 31 however large the finite
+/// `max`: a task time of 1e300 s draws 1e299 s bins, not 1e300 of them).
 fn bin_width(max: f64) -> f64 {
-    [0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0]
+    [0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0]
         .into_iter()
         .find(|w| max / w <= 30.0)
-        .unwrap_or(100.0)
+        .unwrap_or_else(|| {
+            let step = 10f64.powf((max / 30.0).log10().floor());
+            [1.0, 2.0, 5.0, 10.0]
+                .into_iter()
+                .map(|k| k * step)
+                .find(|w| max / w <= 30.0)
+                .unwrap_or(10.0 * step)
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn bin_widths_keep_the_bins_few_for_any_finite_time() {
+        for max in [1.0, 29.0, 1500.0, 3001.0, 1e15, 1e300, f64::MAX] {
+            let w = super::bin_width(max);
+            assert!(w > 0.0 && w.is_finite(), "{max}");
+            assert!((max / w).floor() <= 30.0, "{max}: {w}");
+        }
+        assert_eq!(super::bin_width(29.0), 1.0);
+        assert_eq!(super::bin_width(3001.0), 200.0);
+    }
 }
 
 fn esc(s: &str) -> String {

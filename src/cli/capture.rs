@@ -43,6 +43,8 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         None => None,
     };
     let mut ds = Workspace::default().dataset(&profile, args.dataset.as_deref())?;
+    // Refused now, before any rig time is spent, if another process writes the dataset.
+    ds.lock("capture")?;
     eprintln!(
         "dataset {} ({} samples; paper plan {}/{})",
         ds.dir().display(),

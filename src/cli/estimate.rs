@@ -22,8 +22,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if let Some(p) = &args.profile {
         model.check_compatible(&super::load_profile(p)?)?;
     }
-    let text = std::fs::read_to_string(&args.trace)
-        .with_context(|| format!("reading {}", args.trace.display()))?;
+    let text = ffpick::fsio::read_text(&args.trace, ffpick::fsio::FileKind::Trace)?;
     // Dataset sample files name their object; a mismatch is a wrong model, not a prediction.
     if let Some(obj) = text
         .lines()

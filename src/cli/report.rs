@@ -7,7 +7,7 @@ use ffpick::campaign::plot;
 use ffpick::pipeline::{CLOSE_TRACE_EVERY, Phase};
 use ffpick::records;
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Debug, clap::Args)]
@@ -88,6 +88,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             rec.tasks.len()
         );
         let close_dt_s = CLOSE_TRACE_EVERY as f64 * rec.profile.period_s();
+        refuse_record_file(&args.dir, path)?;
         std::fs::write(path, plot::report_svg(&title, &rec.tasks, &s, close_dt_s))
             .with_context(|| format!("write {}", path.display()))?;
         if !args.json {
@@ -95,4 +96,20 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `--svg` may not name one of the record's own files (`report --svg R/tasks.jsonl` would
+/// replace the tasks with a picture): inside the record folder only a new or `.svg` file.
+fn refuse_record_file(record: &Path, svg: &Path) -> anyhow::Result<()> {
+    let is_svg = svg.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    let (Ok(dir), Ok(target)) = (record.canonicalize(), svg.canonicalize()) else {
+        return Ok(()); // a new file (or an unreadable record, refused by `open` already)
+    };
+    anyhow::ensure!(
+        is_svg || !target.starts_with(&dir),
+        "--svg {} is a file of the campaign record {}; not overwriting it (name a new .svg file)",
+        svg.display(),
+        record.display()
+    );
+    Ok(())
 }

@@ -10,11 +10,15 @@ impl Dataset {
     /// rename, so a crash leaves the old or the new manifest) and move its file to
     /// `discarded/` (never overwriting an earlier discard). `None` if the dataset is empty.
     pub fn discard_last(&mut self) -> Result<Option<SampleMeta>, DatasetError> {
+        if self.entries.is_empty() {
+            return Ok(None);
+        }
+        self.lock("discard")?;
         let Some(last) = self.entries.last().cloned() else {
             return Ok(None);
         };
         let manifest = self.dir.join(MANIFEST);
-        let text = std::fs::read_to_string(&manifest).map_err(io_err(&manifest))?;
+        let text = crate::fsio::read_text(&manifest, crate::fsio::FileKind::DatasetManifest)?;
         let mut lines: Vec<&str> = text.lines().collect();
         // Drop everything from the last line that names the file (a torn tail goes with it).
         let at = lines
@@ -29,17 +33,10 @@ impl Dataset {
         let tmp = self.dir.join(format!(".{MANIFEST}.tmp"));
         std::fs::write(&tmp, out).map_err(io_err(&tmp))?;
         std::fs::rename(&tmp, &manifest).map_err(io_err(&manifest))?;
-        let bin = self.dir.join(DISCARDED_DIR);
-        std::fs::create_dir_all(&bin).map_err(io_err(&bin))?;
-        let mut to = bin.join(&last.file);
-        let mut k = 1;
-        while to.exists() {
-            to = bin.join(format!("{}.{k}", last.file));
-            k += 1;
-        }
-        let from = self.dir.join(&last.file);
-        std::fs::rename(&from, &to).map_err(io_err(&from))?;
+        self.move_to_discarded(&last.file)?;
+        let lock = self.lock.take();
         *self = Dataset::read(&self.name, self.dir.clone())?;
+        self.lock = lock;
         Ok(Some(last))
     }
 }

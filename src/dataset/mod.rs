@@ -5,10 +5,12 @@
 //! crash-tolerant: the sample file is written to a temporary name, synced and renamed, then its
 //! manifest line is appended and synced. A sample belongs to the dataset once its manifest line
 //! is complete; a capture killed at any point leaves a dataset that loads (a torn last manifest
-//! line is skipped and trimmed before the next append; an orphan sample file is ignored).
+//! line is skipped and trimmed before the next append; an orphan sample file is ignored, and moved
+//! to `discarded/` by the next writer). One writer at a time ([`Dataset::lock`], in `guard`).
 
 mod capture;
 mod discard;
+mod guard;
 mod plan;
 mod sample_file;
 mod teach;
@@ -23,6 +25,7 @@ pub use teach::{
     campaign_key, capture_from_picks,
 };
 
+use crate::fsio::{self, FileError, FileKind};
 use crate::profile::Profile;
 use crate::rig::GraspPose;
 use crate::trace::Trace;
@@ -35,14 +38,17 @@ use std::path::{Path, PathBuf};
 pub const DATASETS_DIR: &str = "recordings/datasets";
 pub const MANIFEST: &str = "manifest.jsonl";
 /// Largest sample file read, bytes (a 10 s window at 2 kHz is about 1.5 MB of CSV).
-pub const MAX_SAMPLE_BYTES: u64 = 16 << 20;
+pub const MAX_SAMPLE_BYTES: u64 = FileKind::Sample.limit();
 /// Largest manifest read, bytes (a million samples' lines).
-pub const MAX_MANIFEST_BYTES: u64 = 256 << 20;
+pub const MAX_MANIFEST_BYTES: u64 = FileKind::DatasetManifest.limit();
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DatasetError {
-    #[error("{path}: {reason}")]
-    Io { path: String, reason: String },
+    #[error(transparent)]
+    File(#[from] crate::fsio::FileError),
+    /// Another process writes the dataset.
+    #[error(transparent)]
+    Locked(#[from] crate::fsio::LockError),
     #[error(
         "dataset {name:?} not found in {root} (capture one with `ffpick capture --dataset {name}`)"
     )]
@@ -51,13 +57,6 @@ pub enum DatasetError {
     BadName(String),
     #[error("count {0} is not a class (0, 1 or 2)")]
     BadCount(u32),
-    #[error("{path}: {size} bytes is more than the {max} a {what} may have")]
-    TooBig {
-        path: String,
-        what: &'static str,
-        size: u64,
-        max: u64,
-    },
     /// A listed sample that cannot be used as it is; training refuses the dataset.
     #[error(
         "dataset {dataset}: sample {file}: {reason}; fix or remove the sample (nothing was changed)"
@@ -80,31 +79,9 @@ pub fn plain_file_name(name: &str) -> bool {
         && name != MANIFEST
 }
 
-/// Read at most `max` bytes of a regular file (not a device, FIFO or symlink).
-fn read_bounded(path: &Path, what: &'static str, max: u64) -> Result<Vec<u8>, DatasetError> {
-    use std::io::Read;
-    let meta = std::fs::symlink_metadata(path).map_err(io_err(path))?;
-    if !meta.file_type().is_file() {
-        return Err(DatasetError::Io {
-            path: path.display().to_string(),
-            reason: format!("the {what} is not a regular file"),
-        });
-    }
-    let f = File::open(path).map_err(io_err(path))?;
-    let mut bytes = Vec::new();
-    // `take` bounds it even if the file grows while it is read.
-    f.take(max + 1)
-        .read_to_end(&mut bytes)
-        .map_err(io_err(path))?;
-    if bytes.len() as u64 > max {
-        return Err(DatasetError::TooBig {
-            path: path.display().to_string(),
-            what,
-            size: meta.len().max(bytes.len() as u64),
-            max,
-        });
-    }
-    Ok(bytes)
+/// Read at most `max` bytes of a regular file (links followed; not a device, FIFO or folder).
+fn read_bounded(path: &Path, kind: FileKind) -> Result<Vec<u8>, DatasetError> {
+    Ok(fsio::read(path, kind)?)
 }
 
 /// Labels of one sample (paper §III-E.3 plus provenance).
@@ -201,13 +178,12 @@ pub struct Dataset {
     /// Manifest lines that did not parse, for `load`'s report.
     bad_lines: Vec<String>,
     next_index: u32,
+    /// The write lock, once taken ([`Dataset::lock`]); shared by clones of this value.
+    lock: Option<std::sync::Arc<fsio::Lock>>,
 }
 
 fn io_err(path: &Path) -> impl Fn(std::io::Error) -> DatasetError + '_ {
-    move |e| DatasetError::Io {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    }
+    move |e| DatasetError::File(FileError::new(path, e))
 }
 
 impl Dataset {
@@ -249,7 +225,7 @@ impl Dataset {
 
     fn read(name: &str, dir: PathBuf) -> Result<Dataset, DatasetError> {
         let manifest = dir.join(MANIFEST);
-        let bytes = read_bounded(&manifest, "manifest", MAX_MANIFEST_BYTES)?;
+        let bytes = read_bounded(&manifest, FileKind::DatasetManifest)?;
         let valid_len = bytes.iter().rposition(|b| *b == b'\n').map_or(0, |p| p + 1);
         let torn = (bytes.len() - valid_len) as u64;
         if torn > 0 {
@@ -258,8 +234,9 @@ impl Dataset {
                 manifest.display()
             );
         }
-        let mut entries = Vec::new();
+        let mut entries: Vec<SampleMeta> = Vec::new();
         let mut bad_lines = Vec::new();
+        let mut seen = std::collections::HashMap::new();
         let text = String::from_utf8_lossy(&bytes[..valid_len]);
         for (i, line) in text.lines().enumerate() {
             if line.trim().is_empty() {
@@ -271,8 +248,20 @@ impl Dataset {
                     i + 1,
                     m.file
                 )),
-                Ok(m) => entries.push(m),
-                Err(e) => bad_lines.push(format!("{MANIFEST} line {}: {e}", i + 1)),
+                Ok(m) => match seen.insert(m.file.clone(), i + 1) {
+                    // A sample listed twice would be trained into both the train and test split.
+                    Some(first) => bad_lines.push(format!(
+                        "{MANIFEST} line {}: {} is listed again (first on line {first})",
+                        i + 1,
+                        m.file
+                    )),
+                    None => entries.push(m),
+                },
+                Err(e) => bad_lines.push(format!(
+                    "{MANIFEST} line {}: {}",
+                    i + 1,
+                    fsio::quote(&e.to_string())
+                )),
             }
         }
         // Number past everything on disk, so an orphan file is never overwritten.
@@ -296,6 +285,7 @@ impl Dataset {
             torn,
             bad_lines,
             next_index,
+            lock: None,
         })
     }
 
@@ -330,6 +320,7 @@ impl Dataset {
         if labels.count > 2 {
             return Err(DatasetError::BadCount(labels.count));
         }
+        self.lock("write")?;
         let pose = labels.pose.map(|p| format!("-p{p}")).unwrap_or_default();
         let file = format!("{:04}-c{}{pose}.csv", self.next_index, labels.count);
         let path = self.dir.join(&file);
@@ -356,10 +347,8 @@ impl Dataset {
             f.set_len(self.valid_len).map_err(io_err(&manifest))?;
             self.torn = 0;
         }
-        let mut line = serde_json::to_string(&meta).map_err(|e| DatasetError::Io {
-            path: manifest.display().to_string(),
-            reason: e.to_string(),
-        })?;
+        let mut line = serde_json::to_string(&meta)
+            .map_err(|e| io_err(&manifest)(std::io::Error::other(e)))?;
         line.push('\n');
         use std::io::{Seek, SeekFrom};
         f.seek(SeekFrom::Start(self.valid_len))
@@ -386,7 +375,7 @@ impl Dataset {
         let mut out = Vec::with_capacity(self.entries.len());
         for m in &self.entries {
             let path = self.dir.join(&m.file);
-            let text = match read_bounded(&path, "sample file", MAX_SAMPLE_BYTES).and_then(|b| {
+            let text = match read_bounded(&path, FileKind::Sample).and_then(|b| {
                 String::from_utf8(b).map_err(|e| io_err(&path)(std::io::Error::other(e)))
             }) {
                 Ok(t) => t,
@@ -451,7 +440,7 @@ impl Dataset {
             return Err("not a plain file name inside the dataset folder".into());
         }
         // Bounded read of a regular file: a listed device or FIFO cannot grow memory.
-        let bytes = read_bounded(&self.dir.join(file), "sample", MAX_SAMPLE_BYTES)
+        let bytes = read_bounded(&self.dir.join(file), FileKind::Sample)
             .map_err(|e| e.to_string())?;
         String::from_utf8(bytes).map_err(|_| "not UTF-8 text".to_string())
     }

@@ -188,15 +188,31 @@ pub struct AddReport {
     pub other_count: u32,
 }
 
-/// Identifies a campaign record: the hash of its `manifest.json` (program version, seed, model,
-/// profile and start time), so the key survives moving or renaming the folder.
+/// Identifies a campaign record by its manifest's content (program version, seed, model,
+/// profile and start time) in one canonical form, so the key survives moving or renaming the
+/// folder and re-serialising the manifest (other spacing or key order).
 pub fn campaign_key(record: &Path) -> Result<String, DatasetError> {
+    Ok(keys(record)?.0)
+}
+
+/// The canonical key, and the key of the manifest's bytes that datasets made before it hold.
+fn keys(record: &Path) -> Result<(String, String), DatasetError> {
     let path = record.join(records::MANIFEST_FILE);
-    let bytes = std::fs::read(&path).map_err(|e| DatasetError::Io {
-        path: path.display().to_string(),
-        reason: e.to_string(),
+    let bytes = crate::fsio::read(&path, crate::fsio::FileKind::RecordManifest)?;
+    let manifest: records::Manifest = serde_json::from_slice(&bytes).map_err(|e| {
+        DatasetError::Invalid(format!(
+            "{}: {}",
+            path.display(),
+            crate::fsio::quote(&e.to_string())
+        ))
     })?;
-    Ok(crate::hashing::fnv1a_hex(&bytes))
+    let canonical = serde_json::to_string(&manifest).map_err(|e| {
+        DatasetError::Invalid(format!("{}: {e}", path.display()))
+    })?;
+    Ok((
+        format!("c{}", crate::hashing::fnv1a_hex(canonical.as_bytes())),
+        crate::hashing::fnv1a_hex(&bytes),
+    ))
 }
 
 /// Append every labelled move-and-stop of the campaign record at `record` to `ds`, as picked
@@ -215,8 +231,11 @@ pub fn add_counts_from_campaign(
     counts: &[u32],
 ) -> Result<AddReport, DatasetError> {
     let invalid = |e: records::RecordError| DatasetError::Invalid(e.to_string());
+    // Held for the whole add (and the dataset re-read under it), so two adds of one campaign
+    // cannot both see its attempts as new.
+    ds.lock("dataset add")?;
     let rec = records::open(record).map_err(invalid)?;
-    let key = campaign_key(record)?;
+    let (key, bytes_key) = keys(record)?;
     let technician = traces::read_labels(record).map_err(invalid)?;
     let object = &rec.profile.object().name;
     if let Some(m) = ds.entries().iter().find(|m| &m.labels.object != object) {
@@ -244,7 +263,8 @@ pub fn add_counts_from_campaign(
             for &repeat in repeats {
                 let r = if repeat { ":r" } else { "" };
                 let source = format!("campaign:{key}:task:{}:attempt:{attempt}{r}", task.index);
-                if have.contains(&source) {
+                let legacy = format!("campaign:{bytes_key}:task:{}:attempt:{attempt}{r}", task.index);
+                if have.contains(&source) || have.contains(&legacy) {
                     report.already += 1;
                     continue;
                 }

@@ -42,6 +42,8 @@ pub const MODEL_VERSION: u32 = 1;
 pub enum EstimateError {
     #[error("{path}: {reason}")]
     Io { path: String, reason: String },
+    #[error(transparent)]
+    File(#[from] crate::fsio::FileError),
     #[error("{path}: not a usable model file: {reason}")]
     Format { path: String, reason: String },
     /// The model was made for other features than the profile produces.

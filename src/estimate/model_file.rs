@@ -44,13 +44,10 @@ impl Model {
 
     pub fn load(path: impl AsRef<Path>) -> Result<Model, EstimateError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| EstimateError::Io {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        })?;
+        let text = crate::fsio::read_text(path, crate::fsio::FileKind::Model)?;
         let mut model = Model::from_json(&text).map_err(|reason| EstimateError::Format {
             path: path.display().to_string(),
-            reason,
+            reason: crate::fsio::quote(&reason),
         })?;
         model.source = Some(path.to_path_buf());
         Ok(model)

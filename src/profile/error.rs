@@ -4,8 +4,8 @@ use std::path::Path;
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ProfileError {
-    #[error("{file}: cannot read: {reason}")]
-    Io { file: String, reason: String },
+    #[error("{}: cannot read: {}", .0.path.display(), .0.source)]
+    Io(crate::fsio::FileError),
     /// Syntax errors, unknown keys, missing keys and wrong types (toml's message names the key).
     #[error("{file}:{line}:{column}: {message}")]
     Parse {

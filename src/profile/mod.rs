@@ -34,10 +34,8 @@ impl Profile {
     /// Read, parse and validate a profile file.
     pub fn load(path: impl AsRef<Path>) -> Result<Profile, ProfileError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| ProfileError::Io {
-            file: path.display().to_string(),
-            reason: e.to_string(),
-        })?;
+        let text = crate::fsio::read_text(path, crate::fsio::FileKind::Profile)
+            .map_err(ProfileError::Io)?;
         Self::from_toml(&text, path)
     }
 

@@ -17,6 +17,7 @@ pub use replay::{Mismatch, ReplayVerdict, compare_line, replay};
 
 use crate::campaign::{Summary, TaskRecord, TaskSink, summarize};
 use crate::clock::{unix_now, utc_timestamp};
+use crate::fsio::{self, FileKind};
 use crate::profile::{Profile, ProfileError};
 use serde::{Deserialize, Serialize};
 use std::fs::{File, OpenOptions};
@@ -32,8 +33,14 @@ pub const SUMMARY_FILE: &str = "summary.json";
 
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
+    #[error(transparent)]
+    File(#[from] crate::fsio::FileError),
+    /// A file that was read but does not hold what it should.
     #[error("{path}: {reason}")]
-    Io { path: String, reason: String },
+    Format { path: String, reason: String },
+    /// Another process writes the record.
+    #[error(transparent)]
+    Locked(#[from] crate::fsio::LockError),
     #[error("{path}:{line}: {reason}")]
     BadLine {
         path: String,
@@ -48,10 +55,15 @@ pub enum RecordError {
     Campaign(#[from] crate::campaign::CampaignError),
 }
 
-fn io(path: &Path, e: impl std::fmt::Display) -> RecordError {
-    RecordError::Io {
+fn io(path: &Path, e: std::io::Error) -> RecordError {
+    RecordError::File(crate::fsio::FileError::new(path, e))
+}
+
+/// A file read whole whose content is not what it should be (the reason cut to a sane length).
+fn bad(path: &Path, e: impl std::fmt::Display) -> RecordError {
+    RecordError::Format {
         path: path.display().to_string(),
-        reason: e.to_string(),
+        reason: crate::fsio::quote(&e.to_string()),
     }
 }
 
@@ -121,32 +133,89 @@ impl Record {
     }
 }
 
-/// Create a new record folder (refusing one that already holds tasks).
+/// Create a new record folder, refusing one that already holds a campaign (or any other
+/// `manifest.json`: an unrelated file is never overwritten) or that another process writes.
 pub fn create(dir: &Path, profile: &Profile, manifest: &Manifest) -> Result<Writer, RecordError> {
-    if dir.join(TASKS_FILE).exists() {
+    std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+    let lock = fsio::Lock::try_acquire(dir, "campaign")?;
+    let mpath = dir.join(MANIFEST_FILE);
+    if dir.join(TASKS_FILE).exists() || mpath.exists() {
+        let ours = fsio::read_text(&mpath, FileKind::RecordManifest)
+            .is_ok_and(|t| serde_json::from_str::<Manifest>(&t).is_ok());
+        return Err(RecordError::Invalid(if ours {
+            format!(
+                "{} already holds a campaign; use --resume to carry it on",
+                dir.display()
+            )
+        } else {
+            format!(
+                "{} holds a {MANIFEST_FILE} that is not a campaign record's; not overwriting it \
+                 (choose another --out)",
+                dir.display()
+            )
+        }));
+    }
+    fsio::remove_stale_tmp(dir);
+    write_atomic(&dir.join(PROFILE_FILE), profile.to_toml().as_bytes())?;
+    let m = serde_json::to_string_pretty(manifest).map_err(|e| bad(dir, e))?;
+    write_atomic(&mpath, format!("{m}\n").as_bytes())?;
+    let mut w = Writer::append(dir)?;
+    w.lock = Some(lock);
+    Ok(w)
+}
+
+/// Lock a record for a resume and check that its stored profile is the one the manifest names:
+/// same hash, trials and seed. An edited `profile.toml` would mix two campaigns in one record.
+pub fn resume(dir: &Path) -> Result<Writer, RecordError> {
+    let lock = fsio::Lock::try_acquire(dir, "campaign --resume")?;
+    let rec = open(dir)?;
+    let (m, c) = (&rec.manifest, rec.profile.campaign());
+    let mut differs = Vec::new();
+    if rec.profile.hash() != m.profile_hash {
+        differs.push(format!(
+            "its hash is {}, the manifest's {}",
+            rec.profile.hash(),
+            m.profile_hash
+        ));
+    }
+    if c.trials != m.trials {
+        differs.push(format!("campaign.trials = {}, the manifest's {}", c.trials, m.trials));
+    }
+    if c.seed != m.seed {
+        differs.push(format!("campaign.seed = {}, the manifest's {}", c.seed, m.seed));
+    }
+    if c.estimation != m.estimation {
+        differs.push(format!(
+            "campaign.estimation = {}, the manifest's {}",
+            c.estimation, m.estimation
+        ));
+    }
+    if !differs.is_empty() {
         return Err(RecordError::Invalid(format!(
-            "{} already holds a campaign; use --resume to carry it on",
-            dir.display()
+            "{}: not resuming: the stored profile is not the one this campaign started with \
+             ({}); it was edited after the start",
+            dir.join(PROFILE_FILE).display(),
+            differs.join("; ")
         )));
     }
-    std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
-    write_atomic(&dir.join(PROFILE_FILE), profile.to_toml().as_bytes())?;
-    let m = serde_json::to_string_pretty(manifest).map_err(|e| io(dir, e))?;
-    write_atomic(&dir.join(MANIFEST_FILE), format!("{m}\n").as_bytes())?;
-    Writer::append(dir)
+    fsio::remove_stale_tmp(dir);
+    fsio::remove_stale_tmp(&dir.join(traces::TRACES_DIR));
+    let mut w = Writer::append(dir)?;
+    w.lock = Some(lock);
+    Ok(w)
 }
 
 /// Read a record; a torn last task line is dropped, an unterminated but whole one is kept.
 pub fn open(dir: &Path) -> Result<Record, RecordError> {
     let mpath = dir.join(MANIFEST_FILE);
-    let text = std::fs::read_to_string(&mpath).map_err(|e| io(&mpath, e))?;
-    let manifest: Manifest = serde_json::from_str(&text).map_err(|e| io(&mpath, e))?;
+    let text = fsio::read_text(&mpath, FileKind::RecordManifest)?;
+    let manifest: Manifest = serde_json::from_str(&text).map_err(|e| bad(&mpath, e))?;
     let profile = Profile::load(dir.join(PROFILE_FILE))?;
     let tpath = dir.join(TASKS_FILE);
-    let bytes = match std::fs::read(&tpath) {
+    let bytes = match fsio::read(&tpath, FileKind::Tasks) {
         Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
-        Err(e) => return Err(io(&tpath, e)),
+        Err(e) if e.is_not_found() => Vec::new(),
+        Err(e) => return Err(e.into()),
     };
     let (tasks, lines) = parse_tasks(&tpath, &bytes)?;
     if tasks.len() as u64 > manifest.trials as u64 {
@@ -229,6 +298,8 @@ fn split_tasks(bytes: &[u8]) -> Split<'_> {
 pub struct Writer {
     path: PathBuf,
     file: File,
+    /// The record's lock, held while the writer lives (set by [`create`] and [`resume`]).
+    lock: Option<fsio::Lock>,
 }
 
 impl Writer {
@@ -258,11 +329,15 @@ impl Writer {
                 .and_then(|_| file.sync_data())
                 .map_err(|e| io(&path, e))?;
         }
-        Ok(Writer { path, file })
+        Ok(Writer {
+            path,
+            file,
+            lock: None,
+        })
     }
 
     pub fn write(&mut self, rec: &TaskRecord) -> Result<(), RecordError> {
-        let line = serde_json::to_string(rec).map_err(|e| io(&self.path, e))?;
+        let line = serde_json::to_string(rec).map_err(|e| bad(&self.path, e))?;
         self.file
             .write_all(format!("{line}\n").as_bytes())
             .and_then(|_| self.file.flush())
@@ -284,7 +359,7 @@ pub fn write_summary(dir: &Path, summary: &Summary, complete: bool) -> Result<()
         finished_unix_s: unix_now(),
         summary: summary.clone(),
     };
-    let text = serde_json::to_string_pretty(&file).map_err(|e| io(dir, e))?;
+    let text = serde_json::to_string_pretty(&file).map_err(|e| bad(dir, e))?;
     write_atomic(&dir.join(SUMMARY_FILE), format!("{text}\n").as_bytes())
 }
 
@@ -292,6 +367,25 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RecordError> {
     let tmp = path.with_extension("tmp");
     std::fs::write(&tmp, bytes).map_err(|e| io(&tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| io(path, e))
+}
+
+/// A new folder under `root` for `name`, claimed by creating it: two campaigns started in the
+/// same second get `NAME` and `NAME-2`. On an error other than "exists" the plain name is
+/// returned and [`create`] reports the error.
+pub fn claim_dir(root: &Path, name: &str) -> PathBuf {
+    let _ = std::fs::create_dir_all(root);
+    for k in 1..1000u32 {
+        let dir = if k == 1 {
+            root.join(name)
+        } else {
+            root.join(format!("{name}-{k}"))
+        };
+        match std::fs::create_dir(&dir) {
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            _ => return dir,
+        }
+    }
+    root.join(name)
 }
 
 /// A default folder name: `m6-sim-est-s1-n200-20261212T171500Z`.
@@ -320,7 +414,7 @@ pub fn latest_estimation(root: &Path, object: &str) -> Result<Option<PathBuf>, R
     let mut best: Option<(u64, PathBuf)> = None;
     for entry in rd.flatten() {
         let dir = entry.path();
-        let Ok(text) = traces::read_bounded(&dir.join(MANIFEST_FILE), 1 << 16) else {
+        let Ok(text) = fsio::read_text(&dir.join(MANIFEST_FILE), FileKind::RecordManifest) else {
             continue;
         };
         let Ok(m) = serde_json::from_str::<Manifest>(&text) else {
@@ -362,7 +456,7 @@ pub fn run_campaign(
 ) -> Result<(Record, bool), RecordError> {
     let mut writer = match start {
         Start::New { profile, manifest } => create(dir, profile, &manifest)?,
-        Start::Resume => Writer::append(dir)?,
+        Start::Resume => resume(dir)?,
     };
     let before = open(dir)?;
     let m = &before.manifest;

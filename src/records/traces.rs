@@ -14,7 +14,8 @@
 //! Real rigs have no ground truth: a technician's counts go in `traces/labels.jsonl`, one
 //! [`TechnicianLabel`] per line (`{"task":12,"attempt":2,"count":1}`).
 
-use super::{RecordError, io};
+use super::{RecordError, bad, io};
+use crate::fsio::{self, FileKind};
 use crate::trace::Trace;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -23,9 +24,9 @@ use std::path::{Path, PathBuf};
 pub const TRACES_DIR: &str = "traces";
 pub const LABELS_FILE: &str = "labels.jsonl";
 /// Largest trace file a reader accepts (≈ 80× a 200 Hz move-and-stop).
-pub const MAX_TRACE_BYTES: u64 = 1 << 20;
+pub const MAX_TRACE_BYTES: u64 = FileKind::Trace.limit();
 /// Largest technician label file a reader accepts.
-pub const MAX_LABELS_BYTES: u64 = 4 << 20;
+pub const MAX_LABELS_BYTES: u64 = FileKind::Labels.limit();
 
 /// A technician's count for one attempt of a real-rig campaign.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -76,18 +77,6 @@ pub fn write_trace(
     std::fs::rename(&tmp, &path).map_err(|e| io(&path, e))
 }
 
-/// Read a file of at most `limit` bytes.
-pub(crate) fn read_bounded(path: &Path, limit: u64) -> Result<String, RecordError> {
-    let len = std::fs::metadata(path).map_err(|e| io(path, e))?.len();
-    if len > limit {
-        return Err(io(
-            path,
-            format!("{len} bytes, more than the {limit} a trace may have"),
-        ));
-    }
-    std::fs::read_to_string(path).map_err(|e| io(path, e))
-}
-
 /// Read one attempt's trace; `None` if the record has none for it.
 pub fn read_trace(
     record: &Path,
@@ -99,8 +88,8 @@ pub fn read_trace(
     if !path.exists() {
         return Ok(None);
     }
-    let text = read_bounded(&path, MAX_TRACE_BYTES)?;
-    let trace = Trace::from_csv(&text).map_err(|e| io(&path, e))?;
+    let text = fsio::read_text(&path, FileKind::Trace)?;
+    let trace = Trace::from_csv(&text).map_err(|e| bad(&path, e))?;
     let true_held = text
         .lines()
         .take_while(|l| l.starts_with('#'))
@@ -116,7 +105,7 @@ pub fn read_labels(record: &Path) -> Result<BTreeMap<(u64, u32), u32>, RecordErr
     if !path.exists() {
         return Ok(BTreeMap::new());
     }
-    let text = read_bounded(&path, MAX_LABELS_BYTES)?;
+    let text = fsio::read_text(&path, FileKind::Labels)?;
     let mut out = BTreeMap::new();
     for (i, line) in text.lines().enumerate() {
         if line.trim().is_empty() {
@@ -151,7 +140,7 @@ pub fn append_label(record: &Path, label: TechnicianLabel) -> Result<(), RecordE
     let dir = record.join(TRACES_DIR);
     std::fs::create_dir_all(&dir).map_err(|e| io(&dir, e))?;
     let path = dir.join(LABELS_FILE);
-    let line = serde_json::to_string(&label).map_err(|e| io(&path, e))?;
+    let line = serde_json::to_string(&label).map_err(|e| bad(&path, e))?;
     let mut f = std::fs::OpenOptions::new()
         .create(true)
         .append(true)

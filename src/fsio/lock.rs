@@ -1,0 +1,98 @@
+//! Advisory locks: one writer at a time on a dataset or a campaign record.
+//!
+//! The lock is `flock(2)` on `DIR/.ffpick.lock`, taken without waiting: a second writer is
+//! refused at once with the holder's pid and job (written into the lock file by the holder), not
+//! queued behind a capture that may run for an hour. The kernel drops the lock when the holder's
+//! process ends however it ends (kill -9 included), so a stale lock file locks nothing.
+
+use super::FileError;
+use nix::fcntl::{Flock, FlockArg};
+use std::fs::File;
+use std::io::{Read, Seek, Write};
+use std::path::{Path, PathBuf};
+
+/// The lock file inside a locked folder.
+pub const LOCK_FILE: &str = ".ffpick.lock";
+
+/// Why a lock was not had.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LockError {
+    #[error("{} is being written by {holder}; try again when it has finished", dir.display())]
+    Held { dir: PathBuf, holder: String },
+    #[error(transparent)]
+    File(#[from] FileError),
+}
+
+/// A held lock; released when dropped (or when the process ends).
+#[derive(Debug)]
+pub struct Lock {
+    _file: Flock<File>,
+    dir: PathBuf,
+}
+
+impl Lock {
+    /// Lock `dir` (which must exist) for `job`, e.g. `"capture"`, or say who holds it.
+    pub fn try_acquire(dir: &Path, job: &str) -> Result<Lock, LockError> {
+        let path = dir.join(LOCK_FILE);
+        let file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(FileError::at(&path))?;
+        let mut file = match Flock::lock(file, FlockArg::LockExclusiveNonblock) {
+            Ok(f) => f,
+            Err((mut f, nix::errno::Errno::EWOULDBLOCK)) => {
+                return Err(LockError::Held {
+                    dir: dir.to_path_buf(),
+                    holder: holder(&mut f),
+                });
+            }
+            Err((_, e)) => return Err(FileError::new(&path, std::io::Error::from(e)).into()),
+        };
+        let me = format!("ffpick {job} (pid {})\n", std::process::id());
+        file.set_len(0)
+            .and_then(|_| file.rewind())
+            .and_then(|_| file.write_all(me.as_bytes()))
+            .map_err(FileError::at(&path))?;
+        Ok(Lock {
+            _file: file,
+            dir: dir.to_path_buf(),
+        })
+    }
+
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+}
+
+/// The holder as it wrote itself into the lock file (bounded: a lock file is one short line).
+fn holder(f: &mut File) -> String {
+    let mut text = String::new();
+    let _ = f.take(256).read_to_string(&mut text);
+    let text = text.trim();
+    if text.is_empty() {
+        "another ffpick process".into()
+    } else {
+        super::quote(text)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_second_lock_is_refused_naming_the_holder_and_freed_on_drop() {
+        let dir = std::env::temp_dir().join(format!("ffpick-lock-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let first = Lock::try_acquire(&dir, "capture").unwrap();
+        let e = Lock::try_acquire(&dir, "dataset add").unwrap_err();
+        let want = format!("ffpick capture (pid {})", std::process::id());
+        assert!(e.to_string().contains(&want), "{e}");
+        drop(first);
+        Lock::try_acquire(&dir, "dataset add").unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
