@@ -17,7 +17,8 @@ pub fn new_record<'a>(
     rig: String,
     out: Option<PathBuf>,
 ) -> (PathBuf, Start<'a>) {
-    let dir = out.unwrap_or_else(|| records::claim_dir(&ws.campaigns(), &records::default_name(profile)));
+    let dir =
+        out.unwrap_or_else(|| records::claim_dir(&ws.campaigns(), &records::default_name(profile)));
     let manifest = Manifest::new(profile, model.map(|m| m.model_hash()), rig);
     (dir, Start::New { profile, manifest })
 }

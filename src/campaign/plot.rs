@@ -229,20 +229,6 @@ fn bin_width(max: f64) -> f64 {
         })
 }
 
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn bin_widths_keep_the_bins_few_for_any_finite_time() {
-        for max in [1.0, 29.0, 1500.0, 3001.0, 1e15, 1e300, f64::MAX] {
-            let w = super::bin_width(max);
-            assert!(w > 0.0 && w.is_finite(), "{max}");
-            assert!((max / w).floor() <= 30.0, "{max}: {w}");
-        }
-        assert_eq!(super::bin_width(29.0), 1.0);
-        assert_eq!(super::bin_width(3001.0), 200.0);
-    }
-}
-
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
@@ -397,5 +383,19 @@ fn close_courses(o: &mut String, tasks: &[TaskRecord], dt: f64) {
             x + 18.0,
             esc(&label)
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn bin_widths_keep_the_bins_few_for_any_finite_time() {
+        for max in [1.0, 29.0, 1500.0, 3001.0, 1e15, 1e300, f64::MAX] {
+            let w = super::bin_width(max);
+            assert!(w > 0.0 && w.is_finite(), "{max}");
+            assert!((max / w).floor() <= 30.0, "{max}: {w}");
+        }
+        assert_eq!(super::bin_width(29.0), 1.0);
+        assert_eq!(super::bin_width(3001.0), 200.0);
     }
 }

@@ -101,7 +101,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
 /// `--svg` may not name one of the record's own files (`report --svg R/tasks.jsonl` would
 /// replace the tasks with a picture): inside the record folder only a new or `.svg` file.
 fn refuse_record_file(record: &Path, svg: &Path) -> anyhow::Result<()> {
-    let is_svg = svg.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    let is_svg = svg
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
     let (Ok(dir), Ok(target)) = (record.canonicalize(), svg.canonicalize()) else {
         return Ok(()); // a new file (or an unreadable record, refused by `open` already)
     };

@@ -6,20 +6,20 @@
 use super::{DISCARDED_DIR, Dataset, DatasetError, io_err, sample_file::file_index};
 use crate::fsio::{self, Lock};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 impl Dataset {
     /// Take the dataset's write lock for `job` (kept while this value lives; a no-op when held)
     /// and re-read the dataset, since another writer may have changed it since it was opened.
-    /// Refused at once, naming the holder, while another process writes it.
+    /// Refused at once, naming the holder, while another process writes it (values in this
+    /// process share the lock: see [`Lock::shared`]).
     pub fn lock(&mut self, job: &str) -> Result<(), DatasetError> {
         if self.lock.is_some() {
             return Ok(());
         }
-        let lock = Lock::try_acquire(&self.dir, job)?;
+        let lock = Lock::shared(&self.dir, job)?;
         let mut fresh = Dataset::read(&self.name, self.dir.clone())?;
         fresh.tidy()?;
-        fresh.lock = Some(Arc::new(lock));
+        fresh.lock = Some(lock);
         *self = fresh;
         Ok(())
     }

@@ -440,8 +440,8 @@ impl Dataset {
             return Err("not a plain file name inside the dataset folder".into());
         }
         // Bounded read of a regular file: a listed device or FIFO cannot grow memory.
-        let bytes = read_bounded(&self.dir.join(file), FileKind::Sample)
-            .map_err(|e| e.to_string())?;
+        let bytes =
+            read_bounded(&self.dir.join(file), FileKind::Sample).map_err(|e| e.to_string())?;
         String::from_utf8(bytes).map_err(|_| "not UTF-8 text".to_string())
     }
 

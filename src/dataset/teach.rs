@@ -206,9 +206,8 @@ fn keys(record: &Path) -> Result<(String, String), DatasetError> {
             crate::fsio::quote(&e.to_string())
         ))
     })?;
-    let canonical = serde_json::to_string(&manifest).map_err(|e| {
-        DatasetError::Invalid(format!("{}: {e}", path.display()))
-    })?;
+    let canonical = serde_json::to_string(&manifest)
+        .map_err(|e| DatasetError::Invalid(format!("{}: {e}", path.display())))?;
     Ok((
         format!("c{}", crate::hashing::fnv1a_hex(canonical.as_bytes())),
         crate::hashing::fnv1a_hex(&bytes),
@@ -263,7 +262,10 @@ pub fn add_counts_from_campaign(
             for &repeat in repeats {
                 let r = if repeat { ":r" } else { "" };
                 let source = format!("campaign:{key}:task:{}:attempt:{attempt}{r}", task.index);
-                let legacy = format!("campaign:{bytes_key}:task:{}:attempt:{attempt}{r}", task.index);
+                let legacy = format!(
+                    "campaign:{bytes_key}:task:{}:attempt:{attempt}{r}",
+                    task.index
+                );
                 if have.contains(&source) || have.contains(&legacy) {
                     report.already += 1;
                     continue;

@@ -4,12 +4,19 @@
 //! refused at once with the holder's pid and job (written into the lock file by the holder), not
 //! queued behind a capture that may run for an hour. The kernel drops the lock when the holder's
 //! process ends however it ends (kill -9 included), so a stale lock file locks nothing.
+//!
+//! [`Lock::shared`] lets values of one process share the lock of a folder (the TUI opens a
+//! dataset per job, a test opens it twice); other processes are still refused.
 
 use super::FileError;
 use nix::fcntl::{Flock, FlockArg};
 use std::fs::File;
 use std::io::{Read, Seek, Write};
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, Weak};
+
+/// The locks this process holds, by canonical folder, for [`Lock::shared`].
+static HELD: Mutex<Vec<(PathBuf, Weak<Lock>)>> = Mutex::new(Vec::new());
 
 /// The lock file inside a locked folder.
 pub const LOCK_FILE: &str = ".ffpick.lock";
@@ -62,6 +69,23 @@ impl Lock {
         })
     }
 
+    /// [`Lock::try_acquire`], or the lock this process already holds on `dir`.
+    pub fn shared(dir: &Path, job: &str) -> Result<Arc<Lock>, LockError> {
+        let key = dir.canonicalize().map_err(FileError::at(dir))?;
+        let mut held = crate::sync::lock(&HELD);
+        held.retain(|(_, w)| w.strong_count() > 0);
+        if let Some(l) = held
+            .iter()
+            .find(|(k, _)| *k == key)
+            .and_then(|(_, w)| w.upgrade())
+        {
+            return Ok(l);
+        }
+        let lock = Arc::new(Lock::try_acquire(dir, job)?);
+        held.push((key, Arc::downgrade(&lock)));
+        Ok(lock)
+    }
+
     pub fn dir(&self) -> &Path {
         &self.dir
     }
@@ -92,7 +116,10 @@ mod tests {
         let want = format!("ffpick capture (pid {})", std::process::id());
         assert!(e.to_string().contains(&want), "{e}");
         drop(first);
-        Lock::try_acquire(&dir, "dataset add").unwrap();
+        let a = Lock::shared(&dir, "dataset add").unwrap();
+        let b = Lock::shared(&dir, "capture").unwrap();
+        assert!(Arc::ptr_eq(&a, &b));
+        assert!(Lock::try_acquire(&dir, "campaign").is_err());
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

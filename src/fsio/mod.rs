@@ -141,14 +141,19 @@ pub fn read(path: &Path, kind: FileKind) -> Result<Vec<u8>, FileError> {
 /// [`read`] as UTF-8 text.
 pub fn read_text(path: &Path, kind: FileKind) -> Result<String, FileError> {
     let bytes = read(path, kind)?;
-    String::from_utf8(bytes)
-        .map_err(|e| FileError::refused(path, format!("the {} is not UTF-8 text: {e}", kind.name())))
+    String::from_utf8(bytes).map_err(|e| {
+        FileError::refused(path, format!("the {} is not UTF-8 text: {e}", kind.name()))
+    })
 }
 
 /// [`read`] with a limit of the caller's (tests, or a kind read in part).
 pub fn read_limited(path: &Path, kind: FileKind, limit: u64) -> Result<Vec<u8>, FileError> {
-    let not_regular =
-        |ft| FileError::refused(path, format!("{} is {}, not a regular file", kind.name(), kind_of(ft)));
+    let not_regular = |ft| {
+        FileError::refused(
+            path,
+            format!("{} is {}, not a regular file", kind.name(), kind_of(ft)),
+        )
+    };
     // O_NONBLOCK: opening a FIFO with no writer returns at once instead of waiting for one.
     let file = match std::fs::OpenOptions::new()
         .read(true)
@@ -215,7 +220,9 @@ pub fn remove_stale_tmp(dir: &Path) -> usize {
         let name = e.file_name();
         let name = name.to_string_lossy();
         let is_tmp = name.ends_with(".tmp");
-        if is_tmp && e.file_type().is_ok_and(|t| t.is_file()) && std::fs::remove_file(e.path()).is_ok()
+        if is_tmp
+            && e.file_type().is_ok_and(|t| t.is_file())
+            && std::fs::remove_file(e.path()).is_ok()
         {
             tracing::info!("{}: removed a leftover temporary file", e.path().display());
             n += 1;
@@ -240,7 +247,11 @@ mod tests {
     #[test]
     fn devices_and_directories_are_named() {
         let e = read(Path::new("/dev/zero"), FileKind::Profile).unwrap_err();
-        assert!(e.to_string().contains("a character device, not a regular file"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("a character device, not a regular file"),
+            "{e}"
+        );
         let e = read(Path::new("/"), FileKind::Model).unwrap_err();
         assert!(e.to_string().contains("model is a directory"), "{e}");
     }

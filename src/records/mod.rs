@@ -179,10 +179,16 @@ pub fn resume(dir: &Path) -> Result<Writer, RecordError> {
         ));
     }
     if c.trials != m.trials {
-        differs.push(format!("campaign.trials = {}, the manifest's {}", c.trials, m.trials));
+        differs.push(format!(
+            "campaign.trials = {}, the manifest's {}",
+            c.trials, m.trials
+        ));
     }
     if c.seed != m.seed {
-        differs.push(format!("campaign.seed = {}, the manifest's {}", c.seed, m.seed));
+        differs.push(format!(
+            "campaign.seed = {}, the manifest's {}",
+            c.seed, m.seed
+        ));
     }
     if c.estimation != m.estimation {
         differs.push(format!(
