@@ -58,10 +58,11 @@ impl Lock {
             }
             Err((_, e)) => return Err(FileError::new(&path, std::io::Error::from(e)).into()),
         };
+        // Written over the old text, then cut to length: a reader never sees an empty file.
         let me = format!("ffpick {job} (pid {})\n", std::process::id());
-        file.set_len(0)
-            .and_then(|_| file.rewind())
+        file.rewind()
             .and_then(|_| file.write_all(me.as_bytes()))
+            .and_then(|_| file.set_len(me.len() as u64))
             .map_err(FileError::at(&path))?;
         Ok(Lock {
             _file: file,
@@ -94,7 +95,16 @@ impl Lock {
 /// The holder as it wrote itself into the lock file (bounded: a lock file is one short line).
 fn holder(f: &mut File) -> String {
     let mut text = String::new();
-    let _ = f.take(256).read_to_string(&mut text);
+    // The holder writes its line just after it has the lock: give it a moment.
+    for _ in 0..20 {
+        text.clear();
+        let _ = f.rewind();
+        let _ = Read::by_ref(f).take(256).read_to_string(&mut text);
+        if text.ends_with('\n') {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
     let text = text.trim();
     if text.is_empty() {
         "another ffpick process".into()
