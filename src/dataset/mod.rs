@@ -202,7 +202,9 @@ impl Dataset {
     pub fn open(root: impl AsRef<Path>, name: &str) -> Result<Dataset, DatasetError> {
         let root = root.as_ref();
         let dir = Self::dir_for(root, name)?;
-        if !dir.join(MANIFEST).is_file() {
+        // `exists`, not `is_file`: a manifest that is a FIFO or a device is refused by `read`
+        // with its kind named, not reported missing.
+        if !dir.join(MANIFEST).exists() {
             return Err(DatasetError::NotFound {
                 name: name.to_string(),
                 root: root.display().to_string(),

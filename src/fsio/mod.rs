@@ -72,27 +72,28 @@ impl FileKind {
 
 /// A file operation that failed: the path and the operating system's (or the reader's) reason.
 /// Cloneable and comparable (by path, kind and message) so the error enums that carry it stay so.
+/// The reason is part of the message and not a `source()`, so a chain printer (anyhow's `{:#}`)
+/// does not say it twice.
 #[derive(Debug, Clone, thiserror::Error)]
-#[error("{}: {source}", path.display())]
+#[error("{}: {error}", path.display())]
 pub struct FileError {
     pub path: PathBuf,
-    #[source]
-    pub source: Arc<std::io::Error>,
+    pub error: Arc<std::io::Error>,
 }
 
 impl PartialEq for FileError {
     fn eq(&self, other: &FileError) -> bool {
         self.path == other.path
-            && self.source.kind() == other.source.kind()
-            && self.source.to_string() == other.source.to_string()
+            && self.error.kind() == other.error.kind()
+            && self.error.to_string() == other.error.to_string()
     }
 }
 
 impl FileError {
-    pub fn new(path: impl Into<PathBuf>, source: std::io::Error) -> FileError {
+    pub fn new(path: impl Into<PathBuf>, error: std::io::Error) -> FileError {
         FileError {
             path: path.into(),
-            source: Arc::new(source),
+            error: Arc::new(error),
         }
     }
 
@@ -107,7 +108,7 @@ impl FileError {
 
     /// The file does not exist.
     pub fn is_not_found(&self) -> bool {
-        self.source.kind() == std::io::ErrorKind::NotFound
+        self.error.kind() == std::io::ErrorKind::NotFound
     }
 
     /// A closure for `map_err` that names `path`.

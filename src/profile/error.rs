@@ -4,7 +4,7 @@ use std::path::Path;
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ProfileError {
-    #[error("{}: cannot read: {}", .0.path.display(), .0.source)]
+    #[error("{}: cannot read: {}", .0.path.display(), .0.error)]
     Io(crate::fsio::FileError),
     /// Syntax errors, unknown keys, missing keys and wrong types (toml's message names the key).
     #[error("{file}:{line}:{column}: {message}")]

@@ -11,6 +11,7 @@ mod cli_profiles;
 mod dataset_manifest;
 mod estimate_dataset;
 mod estimate_model;
+mod files_inputs;
 mod files_locks;
 mod files_util;
 mod model_files;
