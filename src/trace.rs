@@ -89,10 +89,16 @@ impl Trace {
                 line: line_no,
                 reason: e.to_string(),
             })?;
-            if vals.len() != 7 || vals.iter().any(|v| !v.is_finite()) {
+            if vals.len() != 7 {
                 return Err(TraceError::Bad {
                     line: line_no,
                     reason: format!("expected 7 finite numbers, got {}", vals.len()),
+                });
+            }
+            if let Some(i) = vals.iter().position(|v| !v.is_finite()) {
+                return Err(TraceError::Bad {
+                    line: line_no,
+                    reason: format!("value {} is {}, not a finite number", i + 1, vals[i]),
                 });
             }
             trace.t.push(vals[0]);

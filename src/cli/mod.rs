@@ -40,22 +40,53 @@ pub enum Count {
     Stop,
 }
 
+/// One line of the terminal, at most [`ANSWER_BYTES`] of it kept (the rest of a longer line is
+/// read and dropped, so a pasted megabyte costs no memory); `None` at the end of the input.
+fn read_answer() -> Option<String> {
+    use std::io::{BufRead, Read};
+    let stdin = std::io::stdin();
+    let mut input = stdin.lock();
+    let mut line = String::new();
+    match (&mut input).take(ANSWER_BYTES).read_line(&mut line) {
+        Ok(0) | Err(_) => return None,
+        Ok(_) => {}
+    }
+    if !line.ends_with('\n') {
+        // Drop the rest of the line in bounded pieces.
+        loop {
+            let buf = input.fill_buf().ok()?;
+            if buf.is_empty() {
+                break;
+            }
+            let (n, done) = match buf.iter().position(|b| *b == b'\n') {
+                Some(i) => (i + 1, true),
+                None => (buf.len(), false),
+            };
+            input.consume(n);
+            if done {
+                break;
+            }
+        }
+    }
+    Some(line)
+}
+
+/// The longest answer kept from the terminal, bytes.
+const ANSWER_BYTES: u64 = 4096;
+
 /// Ask on the terminal until the answer is a count (`2+` and anything above 2 mean 2).
 pub fn ask_count(question: &str) -> Count {
-    use std::io::BufRead;
     loop {
         eprint!("{question} 0 / 1 / 2+ (Enter skips, q stops): ");
-        let mut line = String::new();
-        match std::io::stdin().lock().read_line(&mut line) {
-            Ok(0) | Err(_) => return Count::Stop,
-            Ok(_) => {}
-        }
+        let Some(line) = read_answer() else {
+            return Count::Stop;
+        };
         match line.trim().trim_end_matches('+') {
             "" => return Count::Skip,
             "q" => return Count::Stop,
             n => match n.parse::<u32>() {
                 Ok(n) => return Count::Is(n.min(2)),
-                Err(_) => eprintln!("  {:?} is not a count", line.trim()),
+                Err(_) => eprintln!("  {:?} is not a count", ffpick::fsio::quote(line.trim())),
             },
         }
     }

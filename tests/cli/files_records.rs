@@ -203,3 +203,45 @@ fn a_re_serialised_campaign_manifest_is_the_same_campaign() {
     );
     assert_eq!(manifest_files(&root, "D").len(), n);
 }
+
+#[test]
+fn the_tui_without_a_terminal_says_it_needs_one() {
+    let root = workspace("files-tui-no-terminal");
+    let o = ffpick_in(&root, &["tui", "--profile", "p.toml"]);
+    assert!(!o.status.success());
+    assert!(
+        text(&o.stderr).contains("the TUI needs a terminal"),
+        "{}",
+        text(&o.stderr)
+    );
+}
+
+#[test]
+fn a_trace_with_a_nan_names_the_value_not_the_count() {
+    let root = workspace("files-nan-trace");
+    let rec = record(&root, "2");
+    let trace = std::fs::read_dir(rec.join("traces"))
+        .unwrap()
+        .flatten()
+        .next()
+        .unwrap()
+        .path();
+    let text_t = std::fs::read_to_string(&trace).unwrap();
+    let mut lines: Vec<String> = text_t.lines().map(str::to_string).collect();
+    let row = lines
+        .iter()
+        .position(|l| !l.starts_with('#') && !l.starts_with('t'))
+        .unwrap();
+    let mut cells: Vec<&str> = lines[row].split(',').collect();
+    cells[2] = "NaN";
+    lines[row] = cells.join(",");
+    std::fs::write(root.join("nan.csv"), lines.join("\n") + "\n").unwrap();
+    let model = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/recordings/models/m6-sim.model.json"
+    );
+    let o = ffpick_in(&root, &["estimate", "--model", model, "--trace", "nan.csv"]);
+    let e = text(&o.stderr);
+    assert!(!o.status.success(), "{e}");
+    assert!(e.contains("value 3 is NaN, not a finite number"), "{e}");
+}
