@@ -8,42 +8,6 @@ use crate::files_util::*;
 use ffpick::fsio::FileKind;
 use std::path::{Path, PathBuf};
 
-/// A workspace with a record `R` (traces kept), a dataset `D` made from it and a copy of the
-/// shipped model: made once, copied for each case.
-fn template() -> PathBuf {
-    static ONCE: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
-    ONCE.get_or_init(|| {
-        let root = workspace("files-inputs-template");
-        record(&root, "2");
-        let o = ffpick_in(
-            &root,
-            &["dataset", "add", "--from-campaign", "R", "--dataset", "D"],
-        );
-        assert!(o.status.success(), "{}", text(&o.stderr));
-        let model = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/recordings/models/m6-sim.model.json"
-        );
-        std::fs::copy(model, root.join("m.json")).unwrap();
-        root
-    })
-    .clone()
-}
-
-fn copy_of(name: &str) -> PathBuf {
-    let to = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&to);
-    let ok = std::process::Command::new("cp")
-        .args(["-a"])
-        .arg(template())
-        .arg(&to)
-        .status()
-        .unwrap()
-        .success();
-    assert!(ok);
-    to
-}
-
 fn first_sample(root: &Path) -> String {
     manifest_files(root, "D")[0].clone()
 }

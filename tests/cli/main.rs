@@ -13,6 +13,7 @@ mod estimate_dataset;
 mod estimate_model;
 mod files_inputs;
 mod files_locks;
+mod files_proptest;
 mod files_records;
 mod files_util;
 mod model_files;
