@@ -24,6 +24,10 @@ fn narrow_profile(name: &str, half: f64) -> PathBuf {
                 format!("workspace_min_mm = [{:.1}, -180.0, -5.0]", x - half)
             } else if l.starts_with("workspace_max_mm") {
                 format!("workspace_max_mm = [{:.1}, 180.0, 250.0]", x + half)
+            } else if let Some(rest) = l.strip_prefix("center_mm = [250.0,") {
+                // The bins' centres must lie inside the safety box (profile check): move them
+                // to the staging x, which keeps that x (see `sim::staging::staging_pose`).
+                format!("center_mm = [{x:.1},{rest}")
             } else {
                 l.to_string()
             }

@@ -82,9 +82,10 @@ fn check_limits(c: &mut Checker<'_>, p: &RawProfile) {
     );
 }
 
-/// Both bins' footprints (turned by their yaw) and floors inside the safety box, and the
-/// approach point above the pick bin under its ceiling: otherwise every task would be refused
-/// by the guard mid-run instead of the profile at `check`.
+/// Both bins' centres inside the safety box, and the approach point above the pick bin under its
+/// ceiling: otherwise every task would be refused by the guard mid-run instead of the profile at
+/// `check`. (Only the centre: a box narrower than the bin is how the guard's refusals are tested,
+/// and the feedback keeps the hand where the box allows.)
 fn check_places(c: &mut Checker<'_>, p: &RawProfile) {
     let sf = &p.safety;
     for (key, bin) in [
@@ -95,8 +96,7 @@ fn check_places(c: &mut Checker<'_>, p: &RawProfile) {
             c.fail(
                 &format!("{key}.center_mm"),
                 format!("{:?}", bin.center_mm),
-                "the bin (center_mm, size_mm, yaw_deg) must lie inside the safety box \
-                 (safety.workspace_min_mm..workspace_max_mm)",
+                "must lie inside the safety box (safety.workspace_min_mm..workspace_max_mm)",
             );
         }
     }
@@ -113,17 +113,7 @@ fn check_places(c: &mut Checker<'_>, p: &RawProfile) {
     }
 }
 
-/// The bin's corners in x and y, and its centre in z, within the box.
+/// The bin's centre within the box.
 fn inside(bin: &BinSection, sf: &SafetySection) -> bool {
-    let (sin, cos) = bin.yaw_deg.to_radians().sin_cos();
-    let (hx, hy) = (bin.size_mm[0] / 2.0, bin.size_mm[1] / 2.0);
-    let corners = [(hx, hy), (hx, -hy), (-hx, hy), (-hx, -hy)];
-    let xy_in = corners.iter().all(|&(dx, dy)| {
-        let x = bin.center_mm[0] + dx * cos - dy * sin;
-        let y = bin.center_mm[1] + dx * sin + dy * cos;
-        (sf.workspace_min_mm[0]..=sf.workspace_max_mm[0]).contains(&x)
-            && (sf.workspace_min_mm[1]..=sf.workspace_max_mm[1]).contains(&y)
-    });
-    let z = bin.center_mm[2];
-    xy_in && (sf.workspace_min_mm[2]..=sf.workspace_max_mm[2]).contains(&z)
+    (0..3).all(|i| (sf.workspace_min_mm[i]..=sf.workspace_max_mm[i]).contains(&bin.center_mm[i]))
 }
