@@ -4,7 +4,6 @@ use ffpick::dataset::{self, Dataset, Plan};
 use ffpick::estimate::Origin;
 use ffpick::profile::Profile;
 use ffpick::rig::{GraspPose, Rig};
-use std::io::BufRead;
 use std::path::PathBuf;
 use std::process::ExitCode;
 #[derive(Debug, clap::Args)]
@@ -73,8 +72,6 @@ fn capture_loop(
     rig: &mut dyn Rig,
 ) -> anyhow::Result<ExitCode> {
     let placed = capture::origin_for(profile) == Origin::Placed;
-    let stdin = std::io::stdin();
-    let mut lines = stdin.lock().lines();
     for i in 0..args.samples {
         let Some((count, pose)) = capture::next_request(&ds.plan(), args.count, pose) else {
             eprintln!(
@@ -92,10 +89,10 @@ fn capture_loop(
                 args.samples
             );
             capture::open_for_placing(rig, profile)?;
-            match lines.next() {
-                Some(Ok(l)) if l.trim().eq_ignore_ascii_case("q") => break,
-                Some(Ok(_)) => {}
-                _ => break,
+            match super::read_answer() {
+                Some(l) if l.trim().eq_ignore_ascii_case("q") => break,
+                Some(_) => {}
+                None => break,
             }
         }
         let c = capture::capture_sample(rig, profile, ds, count, pose, &mut |r| {

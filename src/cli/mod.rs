@@ -42,7 +42,7 @@ pub enum Count {
 
 /// One line of the terminal, at most [`ANSWER_BYTES`] of it kept (the rest of a longer line is
 /// read and dropped, so a pasted megabyte costs no memory); `None` at the end of the input.
-fn read_answer() -> Option<String> {
+pub fn read_answer() -> Option<String> {
     use std::io::{BufRead, Read};
     let stdin = std::io::stdin();
     let mut input = stdin.lock();

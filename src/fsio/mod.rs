@@ -34,8 +34,6 @@ pub enum FileKind {
     Tasks,
     /// A campaign record's `traces/labels.jsonl` (≈ 40 bytes a label).
     Labels,
-    /// A campaign record's `summary.json`.
-    Summary,
 }
 
 impl FileKind {
@@ -50,7 +48,6 @@ impl FileKind {
             FileKind::RecordManifest => 64 << 10,
             FileKind::Tasks => 256 << 20,
             FileKind::Labels => 4 << 20,
-            FileKind::Summary => 16 << 20,
         }
     }
 
@@ -65,7 +62,6 @@ impl FileKind {
             FileKind::RecordManifest => "record manifest",
             FileKind::Tasks => "task file",
             FileKind::Labels => "label file",
-            FileKind::Summary => "summary",
         }
     }
 }

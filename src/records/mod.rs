@@ -313,7 +313,12 @@ impl Writer {
     pub fn append(dir: &Path) -> Result<Writer, RecordError> {
         let path = dir.join(TASKS_FILE);
         let mut finish_line = false;
-        if let Ok(bytes) = std::fs::read(&path) {
+        let bytes = match fsio::read(&path, FileKind::Tasks) {
+            Ok(b) => Some(b),
+            Err(e) if e.is_not_found() => None,
+            Err(e) => return Err(e.into()),
+        };
+        if let Some(bytes) = bytes {
             let split = split_tasks(&bytes);
             if split.keep < bytes.len() {
                 tracing::warn!("{}: dropping a torn last line", path.display());
