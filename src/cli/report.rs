@@ -25,6 +25,9 @@ pub struct Args {
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let rec = records::open(&args.dir).with_context(|| format!("open {}", args.dir.display()))?;
+    if let Some(svg) = &args.svg {
+        refuse_record_file(&args.dir, svg)?;
+    }
     let s = rec.summary();
     let m = &rec.manifest;
     if args.json {
@@ -88,7 +91,6 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             rec.tasks.len()
         );
         let close_dt_s = CLOSE_TRACE_EVERY as f64 * rec.profile.period_s();
-        refuse_record_file(&args.dir, path)?;
         std::fs::write(path, plot::report_svg(&title, &rec.tasks, &s, close_dt_s))
             .with_context(|| format!("write {}", path.display()))?;
         if !args.json {
