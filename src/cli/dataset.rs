@@ -117,5 +117,8 @@ fn add(args: AddArgs) -> anyhow::Result<ExitCode> {
         r.other_count,
         ds.len()
     );
+    if let Some(note) = r.relabelled_note() {
+        eprintln!("note: {note}");
+    }
     Ok(ExitCode::SUCCESS)
 }

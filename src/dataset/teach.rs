@@ -11,7 +11,7 @@ use crate::records::{self, traces};
 use crate::rig::Rig;
 use crate::rng::Rng;
 use crate::trace::Trace;
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::path::Path;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -186,6 +186,23 @@ pub struct AddReport {
     pub missing: u32,
     /// Labelled attempts left out because their count was not asked for.
     pub other_count: u32,
+    /// Attempts already in the dataset whose technician label now says another count (a label
+    /// corrected after the add); the dataset keeps the old one, and the caller says so.
+    pub relabelled: u32,
+}
+
+impl AddReport {
+    /// What to tell the technician when labels were corrected after an earlier add.
+    pub fn relabelled_note(&self) -> Option<String> {
+        (self.relabelled > 0).then(|| {
+            format!(
+                "{} samples already in the dataset carry another count than traces/labels.jsonl \
+                 now gives; they were kept as they are (correct them in the dataset, or add the \
+                 campaign to a new dataset)",
+                self.relabelled
+            )
+        })
+    }
 }
 
 /// Identifies a campaign record by its manifest's content (program version, seed, model,
@@ -246,7 +263,11 @@ pub fn add_counts_from_campaign(
             record.display()
         )));
     }
-    let have: HashSet<String> = ds.sources().into_iter().map(str::to_string).collect();
+    let have: HashMap<String, u32> = ds
+        .entries()
+        .iter()
+        .filter_map(|m| Some((m.labels.source.clone()?, m.labels.count)))
+        .collect();
     let mut report = AddReport::default();
     for task in &rec.tasks {
         for (i, a) in task.outcome.attempts.iter().enumerate() {
@@ -266,8 +287,12 @@ pub fn add_counts_from_campaign(
                     "campaign:{bytes_key}:task:{}:attempt:{attempt}{r}",
                     task.index
                 );
-                if have.contains(&source) || have.contains(&legacy) {
+                if let Some(&had) = have.get(&source).or_else(|| have.get(&legacy)) {
                     report.already += 1;
+                    let now = technician.get(&(task.index, attempt));
+                    if a.true_held.is_none() && now.is_some_and(|&c| c != had) {
+                        report.relabelled += 1;
+                    }
                     continue;
                 }
                 let Some(kept) =

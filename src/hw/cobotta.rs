@@ -83,7 +83,7 @@ pub struct Session {
 fn reply_err(call: &str, what: &str) -> BcapError {
     BcapError::BadReply {
         call: call.to_string(),
-        reason: format!("unexpected reply: {what}"),
+        reason: format!("unexpected reply: {}", crate::fsio::quote(what)),
     }
 }
 
@@ -223,7 +223,10 @@ impl Session {
                 .map(|(p, _)| Some(from_cobotta(&p)))
                 .ok_or_else(|| BcapError::BadReply {
                     call: "Robot_Execute \"slvMove\"".into(),
-                    reason: format!("reported pose is not 7 finite numbers: {v:?}"),
+                    reason: format!(
+                        "reported pose is not 7 finite numbers: {}",
+                        crate::fsio::quote(&format!("{v:?}"))
+                    ),
                 }),
         }
     }

@@ -133,13 +133,16 @@ impl Services for RealServices {
         let mut ds = self.ws.dataset(profile, None)?;
         let r = capture::add_campaign(&mut ds, &dir)?;
         let (view, model) = self.train(profile)?;
-        let msg = format!(
+        let mut msg = format!(
             "{}: {} picked samples added ({} already there, {} unlabelled)",
             dir.display(),
             r.added,
             r.already,
             r.unlabelled
         );
+        if let Some(note) = r.relabelled_note() {
+            msg = format!("{msg}; {note}");
+        }
         Ok((view, model, msg))
     }
 

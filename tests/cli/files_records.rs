@@ -245,3 +245,111 @@ fn a_trace_with_a_nan_names_the_value_not_the_count() {
     assert!(!o.status.success(), "{e}");
     assert!(e.contains("value 3 is NaN, not a finite number"), "{e}");
 }
+
+/// The record as a real rig would have left it: no ground truth in the tasks or the traces.
+fn without_truth(rec: &Path) {
+    let tasks = std::fs::read_to_string(rec.join("tasks.jsonl")).unwrap();
+    let mut out = String::new();
+    for l in tasks.lines() {
+        let mut v: serde_json::Value = serde_json::from_str(l).unwrap();
+        for a in v["attempts"].as_array_mut().unwrap() {
+            a["true_held"] = serde_json::Value::Null;
+        }
+        out.push_str(&format!("{v}\n"));
+    }
+    std::fs::write(rec.join("tasks.jsonl"), out).unwrap();
+    for e in std::fs::read_dir(rec.join("traces")).unwrap().flatten() {
+        let t = std::fs::read_to_string(e.path()).unwrap();
+        let t: String = t
+            .lines()
+            .map(|l| {
+                if l.starts_with("# true_held:") {
+                    "# true_held: -"
+                } else {
+                    l
+                }
+            })
+            .map(|l| format!("{l}\n"))
+            .collect();
+        std::fs::write(e.path(), t).unwrap();
+    }
+}
+
+#[test]
+fn a_label_corrected_after_an_add_is_reported_not_ignored() {
+    let root = workspace("files-relabelled");
+    let rec = record(&root, "2");
+    without_truth(&rec);
+    let mut first = None;
+    for e in std::fs::read_dir(rec.join("traces")).unwrap().flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        // Repeated move-and-stops (`…r.csv`) share their attempt's label.
+        let Some(ta) = name.strip_prefix('t').and_then(|n| n.strip_suffix(".csv")) else {
+            continue;
+        };
+        if ta.ends_with('r') {
+            continue;
+        }
+        let (task, attempt) = ta.split_once("-a").unwrap();
+        let (task, attempt) = (
+            task.trim_start_matches('0').to_string(),
+            attempt.to_string(),
+        );
+        let task = if task.is_empty() {
+            "0".to_string()
+        } else {
+            task
+        };
+        let label = |count: &str| {
+            let o = ffpick_in(
+                &root,
+                &[
+                    "dataset",
+                    "label",
+                    "--from-campaign",
+                    "R",
+                    "--task",
+                    &task,
+                    "--attempt",
+                    &attempt,
+                    "--count",
+                    count,
+                ],
+            );
+            assert!(o.status.success(), "{}", text(&o.stderr));
+        };
+        label("1");
+        first.get_or_insert((task, attempt));
+    }
+    let add = ["dataset", "add", "--from-campaign", "R", "--dataset", "D"];
+    let o = ffpick_in(&root, &add);
+    assert!(
+        o.status.success() && !text(&o.stderr).contains("note:"),
+        "{}",
+        text(&o.stderr)
+    );
+    let (task, attempt) = first.unwrap();
+    let o = ffpick_in(
+        &root,
+        &[
+            "dataset",
+            "label",
+            "--from-campaign",
+            "R",
+            "--task",
+            &task,
+            "--attempt",
+            &attempt,
+            "--count",
+            "0",
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let o = ffpick_in(&root, &add);
+    let e = text(&o.stderr);
+    assert!(o.status.success(), "{e}");
+    assert!(
+        e.contains("note: 1 samples already in the dataset carry another count"),
+        "{e}"
+    );
+}
