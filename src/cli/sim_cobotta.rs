@@ -69,12 +69,17 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         }
     };
     let _on_exit = ffpick::hw::signals::on_exit(unlink.clone());
+    // The links' locks, held while this instance serves them.
+    let mut held = Vec::new();
     for (i, pty) in ptys.iter().enumerate() {
         match links.get(i) {
             Some(link) => {
-                if let Err(e) = ffpick::hw::pty::Pty::link_at(pty, link) {
-                    unlink();
-                    return Err(e.into());
+                match ffpick::hw::pty::Pty::link_at(pty, link) {
+                    Ok(lock) => held.push(lock),
+                    Err(e) => {
+                        unlink();
+                        return Err(e.into());
+                    }
                 }
                 println!(
                     "TK-01 finger {}: {} (linked as {})",
@@ -92,6 +97,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     }
     drop(server);
     unlink();
+    drop(held);
     println!("virtual COBOTTA stopped");
     Ok(ExitCode::SUCCESS)
 }

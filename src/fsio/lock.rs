@@ -40,7 +40,14 @@ pub struct Lock {
 impl Lock {
     /// Lock `dir` (which must exist) for `job`, e.g. `"capture"`, or say who holds it.
     pub fn try_acquire(dir: &Path, job: &str) -> Result<Lock, LockError> {
-        let path = dir.join(LOCK_FILE);
+        Lock::try_acquire_file(&dir.join(LOCK_FILE), dir, job)
+    }
+
+    /// Lock with the lock file `path` (for something that is not a folder, e.g. a symlink);
+    /// `what` is named when refused.
+    pub fn try_acquire_file(path: &Path, what: &Path, job: &str) -> Result<Lock, LockError> {
+        let dir = what;
+        let path = path.to_path_buf();
         let file = std::fs::OpenOptions::new()
             .read(true)
             .write(true)

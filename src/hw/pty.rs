@@ -1,6 +1,7 @@
 //! Pseudo-terminal pairs for the virtual TK-01 links (and for tests of the serial driver).
 
 use super::HwError;
+use crate::fsio::{Lock, LockError};
 use nix::fcntl::{FcntlArg, OFlag, fcntl};
 use nix::sys::termios::{SetArg, cfmakeraw, tcgetattr, tcsetattr};
 use std::io::Write;
@@ -43,10 +44,27 @@ impl Pty {
         }
     }
 
-    /// Make `link` a symlink to `target`. An existing symlink is replaced only when it is stale
-    /// (its pty is gone); one that leads to a live pty belongs to another running instance and
-    /// is refused, as is anything that is not a symlink.
-    pub fn link_at(target: &Path, link: &Path) -> Result<(), HwError> {
+    /// Make `link` a symlink to `target`, holding a lock on `link` (`.NAME.ffpick.lock` beside
+    /// it) for as long as the returned [`Lock`] lives. A link whose lock another process holds
+    /// belongs to a running instance and is refused; one whose lock is free was left by an
+    /// instance that died (kill -9) and is replaced, whatever its target now is. Anything that is
+    /// not a symlink is refused.
+    pub fn link_at(target: &Path, link: &Path) -> Result<Lock, HwError> {
+        let name = link.file_name().map(|n| n.to_string_lossy().into_owned());
+        let lock_path = link.with_file_name(format!(".{}.ffpick.lock", name.unwrap_or_default()));
+        let lock = match Lock::try_acquire_file(&lock_path, link, "sim-cobotta") {
+            Ok(l) => l,
+            Err(LockError::Held { holder, .. }) => {
+                let to = std::fs::read_link(link).unwrap_or_default();
+                return Err(HwError::Pty(format!(
+                    "{} already leads to {}, a pty of another running instance ({holder}); stop \
+                     it or name other sensor_ports in the profile",
+                    link.display(),
+                    to.display()
+                )));
+            }
+            Err(e) => return Err(HwError::Pty(e.to_string())),
+        };
         if let Ok(meta) = std::fs::symlink_metadata(link) {
             if !meta.file_type().is_symlink() {
                 return Err(HwError::Pty(format!(
@@ -54,20 +72,12 @@ impl Pty {
                     link.display()
                 )));
             }
-            if std::fs::metadata(link).is_ok() {
-                let to = std::fs::read_link(link).unwrap_or_default();
-                return Err(HwError::Pty(format!(
-                    "{} already leads to {}, a pty of another running instance; stop it or \
-                     name other sensor_ports in the profile",
-                    link.display(),
-                    to.display()
-                )));
-            }
             std::fs::remove_file(link)
                 .map_err(|x| HwError::Pty(format!("remove {}: {x}", link.display())))?;
         }
         std::os::unix::fs::symlink(target, link)
-            .map_err(|x| HwError::Pty(format!("symlink {}: {x}", link.display())))
+            .map_err(|x| HwError::Pty(format!("symlink {}: {x}", link.display())))?;
+        Ok(lock)
     }
 
     /// Remove `link` if it is still the symlink to `target` this instance made.

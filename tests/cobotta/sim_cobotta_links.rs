@@ -1,6 +1,7 @@
 //! `ffpick sim-cobotta`'s pty links belong to one instance: a second instance naming the same
 //! links is refused and leaves them alone, an instance removes only the links it made, and a
-//! stale link left by a killed instance is replaced.
+//! stale link left by a killed instance is replaced (the instance holds a lock beside each link, so
+//! "stale" means "no live instance holds it", whatever the link leads to).
 
 use crate::common::cobotta::{profile_with_links, spawn_sim_cobotta};
 use nix::sys::signal::{Signal, kill};
@@ -90,4 +91,28 @@ fn links_belong_to_the_instance_that_made_them() {
             l.display()
         );
     }
+}
+
+#[test]
+fn a_restart_after_kill_9_replaces_the_links_even_when_their_ptys_live_on() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("sim-cobotta-kill9");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let (_, profile, links) = profile_with_links(&dir);
+    let mut a = spawn(&profile);
+    let _ = ready(&mut a);
+    a.kill().unwrap(); // SIGKILL: no clean-up, the links stay
+    a.wait().unwrap();
+    // Links that lead to a live file, as after kill -9 when the pty number is reused.
+    for l in &links {
+        std::fs::remove_file(l).unwrap();
+        std::os::unix::fs::symlink("/dev/null", l).unwrap();
+    }
+    let mut b = spawn(&profile);
+    let (ptys, _rest) = ready(&mut b);
+    for (l, p) in links.iter().zip(&ptys) {
+        assert_eq!(&std::fs::read_link(l).unwrap(), p, "stale link kept");
+    }
+    kill(Pid::from_raw(b.id() as i32), Signal::SIGTERM).unwrap();
+    assert!(wait(&mut b, Duration::from_secs(5)).success());
 }
