@@ -3,7 +3,8 @@
 //! The layers, innermost first (each uses only the ones above it in this list):
 //!
 //! - **Pure core** — no terminal, serial, network or physics: [`pose`], [`rng`], [`hashing`],
-//!   [`sync`] (the poison-tolerant lock), [`sensor`], [`trapezoid`], [`profile`] (also reads its
+//!   [`sync`] (the poison-tolerant lock), [`fsio`] (the bounded reader of outside files, the
+//!   shared `FileError`, advisory locks), [`sensor`], [`trapezoid`], [`profile`] (also reads its
 //!   TOML file), [`control`], [`grasp`], [`motion`], [`movestop`], [`trace`], [`counting`],
 //!   [`estimate`] (also reads and writes its model file), [`pipeline`], [`campaign`] (runner and
 //!   Table II statistics), [`safety`].

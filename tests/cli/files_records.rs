@@ -353,3 +353,38 @@ fn a_label_corrected_after_an_add_is_reported_not_ignored() {
         "{e}"
     );
 }
+
+#[test]
+fn the_next_capture_moves_orphans_aside_and_removes_leftover_tmp_files() {
+    let root = workspace("files-orphans");
+    let capture = [
+        "capture",
+        "--profile",
+        "p.toml",
+        "--samples",
+        "1",
+        "--count",
+        "0",
+        "--dataset",
+        "D",
+    ];
+    assert!(ffpick_in(&root, &capture).status.success());
+    let ds = root.join("recordings/datasets/D");
+    let first = manifest_files(&root, "D")[0].clone();
+    // What kill -9 between the two writes leaves: a sample never listed, a half-written temp.
+    std::fs::copy(ds.join(&first), ds.join("0009-c0.csv")).unwrap();
+    std::fs::write(
+        ds.join(".0010-c0.csv.tmp"),
+        "# ffpick dataset sample\n# cou",
+    )
+    .unwrap();
+    let o = ffpick_in(&root, &capture);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(ds.join("discarded/0009-c0.csv").is_file());
+    assert!(!ds.join(".0010-c0.csv.tmp").exists());
+    let listed = manifest_files(&root, "D");
+    assert_eq!(listed.len(), 2);
+    assert_eq!(sample_files(&root, "D"), listed);
+    // Numbers are never reused, so the orphan's name stays unique.
+    assert!(listed[1].as_str() > "0009", "{listed:?}");
+}
