@@ -1,8 +1,7 @@
 //! Every kind of outside file — profile, model, trace, sample, dataset manifest, record
 //! manifest, `tasks.jsonl`, `labels.jsonl` — replaced by `/dev/zero`, by a FIFO no one writes
-//! and by a file one byte over its limit: the command that reads it ends (no hang, no growing
-//! memory: the reader stats before it reads and reads at most the limit) with the path and the
-//! reason.
+//! and by a file one byte over its limit: the command that reads it ends (no hang; run with its
+//! data limited to 64 MiB, so a reader that read on would fail) with the path and the reason.
 
 use crate::files_util::*;
 use ffpick::fsio::FileKind;
@@ -115,7 +114,7 @@ fn refused(case: &Case, how: &str, make: fn(&Path, u64), reason: &str) {
     let args = (case.args)(&root);
     make(&file, case.kind.limit());
     let argv: Vec<&str> = args.iter().map(String::as_str).collect();
-    let out = wait_bounded(spawn_in(&root, &argv), 30)
+    let out = wait_bounded(spawn_limited(&root, &argv, 64 << 20), 30)
         .unwrap_or_else(|| panic!("{} as {how}: `ffpick {args:?}` hung", case.kind.name()));
     let err = text(&out.stderr);
     assert!(

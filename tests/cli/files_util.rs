@@ -23,6 +23,31 @@ pub fn spawn_in(dir: &Path, args: &[&str]) -> Child {
         .expect("spawn ffpick")
 }
 
+/// [`spawn_in`] with the child's data (heap and private writable mappings) limited to `bytes`
+/// (`RLIMIT_DATA`): a reader that tried to hold more fails instead of growing.
+pub fn spawn_limited(dir: &Path, args: &[&str], bytes: u64) -> Child {
+    use std::os::unix::process::CommandExt;
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_ffpick"));
+    cmd.args(args)
+        .current_dir(dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    // SAFETY: between fork and exec only setrlimit runs, which is async-signal-safe.
+    unsafe {
+        cmd.pre_exec(move || {
+            let lim = nix::libc::rlimit {
+                rlim_cur: bytes,
+                rlim_max: bytes,
+            };
+            if nix::libc::setrlimit(nix::libc::RLIMIT_DATA, &lim) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+    cmd.spawn().expect("spawn ffpick")
+}
+
 pub fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
 }
