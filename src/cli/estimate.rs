@@ -33,7 +33,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             obj.trim() == model.object,
             "{} holds a {} sample but {} was trained for {}",
             args.trace.display(),
-            obj.trim(),
+            ffpick::fsio::quote(obj.trim()),
             args.model.display(),
             model.object
         );
