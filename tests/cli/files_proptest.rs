@@ -138,6 +138,27 @@ fn check_dataset(root: &Path) {
     }
 }
 
+/// Adding the (damaged) record to the (damaged) dataset: added or refused, and afterwards no
+/// sample is listed twice and every attempt of the record is in the dataset at most once.
+fn check_add(root: &Path) {
+    let Ok(mut ds) = Dataset::open(root.join("recordings/datasets"), "D") else {
+        return;
+    };
+    match ffpick::dataset::add_from_campaign(&mut ds, &root.join("R")) {
+        Ok(_) => {
+            let ds = Dataset::open(root.join("recordings/datasets"), "D").unwrap();
+            let sources: Vec<&str> = ds
+                .entries()
+                .iter()
+                .filter_map(|m| m.labels.source.as_deref())
+                .collect();
+            let unique: std::collections::HashSet<&&str> = sources.iter().collect();
+            assert_eq!(unique.len(), sources.len(), "an attempt added twice");
+        }
+        Err(e) => assert!(short(&e), "{e}"),
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
     #[test]
@@ -149,6 +170,7 @@ proptest! {
         let root = damaged(case, FILES[file], &d);
         check_record(&root.join("R"));
         check_dataset(&root);
+        check_add(&root);
         let _ = std::fs::remove_dir_all(&root);
     }
 }
