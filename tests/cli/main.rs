@@ -10,6 +10,7 @@ mod campaign_records;
 mod cli_profiles;
 mod compare_cli;
 mod dataset_manifest;
+mod docs;
 mod estimate_dataset;
 mod estimate_model;
 mod files_inputs;
