@@ -63,7 +63,8 @@ pub fn edit_in_place(
 /// if that reads back as exactly `profile`; otherwise the whole resolved profile under a header.
 fn text_for(profile: &Profile) -> String {
     let in_place = || {
-        let source = std::fs::read_to_string(&profile.source).ok()?;
+        let source =
+            crate::fsio::read_text(&profile.source, crate::fsio::FileKind::Profile).ok()?;
         let original = Profile::from_toml(&source, &profile.source).ok()?;
         let integers: Vec<String> = tunables(profile)
             .into_iter()

@@ -69,9 +69,6 @@ pub struct TrainingNote {
     pub report: TrainReport,
 }
 
-/// Longest note read, bytes.
-const MAX_NOTE_BYTES: u64 = 1 << 20;
-
 /// Where the note of the model at `model` is kept.
 pub fn note_path(model: &Path) -> PathBuf {
     model.with_extension("train.json")
@@ -79,21 +76,16 @@ pub fn note_path(model: &Path) -> PathBuf {
 
 impl TrainingNote {
     fn save(&self, path: &Path) -> Result<(), AppError> {
-        let text = serde_json::to_string_pretty(self).map_err(|e| AppError::Io {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        })?;
+        let text = serde_json::to_string_pretty(self)
+            .map_err(|e| AppError::io(path, std::io::Error::other(e)))?;
         std::fs::write(path, text + "\n").map_err(|e| AppError::io(path, e))
     }
 
     /// The note beside the model at `model`, if there is one for a model of hash `hash`.
     pub fn read(model: &Path, hash: &str) -> Option<TrainingNote> {
         let path = note_path(model);
-        if std::fs::metadata(&path).ok()?.len() > MAX_NOTE_BYTES {
-            return None;
-        }
-        let note: TrainingNote =
-            serde_json::from_str(&std::fs::read_to_string(&path).ok()?).ok()?;
+        let text = crate::fsio::read_text(&path, crate::fsio::FileKind::TrainingNote).ok()?;
+        let note: TrainingNote = serde_json::from_str(&text).ok()?;
         (note.model_hash == hash).then_some(note)
     }
 }

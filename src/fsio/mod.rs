@@ -34,6 +34,8 @@ pub enum FileKind {
     Tasks,
     /// A campaign record's `traces/labels.jsonl` (≈ 40 bytes a label).
     Labels,
+    /// The training note beside a model (`<model>.train.json`, ≈ 1 KB).
+    TrainingNote,
 }
 
 impl FileKind {
@@ -48,6 +50,7 @@ impl FileKind {
             FileKind::RecordManifest => 64 << 10,
             FileKind::Tasks => 256 << 20,
             FileKind::Labels => 4 << 20,
+            FileKind::TrainingNote => 1 << 20,
         }
     }
 
@@ -62,6 +65,7 @@ impl FileKind {
             FileKind::RecordManifest => "record manifest",
             FileKind::Tasks => "task file",
             FileKind::Labels => "label file",
+            FileKind::TrainingNote => "training note",
         }
     }
 }

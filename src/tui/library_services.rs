@@ -48,12 +48,9 @@ fn view(ds: &Dataset) -> DatasetView {
 /// The sample just appended, read back for the Last trace (`None` if it does not read: the
 /// capture goes on; the file is the dataset's own).
 fn read_sample(dir: &std::path::Path, m: &dataset::SampleMeta) -> Option<CapturedView> {
-    const MAX_BYTES: u64 = 16 << 20;
     let path = dir.join(&m.file);
-    if std::fs::metadata(&path).ok()?.len() > MAX_BYTES {
-        return None;
-    }
-    let trace = crate::trace::Trace::from_csv(&std::fs::read_to_string(&path).ok()?).ok()?;
+    let text = crate::fsio::read_text(&path, crate::fsio::FileKind::Sample).ok()?;
+    let trace = crate::trace::Trace::from_csv(&text).ok()?;
     Some(CapturedView {
         label: format!("{} (picked)", label(m.count(), m.grasp_pose())),
         id: m.file.clone(),
