@@ -43,11 +43,7 @@ impl Checker<'_> {
     pub(super) fn positive_max(&mut self, key: &str, v: f64, hi: f64) {
         self.positive(key, v);
         if v.is_finite() && v > hi {
-            self.fail(
-                key,
-                fmt_f(v),
-                format!("must be at most {hi} (plausible range)"),
-            );
+            self.fail(key, fmt_f(v), format!("must be at most {hi}"));
         }
     }
     pub(super) fn non_negative(&mut self, key: &str, v: f64) {
@@ -59,11 +55,7 @@ impl Checker<'_> {
     pub(super) fn non_negative_max(&mut self, key: &str, v: f64, hi: f64) {
         self.non_negative(key, v);
         if v.is_finite() && v > hi {
-            self.fail(
-                key,
-                fmt_f(v),
-                format!("must be at most {hi} (plausible range)"),
-            );
+            self.fail(key, fmt_f(v), format!("must be at most {hi}"));
         }
     }
     /// `key` (= `v`) must be larger than `other_key` (= `other`).

@@ -19,8 +19,6 @@ pub const LIN_DAMPING_MAX: f64 = 1e4;
 pub const TILT_RANGE_MAX_DEG: f64 = 90.0;
 /// A sensor depression range or noise, mm.
 pub const DEPRESSION_MAX_MM: f64 = 50.0;
-/// A controller gain (dimensionless or per-unit; the shipped ones are 0.02–0.5).
-pub const GAIN_MAX: f64 = 100.0;
 /// A step, tolerance, height or distance of a move, mm: the COBOTTA's reach.
 pub const MOVE_MAX_MM: f64 = 500.0;
 /// An angular step, degrees.
@@ -33,8 +31,6 @@ pub const TIMEOUT_MAX_S: f64 = 600.0;
 pub const TASK_BUDGET_MAX_S: f64 = 3600.0;
 /// A bin's size along one axis, mm.
 pub const BIN_SIZE_MAX_MM: f64 = 685.0;
-/// The grasp test's L2 threshold (in the sensor's degree/mm units).
-pub const L2_THRESHOLD_MAX: f64 = 100.0;
 /// SVM hyper-parameters C and gamma.
 pub const SVM_PARAM_MAX: f64 = 1e6;
 /// The angular damping of simulated bolts.

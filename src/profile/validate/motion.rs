@@ -4,13 +4,15 @@ use super::checker::{Checker, fmt_f};
 use super::limits::*;
 use crate::profile::raw::{ControlSection, GraspSection, MoveStopSection};
 
+/// The gains and the grasp threshold have no physical bound of their own: an unusual one is
+/// asked about where it is set (the TUI's soft range), not refused.
 pub(super) fn check_control(c: &mut Checker<'_>, k: &ControlSection) {
-    c.positive_max("control.kx", k.kx, GAIN_MAX);
-    c.positive_max("control.ky", k.ky, GAIN_MAX);
+    c.positive("control.kx", k.kx);
+    c.positive("control.ky", k.ky);
     c.within("control.kyd", k.kyd, 0.0, 5.0);
-    c.positive_max("control.kz", k.kz, GAIN_MAX);
-    c.positive_max("control.krx", k.krx, GAIN_MAX);
-    c.positive_max("control.krz", k.krz, GAIN_MAX);
+    c.positive("control.kz", k.kz);
+    c.positive("control.krx", k.krx);
+    c.positive("control.krz", k.krz);
     c.positive_max("control.max_step_mm", k.max_step_mm, MOVE_MAX_MM);
     c.positive_max("control.max_step_deg", k.max_step_deg, STEP_MAX_DEG);
     c.within(
@@ -67,7 +69,7 @@ pub(super) fn check_control(c: &mut Checker<'_>, k: &ControlSection) {
 }
 
 pub(super) fn check_grasp(c: &mut Checker<'_>, g: &GraspSection) {
-    c.positive_max("grasp.l2_threshold", g.l2_threshold, L2_THRESHOLD_MAX);
+    c.positive("grasp.l2_threshold", g.l2_threshold);
     c.within("grasp.open_width_mm", g.open_width_mm, 0.0, 30.0);
     c.within("grasp.close_force_n", g.close_force_n, 0.01, 20.0);
     c.positive_max("grasp.close_speed_mm_s", g.close_speed_mm_s, SPEED_MAX_MM_S);
