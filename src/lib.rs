@@ -3,8 +3,10 @@
 //! The layers, innermost first (each uses only the ones above it in this list):
 //!
 //! - **Pure core** — no terminal, serial, network or physics: [`pose`], [`rng`], [`hashing`],
-//!   [`sync`] (the poison-tolerant lock), [`sensor`], [`trapezoid`], [`profile`] (also reads its
-//!   TOML file), [`control`], [`grasp`], [`motion`], [`movestop`], [`trace`], [`counting`], [`bin_check`],
+//!   [`sync`] (the poison-tolerant lock), [`fsio`] (the bounded reader of outside files, the
+//!   shared `FileError`, advisory locks), [`sensor`], [`trapezoid`], [`profile`] (also reads its
+//!   TOML file), [`control`], [`grasp`], [`motion`], [`movestop`], [`trace`], [`counting`],
+//!   [`bin_check`],
 //!   [`estimate`] (also reads and writes its model file), [`pipeline`], [`campaign`] (runner and
 //!   Table II statistics), [`safety`].
 //! - **Rig traits and wrappers**: [`rig`] (with [`forward_rig!`]); [`rigs`] opens the profile's
@@ -28,6 +30,7 @@ pub mod control;
 pub mod counting;
 pub mod dataset;
 pub mod estimate;
+pub mod fsio;
 pub mod grasp;
 pub mod hashing;
 pub mod hw;

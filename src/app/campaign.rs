@@ -21,10 +21,11 @@ pub fn new_record<'a>(
 ) -> (PathBuf, Start<'a>) {
     let dir = out.unwrap_or_else(|| {
         let name = records::default_name(profile);
-        ws.campaigns().join(match shard {
+        let name = match shard {
             Some(s) => format!("{name}-shard{}of{}", s.index, s.count),
             None => name,
-        })
+        };
+        records::claim_dir(&ws.campaigns(), &name)
     });
     let mut manifest = Manifest::new(profile, model.map(|m| m.model_hash()), rig);
     manifest.shard = shard;

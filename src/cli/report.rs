@@ -7,7 +7,7 @@ use ffpick::campaign::plot;
 use ffpick::pipeline::{CLOSE_TRACE_EVERY, Phase};
 use ffpick::records;
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Debug, clap::Args)]
@@ -25,6 +25,9 @@ pub struct Args {
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let rec = records::open(&args.dir).with_context(|| format!("open {}", args.dir.display()))?;
+    if let Some(svg) = &args.svg {
+        refuse_record_file(&args.dir, svg)?;
+    }
     let s = rec.labelled_summary()?;
     let m = &rec.manifest;
     if args.json {
@@ -95,4 +98,22 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `--svg` may not name one of the record's own files (`report --svg R/tasks.jsonl` would
+/// replace the tasks with a picture): inside the record folder only a new or `.svg` file.
+fn refuse_record_file(record: &Path, svg: &Path) -> anyhow::Result<()> {
+    let is_svg = svg
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    let (Ok(dir), Ok(target)) = (record.canonicalize(), svg.canonicalize()) else {
+        return Ok(()); // a new file (or an unreadable record, refused by `open` already)
+    };
+    anyhow::ensure!(
+        is_svg || !target.starts_with(&dir),
+        "--svg {} is a file of the campaign record {}; not overwriting it (name a new .svg file)",
+        svg.display(),
+        record.display()
+    );
+    Ok(())
 }

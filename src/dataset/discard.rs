@@ -36,11 +36,15 @@ impl Dataset {
     /// rename, so a crash leaves the old or the new manifest) and move its file to
     /// `discarded/` (never overwriting an earlier discard). `None` if the dataset is empty.
     pub fn discard_last(&mut self) -> Result<Option<Discarded>, DatasetError> {
+        if self.entries.is_empty() {
+            return Ok(None);
+        }
+        self.lock("discard")?;
         let Some(last) = self.entries.last().cloned() else {
             return Ok(None);
         };
         let manifest = self.dir.join(MANIFEST);
-        let text = std::fs::read_to_string(&manifest).map_err(io_err(&manifest))?;
+        let text = crate::fsio::read_text(&manifest, crate::fsio::FileKind::DatasetManifest)?;
         let mut lines: Vec<&str> = text.lines().collect();
         // Drop everything from the last line that names the file (a torn tail goes with it).
         let at = lines
@@ -71,7 +75,9 @@ impl Dataset {
         let from = self.dir.join(&last.file);
         let to = bin.join(&name);
         std::fs::rename(&from, &to).map_err(io_err(&from))?;
+        let lock = self.lock.take();
         *self = Dataset::read(&self.name, self.dir.clone())?;
+        self.lock = lock;
         Ok(Some(Discarded {
             meta: last,
             moved_to: to,
@@ -81,6 +87,7 @@ impl Dataset {
     /// Put the most recently discarded sample back: its file into the dataset folder and its
     /// manifest line at the end of the manifest. `None` when nothing was discarded.
     pub fn undo_discard(&mut self) -> Result<Option<SampleMeta>, DatasetError> {
+        self.lock("undo a discard")?;
         let mut journal = self.journal()?;
         let Some(entry) = journal.pop() else {
             return Ok(None);
@@ -122,7 +129,9 @@ impl Dataset {
                 journal_path.display()
             ))
         })?;
+        let lock = self.lock.take();
         *self = Dataset::read(&self.name, self.dir.clone())?;
+        self.lock = lock;
         Ok(Some(meta))
     }
 
@@ -132,7 +141,7 @@ impl Dataset {
         if !path.exists() {
             return Ok(Vec::new());
         }
-        let bytes = super::read_bounded(&path, "discard journal", super::MAX_MANIFEST_BYTES)?;
+        let bytes = super::read_bounded(&path, crate::fsio::FileKind::DatasetManifest)?;
         let text = String::from_utf8_lossy(&bytes);
         text.lines()
             .filter(|l| !l.trim().is_empty())

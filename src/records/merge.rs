@@ -5,8 +5,8 @@
 //! refused, naming what is wrong.
 
 use super::{
-    MANIFEST_FILE, Manifest, PROFILE_FILE, Record, RecordError, TASKS_FILE, io, open, write_atomic,
-    write_summary,
+    MANIFEST_FILE, Manifest, PROFILE_FILE, Record, RecordError, TASKS_FILE, bad, io, open,
+    write_atomic, write_summary,
 };
 use std::path::Path;
 
@@ -121,8 +121,9 @@ pub fn merge(dirs: &[&Path], out: &Path) -> Result<Record, RecordError> {
         )));
     }
     std::fs::create_dir_all(out).map_err(|e| io(out, e))?;
+    let _lock = crate::fsio::Lock::try_acquire(out, "campaign merge")?;
     let head = &shards[0];
-    let profile = std::fs::read(head.dir.join(PROFILE_FILE)).map_err(|e| io(&head.dir, e))?;
+    let profile = crate::fsio::read(&head.dir.join(PROFILE_FILE), crate::fsio::FileKind::Profile)?;
     write_atomic(&out.join(PROFILE_FILE), &profile)?;
     let manifest = Manifest {
         shard: None,
@@ -133,7 +134,7 @@ pub fn merge(dirs: &[&Path], out: &Path) -> Result<Record, RecordError> {
             .expect("non-empty")
             .clone()
     };
-    let text = serde_json::to_string_pretty(&manifest).map_err(|e| io(out, e))?;
+    let text = serde_json::to_string_pretty(&manifest).map_err(|e| bad(out, e))?;
     write_atomic(&out.join(MANIFEST_FILE), format!("{text}\n").as_bytes())?;
     let mut tasks = String::new();
     for r in &shards {
@@ -165,7 +166,7 @@ fn copy_traces(shard: &Path, out: &Path) -> Result<(), RecordError> {
         if e.file_name() == super::traces::LABELS_FILE {
             // Each shard's technician labels, one after another.
             use std::io::Write;
-            let bytes = std::fs::read(e.path()).map_err(|err| io(&e.path(), err))?;
+            let bytes = crate::fsio::read(&e.path(), crate::fsio::FileKind::Labels)?;
             std::fs::OpenOptions::new()
                 .create(true)
                 .append(true)

@@ -12,15 +12,18 @@
 
 mod merge;
 mod replay;
+mod start;
 pub mod traces;
 
 pub use merge::merge;
 
 pub use replay::{Mismatch, ReplayVerdict, compare_line, replay};
+pub use start::{claim_dir, create, default_name, resume};
 
 use crate::campaign::shard::Shard;
 use crate::campaign::{Summary, TaskRecord, TaskSink, summarize};
 use crate::clock::{unix_now, utc_timestamp};
+use crate::fsio::{self, FileKind};
 use crate::profile::{Profile, ProfileError};
 use serde::{Deserialize, Serialize};
 use std::fs::{File, OpenOptions};
@@ -36,8 +39,14 @@ pub const SUMMARY_FILE: &str = "summary.json";
 
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
+    #[error(transparent)]
+    File(#[from] crate::fsio::FileError),
+    /// A file that was read but does not hold what it should.
     #[error("{path}: {reason}")]
-    Io { path: String, reason: String },
+    Format { path: String, reason: String },
+    /// Another process writes the record.
+    #[error(transparent)]
+    Locked(#[from] crate::fsio::LockError),
     #[error("{path}:{line}: {reason}")]
     BadLine {
         path: String,
@@ -52,10 +61,15 @@ pub enum RecordError {
     Campaign(#[from] crate::campaign::CampaignError),
 }
 
-fn io(path: &Path, e: impl std::fmt::Display) -> RecordError {
-    RecordError::Io {
+fn io(path: &Path, e: std::io::Error) -> RecordError {
+    RecordError::File(crate::fsio::FileError::new(path, e))
+}
+
+/// A file read whole whose content is not what it should be (the reason cut to a sane length).
+fn bad(path: &Path, e: impl std::fmt::Display) -> RecordError {
+    RecordError::Format {
         path: path.display().to_string(),
-        reason: e.to_string(),
+        reason: crate::fsio::quote(&e.to_string()),
     }
 }
 
@@ -165,32 +179,17 @@ impl Manifest {
     }
 }
 
-/// Create a new record folder (refusing one that already holds tasks).
-pub fn create(dir: &Path, profile: &Profile, manifest: &Manifest) -> Result<Writer, RecordError> {
-    if dir.join(TASKS_FILE).exists() {
-        return Err(RecordError::Invalid(format!(
-            "{} already holds a campaign; use --resume to carry it on",
-            dir.display()
-        )));
-    }
-    std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
-    write_atomic(&dir.join(PROFILE_FILE), profile.to_toml().as_bytes())?;
-    let m = serde_json::to_string_pretty(manifest).map_err(|e| io(dir, e))?;
-    write_atomic(&dir.join(MANIFEST_FILE), format!("{m}\n").as_bytes())?;
-    Writer::append(dir)
-}
-
 /// Read a record; a torn last task line is dropped, an unterminated but whole one is kept.
 pub fn open(dir: &Path) -> Result<Record, RecordError> {
     let mpath = dir.join(MANIFEST_FILE);
-    let text = std::fs::read_to_string(&mpath).map_err(|e| io(&mpath, e))?;
-    let manifest: Manifest = serde_json::from_str(&text).map_err(|e| io(&mpath, e))?;
+    let text = fsio::read_text(&mpath, FileKind::RecordManifest)?;
+    let manifest: Manifest = serde_json::from_str(&text).map_err(|e| bad(&mpath, e))?;
     let profile = Profile::load(dir.join(PROFILE_FILE))?;
     let tpath = dir.join(TASKS_FILE);
-    let bytes = match std::fs::read(&tpath) {
+    let bytes = match fsio::read(&tpath, FileKind::Tasks) {
         Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
-        Err(e) => return Err(io(&tpath, e)),
+        Err(e) if e.is_not_found() => Vec::new(),
+        Err(e) => return Err(e.into()),
     };
     let (tasks, lines) = parse_tasks(&tpath, &bytes, manifest.first_task())?;
     if tasks.len() as u64 > manifest.task_count() {
@@ -280,7 +279,7 @@ fn split_tasks(bytes: &[u8], first: u64) -> Split<'_> {
 
 /// The first task index of the record in `dir` by its manifest (0 if it has none yet).
 fn first_task(dir: &Path) -> u64 {
-    traces::read_bounded(&dir.join(MANIFEST_FILE), 1 << 16)
+    fsio::read_text(&dir.join(MANIFEST_FILE), FileKind::RecordManifest)
         .ok()
         .and_then(|t| serde_json::from_str::<Manifest>(&t).ok())
         .map_or(0, |m| m.first_task())
@@ -290,6 +289,8 @@ fn first_task(dir: &Path) -> u64 {
 pub struct Writer {
     path: PathBuf,
     file: File,
+    /// The record's lock, held while the writer lives (set by [`create`] and [`resume`]).
+    pub(super) lock: Option<fsio::Lock>,
 }
 
 impl Writer {
@@ -297,7 +298,12 @@ impl Writer {
     pub fn append(dir: &Path) -> Result<Writer, RecordError> {
         let path = dir.join(TASKS_FILE);
         let mut finish_line = false;
-        if let Ok(bytes) = std::fs::read(&path) {
+        let bytes = match fsio::read(&path, FileKind::Tasks) {
+            Ok(b) => Some(b),
+            Err(e) if e.is_not_found() => None,
+            Err(e) => return Err(e.into()),
+        };
+        if let Some(bytes) = bytes {
             let split = split_tasks(&bytes, first_task(dir));
             if split.keep < bytes.len() {
                 tracing::warn!("{}: dropping a torn last line", path.display());
@@ -319,11 +325,15 @@ impl Writer {
                 .and_then(|_| file.sync_data())
                 .map_err(|e| io(&path, e))?;
         }
-        Ok(Writer { path, file })
+        Ok(Writer {
+            path,
+            file,
+            lock: None,
+        })
     }
 
     pub fn write(&mut self, rec: &TaskRecord) -> Result<(), RecordError> {
-        let line = serde_json::to_string(rec).map_err(|e| io(&self.path, e))?;
+        let line = serde_json::to_string(rec).map_err(|e| bad(&self.path, e))?;
         self.file
             .write_all(format!("{line}\n").as_bytes())
             .and_then(|_| self.file.flush())
@@ -345,7 +355,7 @@ pub fn write_summary(dir: &Path, summary: &Summary, complete: bool) -> Result<()
         finished_unix_s: unix_now(),
         summary: summary.clone(),
     };
-    let text = serde_json::to_string_pretty(&file).map_err(|e| io(dir, e))?;
+    let text = serde_json::to_string_pretty(&file).map_err(|e| bad(dir, e))?;
     write_atomic(&dir.join(SUMMARY_FILE), format!("{text}\n").as_bytes())
 }
 
@@ -353,20 +363,6 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RecordError> {
     let tmp = path.with_extension("tmp");
     std::fs::write(&tmp, bytes).map_err(|e| io(&tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| io(path, e))
-}
-
-/// A default folder name: `m6-sim-est-s1-n200-20261212T171500Z`.
-pub fn default_name(profile: &Profile) -> String {
-    let stem = profile
-        .source
-        .file_stem()
-        .and_then(|s| s.to_str())
-        .unwrap_or("campaign")
-        .to_string();
-    let c = profile.campaign();
-    let cond = if c.estimation { "est" } else { "5dof" };
-    let when = utc_timestamp(unix_now()).replace(['-', ':'], "");
-    format!("{stem}-{cond}-s{}-n{}-{when}", c.seed, c.trials)
 }
 
 /// The newest estimation campaign record under `root` (by its manifest's start time) whose
@@ -381,7 +377,7 @@ pub fn latest_estimation(root: &Path, object: &str) -> Result<Option<PathBuf>, R
     let mut best: Option<(u64, PathBuf)> = None;
     for entry in rd.flatten() {
         let dir = entry.path();
-        let Ok(text) = traces::read_bounded(&dir.join(MANIFEST_FILE), 1 << 16) else {
+        let Ok(text) = fsio::read_text(&dir.join(MANIFEST_FILE), FileKind::RecordManifest) else {
             continue;
         };
         let Ok(m) = serde_json::from_str::<Manifest>(&text) else {
@@ -425,7 +421,7 @@ pub fn run_campaign(
 ) -> Result<(Record, bool), RecordError> {
     let mut writer = match start {
         Start::New { profile, manifest } => create(dir, profile, &manifest)?,
-        Start::Resume => Writer::append(dir)?,
+        Start::Resume => resume(dir)?,
     };
     let before = open(dir)?;
     let m = &before.manifest;
