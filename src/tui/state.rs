@@ -247,7 +247,7 @@ pub fn task_log_line(t: &TaskLine) -> String {
         })
         .collect();
     format!(
-        "#{:<3} {:4} {:5.1} s {} att  {}  est/true {}",
+        "#{:<3} {:4} {:5.1}s {}att {} {}",
         t.index + 1,
         if t.success { "OK" } else { "FAIL" },
         t.time_s,

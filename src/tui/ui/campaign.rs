@@ -156,7 +156,8 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
         .map(|l| Line::from(l.clone()))
         .collect();
     f.render_widget(
-        Paragraph::new(lines).block(Block::bordered().title(" Tasks ")),
+        Paragraph::new(lines)
+            .block(Block::bordered().title(" Tasks (rig s, attempts, end, est/true) ")),
         log,
     );
 }

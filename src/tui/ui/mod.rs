@@ -140,7 +140,7 @@ fn draw_tabs(f: &mut Frame, area: Rect, app: &App) {
             spans.push(Span::raw(format!(" {label} ")));
         }
     }
-    spans.push(Span::raw("  ? help"));
+    spans.push(Span::raw("  ? help · q quit"));
     f.render_widget(Paragraph::new(Line::from(spans)), area);
 }
 
@@ -198,7 +198,9 @@ fn hint(app: &App) -> String {
         Pane::Train => &[("t retrain", true), ("l add last campaign", true)],
         Pane::Campaign => &[
             ("n tasks", true),
-            ("e estimation", true),
+            ("e est", true),
+            ("d seed", true),
+            ("c resume", true),
             ("s start", true),
             ("p pause", true),
             ("x stop", true),
@@ -206,8 +208,8 @@ fn hint(app: &App) -> String {
         ],
     };
     let mut parts: Vec<&str> = keys.iter().filter(|(_, on)| *on).map(|(k, _)| *k).collect();
-    // `? help` stands in the tab bar.
-    parts.extend(["m messages", "q quit"]);
+    // `? help` and `q quit` stand in the tab bar.
+    parts.push("m messages");
     format!(" {}", parts.join(" · "))
 }
 
