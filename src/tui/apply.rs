@@ -29,32 +29,15 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
             samples,
             pose,
             health,
-        } => {
-            let keep = (3.0 / app.profile.period_s()).round().max(10.0) as usize;
-            app.live.received += samples.len() as u64;
-            if app.campaign.active() {
-                // Rig time of the task in flight: the sum of forward steps (a new task restarts
-                // the sim's clock; a real rig's runs on).
-                let mut prev = app.live.last.map(|s| s.t);
-                for s in &samples {
-                    if let Some(p) = prev
-                        && (0.0..1.0).contains(&(s.t - p))
-                    {
-                        app.campaign.inflight_sim_s += s.t - p;
-                    }
-                    prev = Some(s.t);
-                }
-            }
-            for s in samples {
-                app.live.history.push_back(s);
-            }
-            while app.live.history.len() > keep {
-                app.live.history.pop_front();
-            }
-            app.live.last = app.live.history.back().copied();
-            app.live.pose = Some(pose);
-            app.live.health = health;
-        }
+        } => apply_samples(app, samples, pose, health),
+        AppEvent::JobEnded { job, error } => job_ended(app, job, error),
+        ev @ (AppEvent::CampaignStarted { .. }
+        | AppEvent::CampaignResumed { .. }
+        | AppEvent::CampaignClock { .. }
+        | AppEvent::Incomplete(_)
+        | AppEvent::AttemptEnded { .. }
+        | AppEvent::CampaignTask { .. }
+        | AppEvent::CampaignFinished { .. }) => apply_campaign(app, ev),
         AppEvent::Phase(p) => app.live.phase = p,
         AppEvent::Dataset(d) => {
             tracing::info!("ui: dataset {} ({} samples)", d.name, d.total);
@@ -82,6 +65,107 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
             app.train.result = Some(t);
             app.train.runs += 1;
         }
+        AppEvent::Tried(line) => {
+            let text = format!(
+                "{}, {:.1} s, {} att",
+                line.outcome, line.time_s, line.attempts
+            );
+            tracing::info!("ui: tried a pick: {text}");
+            app.notice(format!("pick: {text}"));
+            app.live.last_try = Some(text);
+        }
+        AppEvent::ProfileSaved(p) => app.saved(*p),
+        AppEvent::AskCount => app.count_prompt = Some(CountPrompt::Pick),
+        AppEvent::ProfileExists(path) => app.confirm = Some(Confirm::Overwrite(path)),
+        AppEvent::Notice(n) => {
+            tracing::info!("ui: {n}");
+            app.notice(n);
+        }
+        AppEvent::WorkerStopped => {
+            app.capture.busy = false;
+            app.live.trying = false;
+            if app.quitting {
+                app.exit = true;
+            }
+        }
+    }
+}
+
+/// A batch of samples: the Live pane's history, and the rig time of a campaign's task in flight.
+fn apply_samples(
+    app: &mut App,
+    samples: Vec<crate::sensor::Sample>,
+    pose: crate::pose::Pose,
+    health: crate::rig::LinkHealth,
+) {
+    let keep = (3.0 / app.profile.period_s()).round().max(10.0) as usize;
+    app.live.received += samples.len() as u64;
+    if app.campaign.active() {
+        // Rig time of the task in flight: the sum of forward steps (a new task restarts
+        // the sim's clock; a real rig's runs on).
+        let mut prev = app.live.last.map(|s| s.t);
+        for s in &samples {
+            if let Some(p) = prev
+                && (0.0..1.0).contains(&(s.t - p))
+            {
+                app.campaign.inflight_sim_s += s.t - p;
+            }
+            prev = Some(s.t);
+        }
+    }
+    for s in samples {
+        app.live.history.push_back(s);
+    }
+    while app.live.history.len() > keep {
+        app.live.history.pop_front();
+    }
+    app.live.last = app.live.history.back().copied();
+    app.live.pose = Some(pose);
+    app.live.health = health;
+}
+
+/// A job ended: its pane is free again; its error, if any, is shown (and logged).
+fn job_ended(app: &mut App, job: Job, error: Option<String>) {
+    match job {
+        Job::Capture | Job::Discard => {
+            app.capture.busy = false;
+            if job == Job::Discard && error.is_none() {
+                // The trace shown was the sample discarded (the newest one).
+                app.capture.last = None;
+                app.capture.spectra.clear();
+            }
+            if app.count_prompt == Some(CountPrompt::Pick) {
+                app.count_prompt = None;
+            }
+        }
+        Job::Try => app.live.trying = false,
+        Job::Train => {
+            app.train.busy = false;
+            app.train.error = error.clone();
+        }
+        Job::Campaign => {
+            if app.campaign.active() {
+                // Refused before it began (no model, …): back to idle, not "stopped".
+                app.campaign.phase = if app.campaign.dir.is_none() {
+                    CampaignPhase::Idle
+                } else {
+                    CampaignPhase::Finished { stopped: true }
+                };
+            }
+        }
+        Job::Rig => app.rig = Some("no rig".to_string()),
+        Job::Save | Job::Label => {}
+    }
+    if let Some(e) = error {
+        tracing::warn!("ui: {} failed: {e}", job.name());
+        app.error(format!("{}: {e}", job.name()));
+    }
+}
+
+/// What a campaign reports: start, resume, clock, tasks, attempts, end, and the records left
+/// incomplete.
+fn apply_campaign(app: &mut App, ev: AppEvent) {
+    match ev {
         AppEvent::CampaignStarted {
             dir,
             trials,
@@ -147,65 +231,7 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
             ));
             app.notice(format!("campaign record written to {}", dir.display()));
         }
-        AppEvent::JobEnded { job, error } => {
-            match job {
-                Job::Capture | Job::Discard => {
-                    app.capture.busy = false;
-                    if job == Job::Discard && error.is_none() {
-                        // The trace shown was the sample discarded (the newest one).
-                        app.capture.last = None;
-                        app.capture.spectra.clear();
-                    }
-                    if app.count_prompt == Some(CountPrompt::Pick) {
-                        app.count_prompt = None;
-                    }
-                }
-                Job::Try => app.live.trying = false,
-                Job::Train => {
-                    app.train.busy = false;
-                    app.train.error = error.clone();
-                }
-                Job::Campaign => {
-                    if app.campaign.active() {
-                        // Refused before it began (no model, …): back to idle, not "stopped".
-                        app.campaign.phase = if app.campaign.dir.is_none() {
-                            CampaignPhase::Idle
-                        } else {
-                            CampaignPhase::Finished { stopped: true }
-                        };
-                    }
-                }
-                Job::Rig => app.rig = Some("no rig".to_string()),
-                Job::Save | Job::Label => {}
-            }
-            if let Some(e) = error {
-                tracing::warn!("ui: {} failed: {e}", job.name());
-                app.error(format!("{}: {e}", job.name()));
-            }
-        }
-        AppEvent::Tried(line) => {
-            let text = format!(
-                "{}, {:.1} s, {} att",
-                line.outcome, line.time_s, line.attempts
-            );
-            tracing::info!("ui: tried a pick: {text}");
-            app.notice(format!("pick: {text}"));
-            app.live.last_try = Some(text);
-        }
-        AppEvent::ProfileSaved(p) => app.saved(*p),
-        AppEvent::AskCount => app.count_prompt = Some(CountPrompt::Pick),
-        AppEvent::ProfileExists(path) => app.confirm = Some(Confirm::Overwrite(path)),
-        AppEvent::Notice(n) => {
-            tracing::info!("ui: {n}");
-            app.notice(n);
-        }
-        AppEvent::WorkerStopped => {
-            app.capture.busy = false;
-            app.live.trying = false;
-            if app.quitting {
-                app.exit = true;
-            }
-        }
+        _ => {}
     }
 }
 

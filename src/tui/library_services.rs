@@ -107,6 +107,46 @@ fn note_view(
     }
 }
 
+/// The profile a campaign runs with: a new record's is the profile as it is now with the pane's
+/// trials, condition and seed; a resumed one runs with the profile it holds (also returned).
+fn campaign_profile(ctx: &CampaignCtx) -> Result<(Profile, Option<records::Record>), AppError> {
+    if let Some(dir) = &ctx.resume {
+        let r = records::open(dir)?;
+        return Ok((r.profile.clone(), Some(r)));
+    }
+    let p = ctx.profile.get().edited(|r| {
+        r.campaign.trials = ctx.trials;
+        r.campaign.estimation = ctx.estimation;
+        r.campaign.seed = ctx.seed;
+    })?;
+    Ok((p, None))
+}
+
+/// Tell the UI the campaign started; a resumed record's tasks so far are replayed to it.
+fn announce(
+    ctx: &CampaignCtx,
+    dir: &std::path::Path,
+    p: &Profile,
+    before: Option<&records::Record>,
+) {
+    let _ = ctx.events.send(AppEvent::CampaignStarted {
+        dir: dir.to_path_buf(),
+        trials: p.campaign().trials,
+        estimation: p.campaign().estimation,
+    });
+    let Some(r) = before else { return };
+    let _ = ctx.events.send(AppEvent::CampaignResumed {
+        done: r.tasks.len() as u64,
+    });
+    for t in &r.tasks {
+        let _ = ctx.events.send(AppEvent::CampaignTask {
+            index: t.index as u32,
+            outcome: Box::new(t.outcome.clone()),
+            wall_s: 0.0,
+        });
+    }
+}
+
 /// What the UI shows of a pipeline event of campaign task `task` (or of a single pick).
 fn live_event(task: Option<u64>, e: &Event) -> Option<AppEvent> {
     match e {
@@ -285,21 +325,8 @@ impl Services for RealServices {
     }
 
     fn campaign(&self, rig: SharedRig, ctx: &CampaignCtx) -> Result<(), AppError> {
-        // A new record holds the profile as it is now; the campaign runs with exactly that. A
-        // resumed one runs with the profile it holds.
-        let before = match &ctx.resume {
-            Some(dir) => Some(records::open(dir)?),
-            None => None,
-        };
-        let profile = match &before {
-            Some(r) => r.profile.clone(),
-            None => ctx.profile.get().edited(|r| {
-                r.campaign.trials = ctx.trials;
-                r.campaign.estimation = ctx.estimation;
-                r.campaign.seed = ctx.seed;
-            })?,
-        };
-        let (trials, estimation) = (profile.campaign().trials, profile.campaign().estimation);
+        let (profile, before) = campaign_profile(ctx)?;
+        let estimation = profile.campaign().estimation;
         let model = if estimation {
             Some(ctx.model.get().ok_or(AppError::NoModel)?)
         } else {
@@ -316,23 +343,7 @@ impl Services for RealServices {
                 None,
             ),
         };
-        let _ = ctx.events.send(AppEvent::CampaignStarted {
-            dir: dir.clone(),
-            trials,
-            estimation,
-        });
-        if let Some(r) = &before {
-            let _ = ctx.events.send(AppEvent::CampaignResumed {
-                done: r.tasks.len() as u64,
-            });
-            for t in &r.tasks {
-                let _ = ctx.events.send(AppEvent::CampaignTask {
-                    index: t.index as u32,
-                    outcome: Box::new(t.outcome.clone()),
-                    wall_s: 0.0,
-                });
-            }
-        }
+        announce(ctx, &dir, &profile, before.as_ref());
         let control = CampaignControl::new();
         {
             // Quit sets the runner's own stop flag before the rig tap refuses samples, so the

@@ -22,55 +22,12 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
     ])
     .areas(area);
     let c = &app.campaign;
-    let state = match &c.phase {
-        CampaignPhase::Idle => "IDLE (s starts)".to_string(),
-        CampaignPhase::Starting => "STARTING…".to_string(),
-        CampaignPhase::Running => "RUNNING (p pauses, x stops)".to_string(),
-        CampaignPhase::Paused => "PAUSED (p resumes)".to_string(),
-        CampaignPhase::Stopping => "STOPPING after the task in flight…".to_string(),
-        CampaignPhase::Finished { stopped: true } => "STOPPED".to_string(),
-        CampaignPhase::Finished { stopped: false } => "FINISHED".to_string(),
-    };
     let cond = if c.estimation {
         "5-DoF + estimation"
     } else {
         "5-DoF only"
     };
-    let next = match c.resuming() {
-        Some(r) => format!(
-            "resume {} ({}/{} done, seed {})",
-            r.dir.display(),
-            r.done,
-            r.trials,
-            r.seed
-        ),
-        None => format!(
-            "new, seed {}{}",
-            c.seed,
-            match c.incomplete.len() {
-                0 => String::new(),
-                n => format!(" ({n} incomplete: c resumes)"),
-            }
-        ),
-    };
-    let lines = vec![
-        Line::from(format!(
-            " tasks {}   condition {cond}   state {state}",
-            c.trials
-        )),
-        Line::from(format!(" next   {next}")),
-        Line::from(format!(
-            " record {}",
-            c.dir
-                .as_ref()
-                .map_or("-".to_string(), |d| d.display().to_string())
-        )),
-    ];
-    f.render_widget(
-        Paragraph::new(lines).block(Block::bordered().title(" Campaign (paper Table II) ")),
-        settings,
-    );
-
+    draw_settings(f, settings, app, cond);
     let s = c.tally.summary();
     let done = s.trials;
     let total = u64::from(c.total.max(1));
@@ -140,26 +97,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
     );
     draw_outcomes(f, outcomes, &s);
 
-    let [matrix, log] =
-        Layout::horizontal([Constraint::Length(36), Constraint::Min(20)]).areas(bottom);
-    f.render_widget(
-        Paragraph::new(confusion_lines(&s.confusion.0))
-            .block(Block::bordered().title(" In-pipeline estimates ")),
-        matrix,
-    );
-    let room = log.height.saturating_sub(2) as usize;
-    let start = c.log.len().saturating_sub(room);
-    let lines: Vec<Line> = c
-        .log
-        .iter()
-        .skip(start)
-        .map(|l| Line::from(l.clone()))
-        .collect();
-    f.render_widget(
-        Paragraph::new(lines)
-            .block(Block::bordered().title(" Tasks (rig s, attempts, end, est/true) ")),
-        log,
-    );
+    draw_bottom(f, bottom, app, &s);
 }
 
 /// Every outcome class as "letter name count", packed into lines of the block's width without
@@ -200,5 +138,78 @@ fn draw_outcomes(f: &mut Frame, area: Rect, s: &Summary) {
     f.render_widget(
         Paragraph::new(lines).block(Block::bordered().title(title)),
         area,
+    );
+}
+
+/// N, condition and state; what `s` starts next; the record written.
+fn draw_settings(f: &mut Frame, area: Rect, app: &App, cond: &str) {
+    let c = &app.campaign;
+    let state = match &c.phase {
+        CampaignPhase::Idle => "IDLE (s starts)".to_string(),
+        CampaignPhase::Starting => "STARTING…".to_string(),
+        CampaignPhase::Running => "RUNNING (p pauses, x stops)".to_string(),
+        CampaignPhase::Paused => "PAUSED (p resumes)".to_string(),
+        CampaignPhase::Stopping => "STOPPING after the task in flight…".to_string(),
+        CampaignPhase::Finished { stopped: true } => "STOPPED".to_string(),
+        CampaignPhase::Finished { stopped: false } => "FINISHED".to_string(),
+    };
+    let next = match c.resuming() {
+        Some(r) => format!(
+            "resume {} ({}/{} done, seed {})",
+            r.dir.display(),
+            r.done,
+            r.trials,
+            r.seed
+        ),
+        None => format!(
+            "new, seed {}{}",
+            c.seed,
+            match c.incomplete.len() {
+                0 => String::new(),
+                n => format!(" ({n} incomplete: c resumes)"),
+            }
+        ),
+    };
+    let lines = vec![
+        Line::from(format!(
+            " tasks {}   condition {cond}   state {state}",
+            c.trials
+        )),
+        Line::from(format!(" next   {next}")),
+        Line::from(format!(
+            " record {}",
+            c.dir
+                .as_ref()
+                .map_or("-".to_string(), |d| d.display().to_string())
+        )),
+    ];
+    f.render_widget(
+        Paragraph::new(lines).block(Block::bordered().title(" Campaign (paper Table II) ")),
+        area,
+    );
+}
+
+/// The in-pipeline confusion matrix beside the task log (newest tasks at the bottom).
+fn draw_bottom(f: &mut Frame, area: Rect, app: &App, s: &Summary) {
+    let c = &app.campaign;
+    let [matrix, log] =
+        Layout::horizontal([Constraint::Length(36), Constraint::Min(20)]).areas(area);
+    f.render_widget(
+        Paragraph::new(confusion_lines(&s.confusion.0))
+            .block(Block::bordered().title(" In-pipeline estimates ")),
+        matrix,
+    );
+    let room = log.height.saturating_sub(2) as usize;
+    let start = c.log.len().saturating_sub(room);
+    let lines: Vec<Line> = c
+        .log
+        .iter()
+        .skip(start)
+        .map(|l| Line::from(l.clone()))
+        .collect();
+    f.render_widget(
+        Paragraph::new(lines)
+            .block(Block::bordered().title(" Tasks (rig s, attempts, end, est/true) ")),
+        log,
     );
 }
