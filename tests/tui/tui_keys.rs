@@ -594,3 +594,62 @@ fn kz_of_1e9_asks_before_it_is_used() {
     key(&mut a, KeyCode::Char('y'));
     assert_eq!(a.profile.gain(Gain::Kz), 1e9, "the technician said yes");
 }
+
+#[test]
+fn the_eta_runs_from_the_task_in_flight_and_leaves_paused_time_out() {
+    let mut a = app();
+    key(&mut a, KeyCode::Char('5'));
+    key(&mut a, KeyCode::Char('s'));
+    let trials = a.campaign.trials;
+    handle_event(
+        &mut a,
+        AppEvent::CampaignStarted {
+            dir: "recordings/campaigns/x".into(),
+            trials,
+            estimation: true,
+        },
+    );
+    let total = f64::from(a.campaign.total);
+    assert_eq!(a.campaign.eta(), None, "nothing has run yet");
+    // 2 s of rig time in flight in 1 s of wall time: at least total × 2 s of rig time left,
+    // at 0.5 s of wall time each.
+    let samples = (0..=400)
+        .map(|k| ffpick::sensor::Sample {
+            seq: k,
+            t: k as f64 * 0.005,
+            fingers: [ffpick::sensor::FingerReading {
+                t1: 0.0,
+                t2: 0.0,
+                d: 0.3,
+            }; 2],
+            saturated: 0,
+        })
+        .collect();
+    handle_event(
+        &mut a,
+        AppEvent::Samples {
+            samples,
+            pose: ffpick::pose::Pose::at(250.0, -60.0, 40.0),
+            health: Default::default(),
+        },
+    );
+    handle_event(&mut a, AppEvent::CampaignClock { active_s: 1.0 });
+    let (eta, lower) = a.campaign.eta().unwrap();
+    assert!(lower, "before the first task ends it is a lower bound");
+    assert!((eta - (total * 2.0 - 2.0) * 0.5).abs() < 1e-9, "{eta}");
+    // The service counts no paused time: the same active seconds, the same ETA.
+    key(&mut a, KeyCode::Char('p'));
+    handle_event(&mut a, AppEvent::CampaignClock { active_s: 1.0 });
+    assert_eq!(a.campaign.eta(), Some((eta, true)));
+    // The first task ends after 4 s of rig time, 2 s of wall time: 0.5 s a rig second.
+    key(&mut a, KeyCode::Char('p'));
+    handle_event(
+        &mut a,
+        AppEvent::CampaignTask {
+            index: 0,
+            outcome: Box::new(tui_common::task(4.0, 1, vec![])),
+            wall_s: 2.0,
+        },
+    );
+    assert_eq!(a.campaign.eta(), Some(((total - 1.0) * 4.0 * 0.5, false)));
+}

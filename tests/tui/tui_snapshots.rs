@@ -155,6 +155,17 @@ fn gains_pane() {
     update(&mut app, Action::Char('1'));
     update(&mut app, Action::Submit);
     snap("gains_refused", &app);
+    // kz = 1e9 is valid but far from the start value: the question, over the pane.
+    update(&mut app, Action::Cancel);
+    update(&mut app, Action::Edit);
+    for _ in 0..10 {
+        update(&mut app, Action::Backspace);
+    }
+    for c in "1e9".chars() {
+        update(&mut app, Action::Char(c));
+    }
+    update(&mut app, Action::Submit);
+    snap("gains_soft_range", &app);
 }
 
 fn dataset(have: &[u32]) -> DatasetView {
