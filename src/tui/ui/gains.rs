@@ -33,7 +33,7 @@ fn short(v: f64) -> String {
 
 pub fn draw(f: &mut Frame, area: Rect, app: &App) {
     let [table_area, info] =
-        Layout::vertical([Constraint::Min(6), Constraint::Length(5)]).areas(area);
+        Layout::vertical([Constraint::Min(6), Constraint::Length(6)]).areas(area);
     let g = &app.gains;
     let editing = match &app.input {
         Some(i) => match &i.target {
@@ -111,7 +111,8 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
             Constraint::Length(6),
             Constraint::Length(7),
             Constraint::Length(rule_w),
-            Constraint::Min(10),
+            // The selected key's meaning is also shown whole below the table.
+            Constraint::Min(0),
         ],
     )
     .header(
@@ -129,7 +130,15 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
 }
 
 fn draw_info(f: &mut Frame, area: Rect, app: &App) {
-    let mut lines = vec![Line::from(format!(
+    let mut lines = Vec::new();
+    if let Some(key) = app.selected_key() {
+        let what = meaning(key)
+            .map(str::to_string)
+            .or_else(|| doc_of(key))
+            .unwrap_or_default();
+        lines.push(Line::from(format!(" {key}: {what}")));
+    }
+    lines.push(Line::from(format!(
         " profile {}{}",
         app.profile.source.display(),
         if app.gains.unsaved {
@@ -137,7 +146,7 @@ fn draw_info(f: &mut Frame, area: Rect, app: &App) {
         } else {
             ""
         }
-    ))];
+    )));
     lines.push(Line::from(if app.campaign.active() {
         " a running campaign keeps the gains its record holds; edits apply to the next one"
     } else {
@@ -154,7 +163,7 @@ fn draw_info(f: &mut Frame, area: Rect, app: &App) {
     f.render_widget(
         Paragraph::new(lines)
             .wrap(Wrap { trim: false })
-            .block(Block::bordered().title(" Profile ")),
+            .block(Block::bordered().title(" Selected key · profile ")),
         area,
     );
 }
