@@ -175,9 +175,11 @@ fn draw_prompt(f: &mut Frame, area: Rect, app: &App) {
 /// The keys of the open pane that work on this rig, in one line.
 fn hint(app: &App) -> String {
     let sim = app.profile.rig().kind == RigKind::Sim;
+    // Keys that move the arm are not offered when the rig did not open.
+    let rig = app.rig.as_deref() != Some("no rig");
     let keys: &[(&str, bool)] = match app.pane {
         Pane::Live => &[
-            ("t try a pick", true),
+            ("t try a pick", rig),
             ("c channel", true),
             ("z clear marks", true),
             ("r 1×/max speed", sim),
@@ -189,10 +191,10 @@ fn hint(app: &App) -> String {
             ("s save", true),
         ],
         Pane::Capture => &[
-            ("Space capture", true),
-            ("b/o class/pose", true),
+            ("Space capture", rig),
+            ("b/o class/pose", rig),
             ("x discard", true),
-            ("p picks", true),
+            ("p picks", rig),
             ("c channel", true),
         ],
         Pane::Train => &[("t retrain", true), ("l add last campaign", true)],
@@ -201,15 +203,19 @@ fn hint(app: &App) -> String {
             ("e est", true),
             ("d seed", true),
             ("c resume", true),
-            ("s start", true),
-            ("p pause", true),
-            ("x stop", true),
+            ("s start", rig),
+            ("p pause", rig),
+            ("x stop", rig),
             ("l label", !sim),
         ],
     };
     let mut parts: Vec<&str> = keys.iter().filter(|(_, on)| *on).map(|(k, _)| *k).collect();
     // `? help` and `q quit` stand in the tab bar.
-    parts.push("m messages");
+    parts.push(if rig {
+        "m messages"
+    } else {
+        "m messages (no rig: why)"
+    });
     format!(" {}", parts.join(" · "))
 }
 
