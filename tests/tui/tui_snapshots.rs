@@ -299,6 +299,10 @@ fn campaign_pane() {
     assert_eq!(s.outcomes.total(), 14 + 4 + 3 + 4);
     assert_eq!(s.hold_rate, Some(14.0 / 24.0));
     snap("campaign_running", &app);
+    // Stopping: the state reads whole at 80 columns.
+    update(&mut app, Action::CampaignStop);
+    let screen = format!("{:?}", render(&app, 80, 24).backend());
+    assert!(screen.contains("state STOPPING after this task"), "{screen}");
 }
 
 #[test]

@@ -149,7 +149,7 @@ fn draw_settings(f: &mut Frame, area: Rect, app: &App, cond: &str) {
         CampaignPhase::Starting => "STARTING…".to_string(),
         CampaignPhase::Running => "RUNNING (p pauses, x stops)".to_string(),
         CampaignPhase::Paused => "PAUSED (p resumes)".to_string(),
-        CampaignPhase::Stopping => "STOPPING after the task in flight…".to_string(),
+        CampaignPhase::Stopping => "STOPPING after this task".to_string(),
         CampaignPhase::Finished { stopped: true } => "STOPPED".to_string(),
         CampaignPhase::Finished { stopped: false } => "FINISHED".to_string(),
     };
