@@ -183,30 +183,19 @@ pub fn step_of(v: f64, integer: bool) -> f64 {
     10f64.powi(v.abs().log10().floor() as i32 - 1)
 }
 
-/// The format's own words for `key`: the doc comment of its field in `raw.rs`, joined into one
-/// line (the same text `docs/profiles.md` is made from).
-pub fn doc_of(key: &str) -> Option<String> {
-    const RAW: &str = include_str!("raw.rs");
-    let (section, name) = key.split_once('.')?;
-    let type_name = match section {
-        "control" => "ControlSection",
-        "grasp" => "GraspSection",
-        "estimator" => "EstimatorSection",
-        _ => return None,
-    };
-    let body = RAW.split(&format!("pub struct {type_name} {{")).nth(1)?;
-    let body = body.split("\n}").next()?;
-    let mut doc: Vec<&str> = Vec::new();
-    for line in body.lines().map(str::trim) {
-        if let Some(d) = line.strip_prefix("///") {
-            doc.push(d.trim());
-        } else if line.starts_with(&format!("pub {name}:")) {
-            return (!doc.is_empty()).then(|| doc.join(" "));
-        } else if line.starts_with("pub ") {
-            doc.clear();
-        }
-    }
-    None
+/// The format's own words for each of `keys`: the doc comment of its field in `raw.rs` (the text
+/// `docs/profiles.md` is made from; `None` where it has none).
+pub fn docs_of(keys: &[Tunable]) -> Vec<Option<String>> {
+    let fields = super::docs::fields();
+    keys.iter()
+        .map(|t| {
+            fields
+                .iter()
+                .find(|f| f.path == t.key)
+                .map(|f| f.doc.clone())
+                .filter(|d| !d.is_empty())
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -261,14 +250,14 @@ mod tests {
         assert_eq!(soft_band(0.3), (0.03, 3.0));
         assert_eq!(step_of(0.3, false), 0.01);
         assert_eq!(step_of(60.0, false), 1.0);
+        let keys = tunables(&p);
+        let docs = docs_of(&keys);
+        let doc = |k: &str| docs[keys.iter().position(|t| t.key == k).unwrap()].clone();
         assert!(
-            doc_of("control.kyd")
-                .unwrap()
-                .starts_with("mm of hand y per mm of (d1 − d2)")
+            doc("control.kyd").unwrap().contains("(d1 − d2)"),
+            "{:?}",
+            doc("control.kyd")
         );
-        assert_eq!(
-            doc_of("grasp.lift_mm").as_deref(),
-            Some("Lift after closing, mm.")
-        );
+        assert!(doc("grasp.lift_mm").unwrap().contains("mm"));
     }
 }

@@ -6,7 +6,7 @@ use crate::app::campaign::Incomplete;
 use crate::campaign::Tally;
 use crate::pose::Pose;
 use crate::profile::Profile;
-use crate::profile::tunables::{Tunable, tunables};
+use crate::profile::tunables::{Tunable, docs_of, tunables};
 use crate::rig::{GraspPose, LinkHealth};
 use crate::sensor::Sample;
 use std::collections::VecDeque;
@@ -42,6 +42,8 @@ pub struct GainsState {
     pub keys: Vec<Tunable>,
     /// Each key's value when the TUI started: the centre of its soft band.
     pub reference: Vec<f64>,
+    /// Each key's doc comment from the profile format.
+    pub docs: Vec<Option<String>>,
     /// Each key's validated range, as `validate()` words it (refreshed after every change).
     pub rules: Vec<Option<String>>,
     /// Index into `keys`.
@@ -62,6 +64,7 @@ impl GainsState {
                 .map(|t| p.number(&t.key).unwrap_or(0.0))
                 .collect(),
             rules: keys.iter().map(|t| p.rule_of(&t.key)).collect(),
+            docs: docs_of(&keys),
             keys,
             ..GainsState::default()
         }

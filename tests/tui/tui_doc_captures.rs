@@ -1,9 +1,7 @@
 //! The screen captures in the documentation are the snapshot files: every block between
 //! `<!-- snapshot: tests/tui/snapshots/<file>.snap -->` and `<!-- /snapshot -->` in README.md
 //! and docs/*.md must show exactly the snapshot's screen (fences and quotes aside).
-//!
-//! `UPDATE_DOC_CAPTURES=1 cargo test --test tui tui_doc_captures` rewrites every such block from
-//! its snapshot file (as a ```text fence), for after a reviewed snapshot change.
+//! `python3 docs/tools/refresh_captures.py` rewrites them after a reviewed snapshot change.
 
 use std::path::{Path, PathBuf};
 
@@ -74,50 +72,8 @@ fn documents() -> Vec<PathBuf> {
     docs.into_iter().filter(|p| p.exists()).collect()
 }
 
-/// `md` with every capture block replaced by its snapshot's screen in a text fence (blocks whose
-/// snapshot file is missing are left as they are).
-fn refreshed(md: &str) -> String {
-    let mut out = Vec::new();
-    let mut lines = md.lines().peekable();
-    while let Some(l) = lines.next() {
-        out.push(l.to_string());
-        let Some(rest) = l.trim().strip_prefix(OPEN) else {
-            continue;
-        };
-        let path = rest.trim_end_matches("-->").trim();
-        let Ok(text) = std::fs::read_to_string(path) else {
-            continue;
-        };
-        // The old capture goes, up to its end marker.
-        for l in lines.by_ref() {
-            if l.trim() == CLOSE {
-                break;
-            }
-        }
-        out.push("```text".into());
-        out.extend(snapshot_screen(&text));
-        out.push("```".into());
-        out.push(CLOSE.into());
-    }
-    let mut s = out.join("\n");
-    if md.ends_with('\n') {
-        s.push('\n');
-    }
-    s
-}
-
 #[test]
 fn the_documented_screen_captures_are_the_snapshots() {
-    if std::env::var_os("UPDATE_DOC_CAPTURES").is_some() {
-        for doc in documents() {
-            let md = std::fs::read_to_string(&doc).unwrap();
-            let new = refreshed(&md);
-            if new != md {
-                std::fs::write(&doc, new).unwrap();
-                eprintln!("rewrote the captures in {}", doc.display());
-            }
-        }
-    }
     let mut checked = 0;
     let mut stale = Vec::new();
     for doc in documents() {
@@ -155,26 +111,4 @@ fn a_capture_that_differs_by_one_character_is_caught() {
     let changed = md.replace("cd", "ce");
     assert_ne!(captures(&changed).unwrap()[0].1, snapshot_screen(snap));
     assert!(captures("<!-- snapshot: s.snap -->\nab\n").is_err());
-}
-
-#[test]
-fn refreshing_writes_the_snapshot_screen_in_a_text_fence() {
-    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("doc-captures");
-    std::fs::create_dir_all(&dir).unwrap();
-    let snap = dir.join("s.snap");
-    std::fs::write(&snap, "---\nsource: x\n---\n\"ab  \"\n\"cd\"\n").unwrap();
-    let md = format!(
-        "a\n<!-- snapshot: {} -->\nold\n<!-- /snapshot -->\nb\n",
-        snap.display()
-    );
-    let new = refreshed(&md);
-    assert_eq!(
-        new,
-        format!(
-            "a\n<!-- snapshot: {} -->\n```text\nab\ncd\n```\n<!-- /snapshot -->\nb\n",
-            snap.display()
-        )
-    );
-    let caps = captures(&new).unwrap();
-    assert_eq!(caps[0].1, ["ab", "cd"]);
 }

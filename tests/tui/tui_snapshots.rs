@@ -302,7 +302,10 @@ fn campaign_pane() {
     // Stopping: the state reads whole at 80 columns.
     update(&mut app, Action::CampaignStop);
     let screen = format!("{:?}", render(&app, 80, 24).backend());
-    assert!(screen.contains("state STOPPING after this task"), "{screen}");
+    assert!(
+        screen.contains("state STOPPING after this task"),
+        "{screen}"
+    );
 }
 
 #[test]

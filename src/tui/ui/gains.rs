@@ -3,7 +3,6 @@
 //! `validate()` holds it to and what it means; refusals with their reason.
 
 use crate::profile::Gain;
-use crate::profile::tunables::doc_of;
 use crate::tui::app::{App, InputTarget};
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
@@ -64,7 +63,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
         let name = t.key.split_once('.').map_or(t.key.as_str(), |(_, n)| n);
         let what = meaning(&t.key)
             .map(str::to_string)
-            .or_else(|| doc_of(&t.key))
+            .or_else(|| g.docs.get(i).cloned().flatten())
             .unwrap_or_default();
         let row = Row::new([
             Cell::from(if sel { "▶" } else { " " }),
@@ -134,7 +133,7 @@ fn draw_info(f: &mut Frame, area: Rect, app: &App) {
     if let Some(key) = app.selected_key() {
         let what = meaning(key)
             .map(str::to_string)
-            .or_else(|| doc_of(key))
+            .or_else(|| app.gains.docs.get(app.gains.selected).cloned().flatten())
             .unwrap_or_default();
         lines.push(Line::from(format!(" {key}: {what}")));
     }
