@@ -2,7 +2,7 @@
 //! field), then by what the action is about (navigation, gains, capture, training, campaign,
 //! counts). One guard refuses every action that needs the rig while a job holds it, and says
 //! what holds it. A new action is one arm in [`update`] and, if it moves the arm, one line in
-//! [`needs_rig`].
+//! `needs_rig`.
 
 use super::app::{Action, App, Command, Confirm, CountPrompt, Input, InputTarget, Pane};
 use super::app::{PICK_CAPTURE_SAMPLES, default_save_path};
