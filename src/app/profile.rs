@@ -83,8 +83,8 @@ fn text_for(profile: &Profile) -> String {
     })
 }
 
-/// Write `profile` to `path` (its source file edited in place, see `text_for`), then load it back, so what is reported saved
-/// is a profile that validates.
+/// Write `profile` to `path` (its source file edited in place, see `text_for`), then load it
+/// back, so what is reported saved is a profile that validates.
 pub fn save(profile: &Profile, path: &Path, overwrite: bool) -> Result<Saved, AppError> {
     if !overwrite && path.exists() {
         return Ok(Saved::Exists);
