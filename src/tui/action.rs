@@ -80,6 +80,12 @@ pub enum Action {
     Count(Option<u32>),
     /// Ask for the count of the newest unlabelled move-and-stop of the campaign.
     LabelAttempt,
+    /// Put the most recently discarded sample back.
+    UndoDiscard,
+    /// Put the model file's previous version back (the one the last training replaced).
+    RollbackModel,
+    /// The technician's answer to the open output-bin question.
+    Bin(crate::bin_check::BinAnswer),
     /// Open / close the Messages view (every status message, whole).
     ToggleMessages,
     /// Capture pane: the class Space captures next (plan → 0 → 1 → 2 → plan).
@@ -107,7 +113,11 @@ pub enum Command {
         pose: Option<GraspPose>,
     },
     DiscardLast,
+    /// Put the most recently discarded sample back (the rig worker, like a discard).
+    UndoDiscard,
     Train,
+    /// Put the previous model back and swap it in (the file-jobs thread).
+    RollbackModel,
     /// Add the newest estimation campaign to the dataset, then train (the training thread).
     TrainFromCampaign,
     /// Capture picked samples from blind picks (the rig worker).
@@ -140,6 +150,8 @@ pub enum Command {
         attempt: u32,
         count: u32,
     },
+    /// The technician's answer for the campaign task waiting on it (the rig worker).
+    BinAnswer(crate::bin_check::BinAnswer),
     /// Halt the rig, flush, shut down; the worker answers `WorkerStopped`.
     Shutdown,
 }
@@ -163,6 +175,10 @@ pub struct Input {
 pub enum Confirm {
     Overwrite(PathBuf),
     QuitWhileBusy,
+    /// Discard the newest sample of this dataset?
+    Discard(String),
+    /// Train and replace the model file at this path (the old one is kept)?
+    ReplaceModel(String),
     /// The chosen cell of the plan is full: capture one more beyond it?
     BeyondPlan {
         count: u32,
@@ -183,6 +199,14 @@ impl Confirm {
             Confirm::QuitWhileBusy => {
                 "A job is running. Abandon the task in flight and quit? (y/n)".to_string()
             }
+            Confirm::Discard(ds) => format!(
+                "Discard the newest sample of dataset {ds}? Its file moves to discarded/; u puts \
+                 it back. (y/n)"
+            ),
+            Confirm::ReplaceModel(m) => format!(
+                "Train and replace the model {m} that the pipeline uses? The old one is kept; b \
+                 rolls back. (y/n)"
+            ),
             Confirm::BeyondPlan { count, pose } => format!(
                 "The plan already has all its samples of {}. Capture one more beyond the plan? \
                  (y/n)",
@@ -209,6 +233,9 @@ pub enum CountPrompt {
         task: u64,
         attempt: u32,
     },
+    /// A real-rig campaign task ended: what landed in the output bin? Enter accepts the
+    /// pipeline's reading (unverified), Esc skips; the campaign waits for the answer.
+    Bin { task: u64, pipeline: u32 },
 }
 
 impl CountPrompt {
@@ -218,9 +245,12 @@ impl CountPrompt {
                 "How many bolts are in the gripper? 0 / 1 / 2+ (Esc skips)".to_string()
             }
             CountPrompt::Attempt { task, attempt, .. } => format!(
-                "Task {} attempt {attempt}: how many bolts were in the gripper? 0 / 1 / 2+ \
-                 (Esc skips)",
-                task + 1
+                "Task {task} attempt {attempt}: how many bolts were in the gripper? 0 / 1 / 2+ \
+                 (Esc skips)"
+            ),
+            CountPrompt::Bin { task, pipeline } => format!(
+                "Task {task}: what landed in the output bin? 0 / 1 / 2+ (Enter: the pipeline's \
+                 {pipeline}, unverified; Esc skips)"
             ),
         }
     }

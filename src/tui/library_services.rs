@@ -151,7 +151,7 @@ fn announce(
 fn live_event(task: Option<u64>, e: &Event) -> Option<AppEvent> {
     match e {
         Event::PhaseEntered { attempt, phase, .. } => Some(AppEvent::Phase(match task {
-            Some(i) => format!("task {} attempt {attempt}: {}", i + 1, phase.name()),
+            Some(i) => format!("task {i} attempt {attempt}: {}", phase.name()),
             None => format!("pick attempt {attempt}: {}", phase.name()),
         })),
         Event::AttemptEnded {
@@ -270,7 +270,34 @@ impl Services for RealServices {
     fn discard_last(&self, profile: &Profile) -> Result<(String, DatasetView), AppError> {
         let mut ds = self.ws.dataset(profile, None)?;
         let gone = capture::discard_last(&mut ds)?;
-        Ok((gone.file, view(&ds)))
+        let id = format!(
+            "{} (moved to {}; u puts it back)",
+            gone.meta.file,
+            gone.moved_to.display()
+        );
+        Ok((id, view(&ds)))
+    }
+
+    fn undo_discard(&self, profile: &Profile) -> Result<(String, DatasetView), AppError> {
+        let mut ds = self.ws.dataset(profile, None)?;
+        let back = capture::undo_discard(&mut ds)?;
+        let msg = format!("{} is back in dataset {}", back.file, ds.name());
+        Ok((msg, view(&ds)))
+    }
+
+    fn rollback_model(
+        &self,
+        profile: &Profile,
+    ) -> Result<(String, Arc<dyn CountEstimator>), AppError> {
+        let r = app::train::rollback(profile, None)?;
+        let model = app::train::load_model(profile)?.ok_or(AppError::NoModel)?;
+        let msg = format!(
+            "model {} rolled back to {} (hash {})",
+            r.path.display(),
+            r.restored_from.display(),
+            model.content_hash()
+        );
+        Ok((msg, Arc::new(model)))
     }
 
     fn model_note(&self, profile: &Profile, hash: &str) -> Option<TrainView> {
@@ -345,6 +372,11 @@ impl Services for RealServices {
         };
         announce(ctx, &dir, &profile, before.as_ref());
         let control = CampaignControl::new();
+        if let Some(ask) = ctx.ask_bin.clone() {
+            control.set_verifier(Box::new(move |i, o: &crate::pipeline::TaskOutcome| {
+                ask(i, o.pipeline_placed())
+            }));
+        }
         {
             // Quit sets the runner's own stop flag before the rig tap refuses samples, so the
             // task in flight ends as "stopped" (dropped, resumable), not as a rig error.

@@ -119,13 +119,14 @@ pub fn run_task(
         attempts: run.attempts,
         placed_true,
         link,
+        bin_check: None,
     })
 }
 
 /// Why the state machine left early.
 enum Halt {
     Rig(RigError),
-    Estimator(String),
+    Estimator(crate::counting::CountError),
 }
 
 impl From<RigError> for Halt {
