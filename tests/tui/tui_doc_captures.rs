@@ -1,6 +1,7 @@
 //! The screen captures in the documentation are the snapshot files: every block between
 //! `<!-- snapshot: tests/tui/snapshots/<file>.snap -->` and `<!-- /snapshot -->` in README.md
 //! and docs/*.md must show exactly the snapshot's screen (fences and quotes aside).
+//! `python3 docs/tools/refresh_captures.py` rewrites them after a reviewed snapshot change.
 
 use std::path::{Path, PathBuf};
 

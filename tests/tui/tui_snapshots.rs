@@ -155,6 +155,17 @@ fn gains_pane() {
     update(&mut app, Action::Char('1'));
     update(&mut app, Action::Submit);
     snap("gains_refused", &app);
+    // kz = 1e9 is valid but far from the start value: the question, over the pane.
+    update(&mut app, Action::Cancel);
+    update(&mut app, Action::Edit);
+    for _ in 0..10 {
+        update(&mut app, Action::Backspace);
+    }
+    for c in "1e9".chars() {
+        update(&mut app, Action::Char(c));
+    }
+    update(&mut app, Action::Submit);
+    snap("gains_soft_range", &app);
 }
 
 fn dataset(have: &[u32]) -> DatasetView {
@@ -288,6 +299,13 @@ fn campaign_pane() {
     assert_eq!(s.outcomes.total(), 14 + 4 + 3 + 4);
     assert_eq!(s.hold_rate, Some(14.0 / 24.0));
     snap("campaign_running", &app);
+    // Stopping: the state reads whole at 80 columns.
+    update(&mut app, Action::CampaignStop);
+    let screen = format!("{:?}", render(&app, 80, 24).backend());
+    assert!(
+        screen.contains("state STOPPING after this task"),
+        "{screen}"
+    );
 }
 
 #[test]

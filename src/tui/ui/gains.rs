@@ -3,7 +3,6 @@
 //! `validate()` holds it to and what it means; refusals with their reason.
 
 use crate::profile::Gain;
-use crate::profile::tunables::doc_of;
 use crate::tui::app::{App, InputTarget};
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
@@ -33,7 +32,7 @@ fn short(v: f64) -> String {
 
 pub fn draw(f: &mut Frame, area: Rect, app: &App) {
     let [table_area, info] =
-        Layout::vertical([Constraint::Min(6), Constraint::Length(5)]).areas(area);
+        Layout::vertical([Constraint::Min(6), Constraint::Length(6)]).areas(area);
     let g = &app.gains;
     let editing = match &app.input {
         Some(i) => match &i.target {
@@ -64,7 +63,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
         let name = t.key.split_once('.').map_or(t.key.as_str(), |(_, n)| n);
         let what = meaning(&t.key)
             .map(str::to_string)
-            .or_else(|| doc_of(&t.key))
+            .or_else(|| g.docs.get(i).cloned().flatten())
             .unwrap_or_default();
         let row = Row::new([
             Cell::from(if sel { "▶" } else { " " }),
@@ -111,7 +110,8 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
             Constraint::Length(6),
             Constraint::Length(7),
             Constraint::Length(rule_w),
-            Constraint::Min(10),
+            // The selected key's meaning is also shown whole below the table.
+            Constraint::Min(0),
         ],
     )
     .header(
@@ -129,7 +129,15 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App) {
 }
 
 fn draw_info(f: &mut Frame, area: Rect, app: &App) {
-    let mut lines = vec![Line::from(format!(
+    let mut lines = Vec::new();
+    if let Some(key) = app.selected_key() {
+        let what = meaning(key)
+            .map(str::to_string)
+            .or_else(|| app.gains.docs.get(app.gains.selected).cloned().flatten())
+            .unwrap_or_default();
+        lines.push(Line::from(format!(" {key}: {what}")));
+    }
+    lines.push(Line::from(format!(
         " profile {}{}",
         app.profile.source.display(),
         if app.gains.unsaved {
@@ -137,7 +145,7 @@ fn draw_info(f: &mut Frame, area: Rect, app: &App) {
         } else {
             ""
         }
-    ))];
+    )));
     lines.push(Line::from(if app.campaign.active() {
         " a running campaign keeps the gains its record holds; edits apply to the next one"
     } else {
@@ -154,7 +162,7 @@ fn draw_info(f: &mut Frame, area: Rect, app: &App) {
     f.render_widget(
         Paragraph::new(lines)
             .wrap(Wrap { trim: false })
-            .block(Block::bordered().title(" Profile ")),
+            .block(Block::bordered().title(" Selected key · profile ")),
         area,
     );
 }
