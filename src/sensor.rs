@@ -6,7 +6,7 @@
 //! as the tip is pushed up into the sheet. With these, positive gains in Eqs. 1–5 move the hand so
 //! that the deformation shrinks.
 
-use crate::profile::SensorSection;
+use crate::profile::{SensorOffsets, SensorSection};
 use crate::rng::Rng;
 use serde::{Deserialize, Serialize};
 
@@ -58,6 +58,19 @@ impl Sample {
     pub fn d_saturated(&self) -> bool {
         self.is_saturated(4) || self.is_saturated(5)
     }
+
+    /// This sample with each finger's rest offsets subtracted (the tare); the saturation bits
+    /// stay the raw channels'.
+    pub fn tared(&self, tare: &SensorOffsets) -> Sample {
+        let mut s = *self;
+        for (i, f) in s.fingers.iter_mut().enumerate() {
+            let o = tare.finger(i);
+            f.t1 -= o.t1_deg;
+            f.t2 -= o.t2_deg;
+            f.d -= o.d_mm;
+        }
+        s
+    }
 }
 
 /// The physical deflection of one finger's compliant sheet (what the sim measures).
@@ -103,15 +116,43 @@ pub fn quantize(v: f64, lo: f64, hi: f64, step: f64) -> Quantized {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tk01 {
     pub cfg: SensorSection,
+    /// The sensors' own rest offsets (a simulated world's), added before the clamp; `None` adds
+    /// nothing, so an untouched profile reads bit for bit as before.
+    pub offsets: Option<SensorOffsets>,
 }
 
 impl Tk01 {
     pub fn new(cfg: &SensorSection) -> Tk01 {
-        Tk01 { cfg: cfg.clone() }
+        Tk01 {
+            cfg: cfg.clone(),
+            offsets: None,
+        }
+    }
+
+    /// The model with rest offsets of its own (zero offsets are dropped).
+    pub fn with_offsets(mut self, offsets: Option<SensorOffsets>) -> Tk01 {
+        self.offsets = offsets.filter(|o| !o.is_zero());
+        self
     }
 
     /// A reading of one finger; returns the reading and a 3-bit saturation mask (t1, t2, d).
     pub fn read(&self, x: Deflection, rng: Option<&mut Rng>) -> (FingerReading, u8) {
+        self.read_finger(x, None, rng)
+    }
+
+    /// [`Self::read`] of finger `finger` (0 or 1), with that finger's rest offsets if any.
+    fn read_finger(
+        &self,
+        mut x: Deflection,
+        finger: Option<usize>,
+        rng: Option<&mut Rng>,
+    ) -> (FingerReading, u8) {
+        if let (Some(o), Some(i)) = (&self.offsets, finger) {
+            let o = o.finger(i);
+            x.t1_deg += o.t1_deg;
+            x.t2_deg += o.t2_deg;
+            x.depression_mm += o.d_mm;
+        }
         let c = &self.cfg;
         let (nt1, nt2, nd) = match rng {
             Some(r) => (
@@ -158,8 +199,8 @@ impl Tk01 {
         deflections: [Deflection; 2],
         mut rng: Option<&mut Rng>,
     ) -> Sample {
-        let (f1, m1) = self.read(deflections[0], rng.as_deref_mut());
-        let (f2, m2) = self.read(deflections[1], rng);
+        let (f1, m1) = self.read_finger(deflections[0], Some(0), rng.as_deref_mut());
+        let (f2, m2) = self.read_finger(deflections[1], Some(1), rng);
         // Map per-finger (t1, t2, d) bits onto the CHANNELS order.
         let bit = |m: u8, i: u8| (m >> i) & 1;
         let saturated = bit(m1, 0)
@@ -203,6 +244,8 @@ mod tests {
             depression_rest_mm: 0.30,
             tilt_noise_deg: 0.0,
             depression_noise_mm: 0.0,
+            tare: None,
+            rest_margin_mm: None,
         }
     }
 

@@ -19,6 +19,8 @@ pub(super) struct Meter<'a> {
     pub(super) budget_s: f64,
     pub(super) over_budget: bool,
     pub(super) stop_seen: bool,
+    /// The profile's `sensor.tare`, subtracted from every sample the state machine reads.
+    pub(super) tare: Option<crate::profile::SensorOffsets>,
 }
 
 impl Meter<'_> {
@@ -42,6 +44,10 @@ impl SensorStream for Meter<'_> {
             return Err(RigError::Stopped);
         }
         let s = self.inner.next_sample()?;
+        let s = match &self.tare {
+            Some(tare) => s.tared(tare),
+            None => s,
+        };
         self.t_first.get_or_insert(s.t);
         self.t_last = s.t;
         self.samples += 1;
@@ -135,6 +141,7 @@ mod tests {
             budget_s: 1.0,
             over_budget: false,
             stop_seen: false,
+            tare: None,
         };
         m.begin_task(7).unwrap();
         m.stage_grasp(2, GraspPose::ShaftVertical).unwrap();

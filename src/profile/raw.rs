@@ -119,6 +119,54 @@ pub struct SensorSection {
     pub depression_rest_mm: f64,
     pub tilt_noise_deg: f64,
     pub depression_noise_mm: f64,
+    /// Rest offsets of each finger's channels, subtracted from every reading before Eqs. 1–6 and
+    /// the features (absent: none). `ffpick sensors --tare` measures them; d's offset is the
+    /// rest reading minus `depression_rest_mm`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tare: Option<SensorOffsets>,
+    /// `ffpick sensors` warns when an unloaded sheet's d rests within this of the floor
+    /// (`depression_min_mm`) or the ceiling (`depression_max_mm`), mm (absent: 0.2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rest_margin_mm: Option<f64>,
+}
+
+/// Per-finger rest offsets of the TK-01 channels.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorOffsets {
+    /// Finger 1 (on +y).
+    #[serde(default)]
+    pub finger1: ChannelOffsets,
+    /// Finger 2 (on −y).
+    #[serde(default)]
+    pub finger2: ChannelOffsets,
+}
+
+/// One finger's channel offsets: what it reads at rest beyond the ideal reading.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChannelOffsets {
+    /// t1 at rest, degrees.
+    #[serde(default)]
+    pub t1_deg: f64,
+    /// t2 at rest, degrees.
+    #[serde(default)]
+    pub t2_deg: f64,
+    /// d at rest minus the nominal rest reading, mm.
+    #[serde(default)]
+    pub d_mm: f64,
+}
+
+impl SensorOffsets {
+    /// The offsets of finger `i` (0 = finger 1).
+    pub fn finger(&self, i: usize) -> &ChannelOffsets {
+        if i == 0 { &self.finger1 } else { &self.finger2 }
+    }
+
+    /// True when every offset is zero (then nothing is added or subtracted, bit for bit).
+    pub fn is_zero(&self) -> bool {
+        *self == SensorOffsets::default()
+    }
 }
 
 /// 5-DoF feedback, paper Eqs. 1–5. Gains are per 5 ms cycle.
@@ -412,6 +460,11 @@ pub struct SimRigSection {
     pub substeps: u32,
     /// Angular damping on bolts, a stand-in for rolling resistance that rapier lacks.
     pub bolt_angular_damping: f64,
+    /// The simulated sensors' own rest offsets, added to every reading: a world parameter (the
+    /// virtual COBOTTA's sensors mounted off true), which the client's `sensor.tare` measures
+    /// and subtracts (absent: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensor_offsets: Option<SensorOffsets>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

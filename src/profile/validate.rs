@@ -55,6 +55,15 @@ impl Checker<'_> {
             self.fail(key, v, format!("must be within {lo}..={hi}"));
         }
     }
+    /// Rest offsets: finite, tilts inside the tilt range, d inside ±the depression range.
+    fn offsets(&mut self, key: &str, o: &SensorOffsets, tilt_range: f64, d_max: f64) {
+        for (i, f) in [&o.finger1, &o.finger2].into_iter().enumerate() {
+            let k = format!("{key}.finger{}", i + 1);
+            self.within(&format!("{k}.t1_deg"), f.t1_deg, -tilt_range, tilt_range);
+            self.within(&format!("{k}.t2_deg"), f.t2_deg, -tilt_range, tilt_range);
+            self.within(&format!("{k}.d_mm"), f.d_mm, -d_max, d_max);
+        }
+    }
     fn bin(&mut self, key: &str, b: &BinSection) {
         for (i, v) in b.center_mm.iter().enumerate() {
             self.finite(&format!("{key}.center_mm[{i}]"), *v);
@@ -167,6 +176,12 @@ impl RawProfile {
         );
         c.non_negative("sensor.tilt_noise_deg", s.tilt_noise_deg);
         c.non_negative("sensor.depression_noise_mm", s.depression_noise_mm);
+        if let Some(t) = &s.tare {
+            c.offsets("sensor.tare", t, s.tilt_range_deg, s.depression_max_mm);
+        }
+        if let Some(m) = s.rest_margin_mm {
+            c.within("sensor.rest_margin_mm", m, 0.0, s.depression_max_mm);
+        }
 
         let k = &self.control;
         c.positive("control.kx", k.kx);
@@ -343,6 +358,10 @@ impl RawProfile {
             c.within("rig.sim.dt_ms", sim.dt_ms, 0.1, 5.0);
             c.count("rig.sim.substeps", sim.substeps as u64, 1, 64);
             c.non_negative("rig.sim.bolt_angular_damping", sim.bolt_angular_damping);
+            if let Some(o) = &sim.sensor_offsets {
+                let (tilt, dmax) = (self.sensor.tilt_range_deg, self.sensor.depression_max_mm);
+                c.offsets("rig.sim.sensor_offsets", o, tilt, dmax);
+            }
         }
         match r.kind {
             RigKind::Sim => {

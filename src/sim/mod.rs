@@ -102,6 +102,7 @@ impl SimRig {
             &start,
             profile.grasp().open_width_mm.min(STROKE_MM),
         );
+        let tk01 = Tk01::new(profile.sensor()).with_offsets(sim.sensor_offsets);
         let mut rig = SimRig {
             object: profile.object().clone(),
             finger: profile.finger().clone(),
@@ -109,7 +110,7 @@ impl SimRig {
             safety: profile.safety().clone(),
             sim,
             bins,
-            tk01: Tk01::new(profile.sensor()),
+            tk01,
             approach_height_mm: profile.control().approach_height_mm,
             open_width_mm: profile.grasp().open_width_mm.min(STROKE_MM),
             grasp: profile.grasp().clone(),

@@ -68,6 +68,7 @@ pub fn run_task(
             budget_s: profile.campaign().task_budget_s,
             over_budget: false,
             stop_seen: false,
+            tare: profile.sensor().tare.filter(|t| !t.is_zero()),
         },
         p: profile,
         est: estimator,
