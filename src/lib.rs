@@ -30,6 +30,7 @@ pub mod estimate;
 pub mod grasp;
 pub mod hashing;
 pub mod hw;
+pub mod identify;
 pub mod motion;
 pub mod movestop;
 pub mod pipeline;

@@ -7,6 +7,7 @@
 
 pub mod campaign;
 pub mod capture;
+pub mod identify;
 pub mod profile;
 pub mod train;
 

@@ -68,6 +68,8 @@ pub struct SimRig {
     seq: u64,
     t: f64,
     last: [Deflection; 2],
+    /// The gauge block of an identification, if one is held between the tips.
+    gauge: Option<RigidBodyHandle>,
 }
 
 impl SimRig {
@@ -126,6 +128,7 @@ impl SimRig {
             seq: 0,
             t: 0.0,
             last: [Deflection::default(); 2],
+            gauge: None,
         };
         rig.restart(0);
         Ok(rig)
@@ -180,6 +183,7 @@ impl SimRig {
         self.seq = 0;
         self.t = 0.0;
         self.last = [Deflection::default(); 2];
+        self.gauge = None;
     }
 
     /// The deflections of both fingers now.
@@ -212,6 +216,22 @@ impl SimRig {
     /// of [`Rig::stage_grasp`] (for physics tests comparing poses and bolt counts).
     pub fn stage_nominal(&mut self, count: u32, pose: GraspPose) -> Result<(), RigError> {
         staging::stage_nominal(self, count, pose)
+    }
+
+    /// Hang a known weight between the tips (see [`staging::hang_weight`]); 0 removes it.
+    pub fn hang_weight(&mut self, mass_g: f64) {
+        staging::hang_weight(self, mass_g);
+    }
+
+    /// Hold a gauge block of `[width, height]` mm fixed between the tips (see
+    /// [`staging::place_gauge`]), or take it away (`None`).
+    pub fn set_gauge(&mut self, size_mm: Option<[f64; 2]>) {
+        if let Some(g) = self.gauge.take() {
+            self.world.remove_body(g);
+        }
+        if let Some([w, h]) = size_mm {
+            self.gauge = Some(staging::place_gauge(self, w, h));
+        }
     }
 
     pub(crate) fn task_seed(&self) -> u64 {

@@ -291,3 +291,45 @@ fn stage_with(
     }
     Ok(())
 }
+
+/// A known weight of `mass_g` hung between the tips (the technician's N bolts in a tray for
+/// `ffpick identify`): half its weight pulls each tip down from now on; 0 takes it off. The
+/// weighing only needs the force on the `d` springs, not how the bolts sit.
+pub fn hang_weight(rig: &mut SimRig, mass_g: f64) {
+    let (w, hand) = rig.world_and_hand();
+    let f = mass_g * 1e-3 * super::world::GRAVITY_MM_S2 / 2.0;
+    for tip in hand.tips {
+        if let Some(b) = w.bodies.get_mut(tip) {
+            b.reset_forces(true);
+            if mass_g > 0.0 {
+                b.add_force(super::world::v3(0.0, 0.0, -f), true);
+            }
+        }
+    }
+}
+
+/// Length of the gauge block along x, mm: shorter than a fingertip is wide.
+const GAUGE_X_MM: f64 = 6.0;
+
+/// A gauge block `width_mm` wide and `height_mm` high held fixed between the open tips, centred
+/// on them (the technician's gauge for the t1 squeeze of `ffpick identify`); returns its body.
+/// A squeezed tip tilts, so it bears on the gauge's upper edge.
+pub fn place_gauge(rig: &mut SimRig, width_mm: f64, height_mm: f64) -> RigidBodyHandle {
+    let (w, hand) = rig.world_and_hand();
+    let centre = hand.iso() * Translation3::new(0.0, 0.0, hand.geom.tip_half[2]);
+    let groups =
+        InteractionGroups::new(super::world::G_STATIC, Group::ALL, InteractionTestMode::And);
+    let body = w.insert_body(RigidBodyBuilder::fixed().pose(to_rapier(&centre)));
+    w.insert_collider(
+        ColliderBuilder::cuboid(
+            (GAUGE_X_MM / 2.0) as Real,
+            (width_mm / 2.0) as Real,
+            (height_mm / 2.0) as Real,
+        )
+        .friction(0.6)
+        .collision_groups(groups)
+        .build(),
+        Some(body),
+    );
+    body
+}

@@ -5,6 +5,7 @@
 
 pub mod cobotta;
 pub mod fake_rig;
+pub mod finger_world;
 pub mod phases;
 pub mod pile_rig;
 pub mod seating;

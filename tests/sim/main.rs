@@ -6,6 +6,7 @@ mod common;
 
 mod sim_api;
 mod sim_hold;
+mod sim_identify;
 mod sim_pick_grasps;
 mod sim_pile;
 mod sim_ringing;
