@@ -44,6 +44,10 @@ enum Command {
     Bench(cli::bench::Args),
     /// Run one simulated move-and-stop or blind pick and write its trace.
     Sim(cli::sim::Args),
+    /// Sensor check: live TK-01 readout, rests, noise, saturation, frame rate; `--tare` writes them.
+    Sensors(cli::sensors::Args),
+    /// Identify the finger (t1, t2, d stiffness, t2 damping) and write a new profile.
+    Identify(cli::identify::Args),
     /// Serve a virtual COBOTTA (b-CAP + TK-01 pseudo-terminals) backed by the simulation.
     SimCobotta(cli::sim_cobotta::Args),
 }
@@ -76,6 +80,8 @@ fn main() -> ExitCode {
         Command::Tune(a) => cli::tune::run(a),
         Command::Sim(a) => cli::sim::run(a),
         Command::SimCobotta(a) => cli::sim_cobotta::run(a),
+        Command::Sensors(a) => cli::sensors::run(a),
+        Command::Identify(a) => cli::identify::run(a),
     };
     match result {
         Ok(code) => code,

@@ -237,8 +237,8 @@ impl Identification {
             key: "t1_stiffness_nm_per_rad".into(),
             value: t1.stiffness,
             comment: format!(
-                "identified {date} from {record}: t1 {:.2}° / {:.2}° under {} N (grasp.close_force_n as \
-                 the gripper gets it) on a {} mm gauge",
+                "identified {date} from {record}: t1 {:.2}°/{:.2}° at {} N (grasp.close_force_n) on a \
+                 {} mm gauge",
                 t1.tilt_deg[0], t1.tilt_deg[1], t1.force_n, t1.gauge_mm
             ),
         });

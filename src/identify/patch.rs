@@ -78,7 +78,8 @@ pub fn set_tare(text: &str, tare: &SensorOffsets, comment: &str) -> Result<Strin
 
 /// Round to 0.001: a tare finer than a thousandth of a degree or millimetre is noise.
 fn sig3(v: f64) -> f64 {
-    (v * 1000.0).round() / 1000.0
+    // + 0.0 turns a rounded −0.0 into 0.0.
+    (v * 1000.0).round() / 1000.0 + 0.0
 }
 
 #[cfg(test)]

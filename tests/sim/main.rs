@@ -12,3 +12,4 @@ mod sim_pile;
 mod sim_ringing;
 mod sim_seating;
 mod sim_signs;
+mod sim_tare;
