@@ -16,6 +16,10 @@ use patch::Edit;
 /// Poorest fit accepted: under this the trace is not a free decay (a bolt held, a hand not
 /// still, too little ringing for the sensor's step), so nothing is written.
 pub const MIN_R2: f64 = 0.8;
+/// The fit covers this many decay times 1/σ of a first fit over the whole trace …
+pub const DECAY_TIMES: f64 = 4.0;
+/// … but at least this many samples.
+pub const MIN_FIT_SAMPLES: usize = 40;
 /// Frequency range a tip's ringing is sought in, Hz (under the 100 Hz Nyquist of a 5 ms TK-01).
 pub const BAND_HZ: (f64, f64) = (1.0, 60.0);
 
@@ -111,11 +115,16 @@ pub fn tilt_fit(
     let mut fits = Vec::new();
     for (i, xi) in x.iter().enumerate() {
         let what = format!("{tilt:?} ringing of finger {}", i + 1);
-        let d =
-            decay::fit(xi, dt, BAND_HZ.0, BAND_HZ.1).map_err(|source| IdentifyError::Decay {
-                what: what.clone(),
-                source,
-            })?;
+        let err = |source| IdentifyError::Decay {
+            what: what.clone(),
+            source,
+        };
+        // Fit again over the ringing only — a few decay times — so the sensor noise after it
+        // has died out does not count against the fit.
+        let first = decay::fit(xi, dt, BAND_HZ.0, BAND_HZ.1).map_err(err)?;
+        let keep = ((DECAY_TIMES / first.sigma.max(1e-3)) / dt).ceil() as usize;
+        let keep = keep.clamp(MIN_FIT_SAMPLES.min(xi.len()), xi.len());
+        let d = decay::fit(&xi[..keep], dt, BAND_HZ.0, BAND_HZ.1).map_err(err)?;
         if d.r2 < MIN_R2 {
             return Err(IdentifyError::PoorFit { what, r2: d.r2 });
         }

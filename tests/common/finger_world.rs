@@ -75,3 +75,75 @@ pub fn sensor_check_on(world: &Profile, client: &Profile, seconds: f64) -> RestR
 pub fn rel_err(a: f64, b: f64) -> f64 {
     (a / b - 1.0).abs()
 }
+
+/// `client` with the identified sheet constants (t1 damping kept: it is not measured) and `tare`.
+pub fn apply_identified(
+    client: &Profile,
+    id: &Identification,
+    tare: Option<SensorOffsets>,
+) -> Profile {
+    client
+        .edited(|r| {
+            let s = match r.finger.sheet {
+                ffpick::profile::SheetShape::Bar => &mut r.finger.bar,
+                ffpick::profile::SheetShape::Cross => &mut r.finger.cross,
+            };
+            s.t1_stiffness_nm_per_rad = id.t1.stiffness;
+            s.t2_stiffness_nm_per_rad = id.t2.stiffness;
+            s.t2_damping_nms_per_rad = id.t2.damping;
+            s.d_stiffness_n_per_m = id.d.stiffness;
+            r.sensor.tare = tare;
+        })
+        .unwrap()
+}
+
+/// What a short campaign on `world`'s sim, driven by `client`, did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Score {
+    pub tasks: usize,
+    /// Exactly one bolt placed.
+    pub success: usize,
+    pub mean_time_s: f64,
+    pub attempts: usize,
+}
+
+/// Run tasks 0..`tasks` of `client`'s campaign (5-DoF only) on `world`'s simulation.
+pub fn campaign_on(world: &Profile, client: &Profile, tasks: u64) -> Score {
+    let client = client.edited(|r| r.campaign.estimation = false).unwrap();
+    let factory = || -> Result<Box<dyn Rig>, ffpick::campaign::RigFactoryError> {
+        Ok(Box::new(ffpick::rigs::open_sim(world)?))
+    };
+    let mut recs: Vec<ffpick::campaign::TaskRecord> = Vec::new();
+    let opts = ffpick::campaign::Options {
+        jobs: 1,
+        first: 0,
+        end: Some(tasks),
+    };
+    let control = ffpick::campaign::CampaignControl::new();
+    ffpick::campaign::run(
+        &client,
+        None,
+        &factory,
+        opts,
+        &control,
+        &mut recs,
+        &|_, _| {},
+    )
+    .unwrap();
+    Score {
+        tasks: recs.len(),
+        success: recs
+            .iter()
+            .filter(|r| r.outcome.success() == Some(true))
+            .count(),
+        mean_time_s: recs.iter().map(|r| r.outcome.time_s).sum::<f64>() / recs.len().max(1) as f64,
+        attempts: recs.iter().map(|r| r.outcome.attempts.len()).sum(),
+    }
+}
+
+/// The hidden world's own profile: its finger, and a tare equal to its sensors' true offsets.
+pub fn world_truth(world: &Profile) -> Profile {
+    world
+        .edited(|r| r.sensor.tare = r.rig.sim.as_ref().unwrap().sensor_offsets)
+        .unwrap()
+}

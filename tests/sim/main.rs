@@ -5,6 +5,7 @@
 mod common;
 
 mod sim_api;
+mod sim_finger_world;
 mod sim_hold;
 mod sim_identify;
 mod sim_pick_grasps;
