@@ -59,6 +59,11 @@ pub enum IdentifyAppError {
     Rest(#[from] rest::RestError),
     #[error("writing the profile: {0}")]
     Patch(#[from] patch::PatchError),
+    #[error(
+        "t1 is read from a squeeze at a known force: set grasp.grip_mode = \"force\" for the \
+         identification (a width-mode close leaves the force to the sheet)"
+    )]
+    WidthGrip,
 }
 
 /// Read `seconds` of still samples, `on_sample` seeing each one (the live readout).
@@ -250,6 +255,9 @@ pub fn identify<R: Rig>(
     stage(rig, Stage::Clear)?;
     let d = identify::d_fit(&empty, &loaded, mass_g)?;
     let gauge_mm = profile.object().screw_diameter_mm;
+    if g.width_grip().is_some() {
+        return Err(IdentifyAppError::WidthGrip);
+    }
     let height_mm = identify::GAUGE_HEIGHT_MM;
     stage(
         rig,

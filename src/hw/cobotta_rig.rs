@@ -75,6 +75,8 @@ pub struct CobottaRig {
     stop: Arc<AtomicBool>,
     describe: String,
     closed: bool,
+    /// `grasp.grip_mode = "width"`: grasps close with HandMoveA to this width, not HandMoveH.
+    width_grip: Option<f64>,
 }
 
 impl CobottaRig {
@@ -202,6 +204,7 @@ impl CobottaRig {
             stop,
             describe: format!("COBOTTA {}", cfg.bcap_addr),
             closed: false,
+            width_grip: profile.grasp().width_grip(),
         })
     }
 
@@ -460,8 +463,12 @@ impl Gripper for CobottaRig {
         })
     }
 
-    /// HandMoveH has no speed argument; the controller closes at its own force-mode speed.
-    fn grip(&mut self, force_n: f64, _speed_mm_s: f64) -> Result<(), RigError> {
+    /// HandMoveH has no speed argument; the controller closes at its own force-mode speed. A
+    /// width-mode profile closes with HandMoveA to its grip width at `speed_mm_s` instead.
+    fn grip(&mut self, force_n: f64, speed_mm_s: f64) -> Result<(), RigError> {
+        if let Some(w) = self.width_grip {
+            return self.open_to(w, speed_mm_s);
+        }
         self.check()?;
         {
             let mut g = lock(&self.shared);

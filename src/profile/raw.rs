@@ -295,6 +295,36 @@ pub struct GraspSection {
     /// d1 + d2 falls below twice the rest reading by `object.mass_g` · g / `d_stiffness` per bolt.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_load_bolts: Option<f64>,
+    /// How the jaws close on a grasp: "force" closes until the squeeze reaches `close_force_n`
+    /// (HandMoveH); "width" drives them to `grip_width_mm` (HandMoveA) and the sheets'
+    /// restoring torque sets the squeeze, as a COBOTTA gripper that cannot push under 6 N must
+    /// (absent: force).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grip_mode: Option<GripMode>,
+    /// Jaw width a width-mode close drives to, mm between fingertips (needs `grip_mode = "width"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grip_width_mm: Option<f64>,
+}
+
+/// The gripper mode of a grasp close (`grasp.grip_mode`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum GripMode {
+    /// Close until the squeeze reaches `close_force_n`.
+    #[default]
+    Force,
+    /// Close to `grip_width_mm`; the sheets set the squeeze.
+    Width,
+}
+
+impl GraspSection {
+    /// The width a width-mode close drives to; `None` in force mode.
+    pub fn width_grip(&self) -> Option<f64> {
+        match self.grip_mode.unwrap_or_default() {
+            GripMode::Force => None,
+            GripMode::Width => self.grip_width_mm,
+        }
+    }
 }
 
 // Defaults of the keys added after the first profiles were written, so older profiles (and the

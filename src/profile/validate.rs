@@ -286,6 +286,16 @@ impl RawProfile {
             // Over 1 so that one bolt passes, at most 2 so that two do not.
             c.within("grasp.max_load_bolts", n, 1.1, 2.0);
         }
+        if let Some(w) = g.grip_width_mm {
+            c.within("grasp.grip_width_mm", w, 0.0, g.open_width_mm);
+        }
+        if g.grip_mode == Some(GripMode::Width) && g.grip_width_mm.is_none() {
+            c.fail(
+                "grasp.grip_mode",
+                "\"width\"",
+                "needs grasp.grip_width_mm, the width the jaws close to",
+            );
+        }
 
         let m = &self.move_stop;
         c.within("move_stop.speed_mm_s", m.speed_mm_s, 1.0, 1000.0);

@@ -31,7 +31,20 @@ pub enum JawMode {
         speed: f64,
         reached: bool,
     },
+    /// Close at `speed` toward `target` (a width-mode grasp, HandMoveA): the sheets set the
+    /// squeeze, unless it reaches the gripper's current limit [`WIDTH_MODE_STALL_N`] first, where
+    /// the jaws stall (`stalled`).
+    Width {
+        target: f64,
+        speed: f64,
+        stalled: bool,
+    },
 }
+
+/// Squeeze at which a width-mode close stalls, N: DENSO's COBOTTA gripper driver limits the
+/// motor current of every move to an effort of 6–20 N (denso_cobotta_ros, gripper_parallel.yaml:
+/// min_effort 6.0), so a position move pushes with at least that before it stops short.
+pub const WIDTH_MODE_STALL_N: f64 = 6.0;
 
 /// Geometry of one finger in the hand frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -225,6 +238,20 @@ impl Hand {
                     *reached = true;
                 }
             }
+            JawMode::Width {
+                target,
+                speed,
+                stalled,
+            } => {
+                if squeeze_n >= WIDTH_MODE_STALL_N {
+                    *stalled = true;
+                }
+                if !*stalled {
+                    let step = *speed * dt;
+                    let d = *target - self.width;
+                    self.width += d.clamp(-step, step);
+                }
+            }
         }
         for i in 0..2 {
             let iso = self.jaw_iso(i);
@@ -266,6 +293,9 @@ impl Hand {
         match self.jaw_mode {
             JawMode::Position { target, .. } => (target - self.width).abs() > 1e-6,
             JawMode::Force { reached, .. } => !reached,
+            JawMode::Width {
+                target, stalled, ..
+            } => !stalled && (target - self.width).abs() > 1e-6,
         }
     }
 }

@@ -341,10 +341,18 @@ impl Gripper for SimRig {
                 "grip at {force_n} N, {speed_mm_s} mm/s"
             )));
         }
-        self.hand.jaw_mode = JawMode::Force {
-            force: force_n,
-            speed: speed_mm_s,
-            reached: false,
+        self.hand.jaw_mode = match self.grasp.width_grip() {
+            // The profile's gripper closes to a width and lets the sheets set the force.
+            Some(target) => JawMode::Width {
+                target,
+                speed: speed_mm_s,
+                stalled: false,
+            },
+            None => JawMode::Force {
+                force: force_n,
+                speed: speed_mm_s,
+                reached: false,
+            },
         };
         Ok(())
     }
