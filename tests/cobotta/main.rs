@@ -10,6 +10,7 @@ mod cobotta_campaign;
 mod cobotta_chaos;
 mod cobotta_cli;
 mod cobotta_faults;
+mod cobotta_finger_world;
 mod cobotta_sim;
 mod cobotta_virtual;
 mod serial_tk01;
