@@ -1,7 +1,7 @@
 //! Measuring the real finger and sensors (issue 41), the pure half: the sensor check and tare
 //! ([`rest`]), the free-decay fit ([`decay`]), the tip model that turns frequencies, damping
 //! ratios and a known weight into the sheet's constants ([`finger`]), and the comment-keeping
-//! profile writer ([`patch`]). Driving a rig through the measurements is `crate::app::identify`.
+//! profile writer ([`patch`]). Driving a rig through the measurements is the application layer's `identify` module.
 
 pub mod decay;
 pub mod finger;
