@@ -145,14 +145,14 @@ fn write_and_load(out: &Path, text: &str) -> Result<Profile, AppError> {
     Ok(Profile::load(out)?)
 }
 
-/// Where the hand rings: over the source bin, clear of its rim, with room for the move along
-/// x and along y.
+/// Where the hand rings: over the source bin, 40 mm clear of its rim, the move along x centred
+/// on the bin.
 pub fn ringing_start(profile: &Profile) -> Pose {
     let b = &profile.rig().bin;
     let half = profile.move_stop().distance_mm / 2.0;
     Pose {
         x: b.center_mm[0] - half,
-        y: b.center_mm[1] - half,
+        y: b.center_mm[1],
         z: b.center_mm[2] + b.size_mm[2] + 40.0,
         rx: 0.0,
         ry: 0.0,

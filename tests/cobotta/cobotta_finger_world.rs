@@ -24,8 +24,14 @@ fn the_sensor_check_finds_the_hidden_worlds_rests_and_t1_offset() {
     drop(server);
     let tare = report.tare(profile.sensor());
     let (r1, r2) = (report.channels[4].mean, report.channels[5].mean);
-    eprintln!("rests {r1:.3} / {r2:.3} mm at {:.1} Hz, tare {tare:?}", report.rate_hz);
-    assert!((r1 - 0.55).abs() < 0.02 && (r2 - 0.90).abs() < 0.02, "rests {r1} / {r2}");
+    eprintln!(
+        "rests {r1:.3} / {r2:.3} mm at {:.1} Hz, tare {tare:?}",
+        report.rate_hz
+    );
+    assert!(
+        (r1 - 0.55).abs() < 0.02 && (r2 - 0.90).abs() < 0.02,
+        "rests {r1} / {r2}"
+    );
     assert!((tare.finger2.t1_deg - 0.4).abs() < 0.1, "{tare:?}");
     assert!(tare.finger1.t1_deg.abs() < 0.1, "{tare:?}");
     assert!((tare.finger1.d_mm - 0.25).abs() < 0.02 && (tare.finger2.d_mm - 0.60).abs() < 0.02);
