@@ -174,9 +174,10 @@ mod tests {
 
     #[test]
     fn noise_lowers_r2_and_a_flat_trace_is_refused() {
-        let x: Vec<f64> = (0..100).map(|k| ((k * 7919) % 13) as f64 * 0.01).collect();
+        let mut rng = crate::rng::Rng::new(7);
+        let x: Vec<f64> = (0..100).map(|_| 0.05 * rng.normal()).collect();
         let d = fit(&x, 0.005, 2.0, 60.0).unwrap();
-        assert!(d.r2 < 0.5, "{d:?}");
+        assert!(d.r2 < 0.5, "white noise is no decay: {d:?}");
         assert!(matches!(
             fit(&[0.2; 50], 0.005, 2.0, 60.0),
             Err(DecayError::Flat(_))
