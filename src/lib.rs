@@ -34,6 +34,7 @@ pub mod fsio;
 pub mod grasp;
 pub mod hashing;
 pub mod hw;
+pub mod identify;
 pub mod motion;
 pub mod movestop;
 pub mod pipeline;

@@ -68,6 +68,8 @@ pub struct SimRig {
     seq: u64,
     t: f64,
     last: [Deflection; 2],
+    /// The gauge block of an identification, if one is held between the tips.
+    gauge: Option<RigidBodyHandle>,
 }
 
 impl SimRig {
@@ -102,6 +104,7 @@ impl SimRig {
             &start,
             profile.grasp().open_width_mm.min(STROKE_MM),
         );
+        let tk01 = Tk01::new(profile.sensor()).with_offsets(sim.sensor_offsets);
         let mut rig = SimRig {
             object: profile.object().clone(),
             finger: profile.finger().clone(),
@@ -109,7 +112,7 @@ impl SimRig {
             safety: profile.safety().clone(),
             sim,
             bins,
-            tk01: Tk01::new(profile.sensor()),
+            tk01,
             approach_height_mm: profile.control().approach_height_mm,
             open_width_mm: profile.grasp().open_width_mm.min(STROKE_MM),
             grasp: profile.grasp().clone(),
@@ -125,6 +128,7 @@ impl SimRig {
             seq: 0,
             t: 0.0,
             last: [Deflection::default(); 2],
+            gauge: None,
         };
         rig.restart(0);
         Ok(rig)
@@ -179,6 +183,7 @@ impl SimRig {
         self.seq = 0;
         self.t = 0.0;
         self.last = [Deflection::default(); 2];
+        self.gauge = None;
     }
 
     /// The deflections of both fingers now.
@@ -211,6 +216,22 @@ impl SimRig {
     /// of [`Rig::stage_grasp`] (for physics tests comparing poses and bolt counts).
     pub fn stage_nominal(&mut self, count: u32, pose: GraspPose) -> Result<(), RigError> {
         staging::stage_nominal(self, count, pose)
+    }
+
+    /// Hang a known weight between the tips (see [`staging::hang_weight`]); 0 removes it.
+    pub fn hang_weight(&mut self, mass_g: f64) {
+        staging::hang_weight(self, mass_g);
+    }
+
+    /// Hold a gauge block of `[width, height]` mm fixed between the tips (see
+    /// [`staging::place_gauge`]), or take it away (`None`).
+    pub fn set_gauge(&mut self, size_mm: Option<[f64; 2]>) {
+        if let Some(g) = self.gauge.take() {
+            self.world.remove_body(g);
+        }
+        if let Some([w, h]) = size_mm {
+            self.gauge = Some(staging::place_gauge(self, w, h));
+        }
     }
 
     pub(crate) fn task_seed(&self) -> u64 {
@@ -320,10 +341,18 @@ impl Gripper for SimRig {
                 "grip at {force_n} N, {speed_mm_s} mm/s"
             )));
         }
-        self.hand.jaw_mode = JawMode::Force {
-            force: force_n,
-            speed: speed_mm_s,
-            reached: false,
+        self.hand.jaw_mode = match self.grasp.width_grip() {
+            // The profile's gripper closes to a width and lets the sheets set the force.
+            Some(target) => JawMode::Width {
+                target,
+                speed: speed_mm_s,
+                stalled: false,
+            },
+            None => JawMode::Force {
+                force: force_n,
+                speed: speed_mm_s,
+                reached: false,
+            },
         };
         Ok(())
     }

@@ -5,9 +5,12 @@
 mod common;
 
 mod sim_api;
+mod sim_finger_world;
 mod sim_hold;
+mod sim_identify;
 mod sim_pick_grasps;
 mod sim_pile;
 mod sim_ringing;
 mod sim_seating;
 mod sim_signs;
+mod sim_tare;

@@ -1,7 +1,7 @@
 //! The rule helpers every section check uses; the first failing rule is kept.
 
 use crate::profile::error::ProfileError;
-use crate::profile::raw::BinSection;
+use crate::profile::raw::{BinSection, SensorOffsets};
 use std::path::Path;
 
 /// Collects the first failing rule.
@@ -72,6 +72,15 @@ impl Checker<'_> {
     pub(super) fn count(&mut self, key: &str, v: u64, lo: u64, hi: u64) {
         if !(lo..=hi).contains(&v) {
             self.fail(key, v, format!("must be within {lo}..={hi}"));
+        }
+    }
+    /// Rest offsets: finite, tilts inside the tilt range, d inside ±the depression range.
+    pub(super) fn offsets(&mut self, key: &str, o: &SensorOffsets, tilt_range: f64, d_max: f64) {
+        for (i, f) in [&o.finger1, &o.finger2].into_iter().enumerate() {
+            let k = format!("{key}.finger{}", i + 1);
+            self.within(&format!("{k}.t1_deg"), f.t1_deg, -tilt_range, tilt_range);
+            self.within(&format!("{k}.t2_deg"), f.t2_deg, -tilt_range, tilt_range);
+            self.within(&format!("{k}.d_mm"), f.d_mm, -d_max, d_max);
         }
     }
     pub(super) fn bin(&mut self, key: &str, b: &BinSection) {

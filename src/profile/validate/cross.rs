@@ -7,6 +7,19 @@ use crate::profile::raw::{BinSection, RawProfile, SafetySection};
 
 pub(super) fn check_cross(c: &mut Checker<'_>, p: &RawProfile) {
     let (s, k, sf) = (&p.sensor, &p.control, &p.safety);
+    if let Some(o) = p
+        .rig
+        .sim
+        .as_ref()
+        .and_then(|sim| sim.sensor_offsets.as_ref())
+    {
+        c.offsets(
+            "rig.sim.sensor_offsets",
+            o,
+            s.tilt_range_deg,
+            s.depression_max_mm,
+        );
+    }
     c.within(
         "control.d_ref_mm",
         k.d_ref_mm,

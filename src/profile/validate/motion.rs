@@ -2,7 +2,7 @@
 
 use super::checker::{Checker, fmt_f};
 use super::limits::*;
-use crate::profile::raw::{ControlSection, GraspSection, MoveStopSection};
+use crate::profile::raw::{ControlSection, GraspSection, GripMode, MoveStopSection};
 
 /// The gains and the grasp threshold have no physical bound of their own: an unusual one is
 /// asked about where it is set (the TUI's soft range), not refused.
@@ -113,6 +113,16 @@ pub(super) fn check_grasp(c: &mut Checker<'_>, g: &GraspSection) {
     if let Some(n) = g.max_load_bolts {
         // Over 1 so that one bolt passes, at most 2 so that two do not.
         c.within("grasp.max_load_bolts", n, 1.1, 2.0);
+    }
+    if let Some(w) = g.grip_width_mm {
+        c.within("grasp.grip_width_mm", w, 0.0, g.open_width_mm);
+    }
+    if g.grip_mode == Some(GripMode::Width) && g.grip_width_mm.is_none() {
+        c.fail(
+            "grasp.grip_mode",
+            "\"width\"",
+            "needs grasp.grip_width_mm, the width the jaws close to",
+        );
     }
 }
 

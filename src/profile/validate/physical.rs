@@ -110,4 +110,10 @@ pub(super) fn check_sensor(c: &mut Checker<'_>, s: &SensorSection) {
         s.depression_noise_mm,
         DEPRESSION_MAX_MM,
     );
+    if let Some(t) = &s.tare {
+        c.offsets("sensor.tare", t, s.tilt_range_deg, s.depression_max_mm);
+    }
+    if let Some(m) = s.rest_margin_mm {
+        c.within("sensor.rest_margin_mm", m, 0.0, s.depression_max_mm);
+    }
 }
