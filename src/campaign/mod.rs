@@ -100,6 +100,47 @@ pub enum CampaignError {
     Pool(#[from] rayon::ThreadPoolBuildError),
     #[error("record: {0}")]
     Sink(#[source] SinkError),
+    /// The rig failed mid-task (sensor watchdog, lost link, …): the campaign cannot go on.
+    #[error("{0}")]
+    RigFault(Box<RigFaultEnd>),
+}
+
+/// A campaign ended by its rig: which fault, in which task, where the hand was.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RigFaultEnd {
+    /// Index of the task in flight (dropped from the record; a resume runs it again).
+    pub task: u64,
+    /// The rig's own words, e.g. "sensor watchdog: no fresh sample for 31.2 ms …".
+    pub fault: String,
+    /// The hand pose the rig last knew, base frame.
+    pub hand: crate::pose::Pose,
+}
+
+impl std::fmt::Display for RigFaultEnd {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "rig fault: {} (task {}, hand at {})",
+            self.fault,
+            self.task + 1,
+            self.hand
+        )
+    }
+}
+
+/// A task's error as the campaign sees it: a rig failure (other than a stop) ends the campaign
+/// as a [`RigFaultEnd`] with the hand's last pose; anything else stays a task error.
+fn task_error(index: u64, error: PipelineError, rig: &dyn Rig) -> CampaignError {
+    match error {
+        PipelineError::Rig(e) if !matches!(e, crate::rig::RigError::Stopped) => {
+            CampaignError::RigFault(Box::new(RigFaultEnd {
+                task: index,
+                fault: e.to_string(),
+                hand: rig.pose(),
+            }))
+        }
+        error => CampaignError::Task { index, error },
+    }
 }
 
 /// Why a sink could not take a task (the sink's own error, e.g. a `records::RecordError`).
@@ -200,7 +241,7 @@ pub fn run(
                         control.stop_flag(),
                         &mut |e| on_event(index, e),
                     );
-                    let r = r.map_err(|error| CampaignError::Task { index, error });
+                    let r = r.map_err(|error| task_error(index, error, rig.as_ref()));
                     if tx.send((index, r)).is_err() {
                         break;
                     }

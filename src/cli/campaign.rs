@@ -3,12 +3,12 @@
 
 use anyhow::Context;
 use ffpick::app::Workspace;
-use ffpick::campaign::{CampaignControl, RigFactory, TaskRecord};
+use ffpick::campaign::{CampaignControl, CampaignError, RigFactory, RigFaultEnd, TaskRecord};
 use ffpick::counting::CountEstimator;
 use ffpick::profile::{Profile, RigKind};
 use ffpick::records::{self, Start};
 use ffpick::rig::Rig;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
@@ -80,6 +80,37 @@ pub fn rig_factory(profile: &Profile) -> anyhow::Result<Box<RigFactory<'static>>
         ffpick::rigs::open(profile)?;
     }
     Ok(ffpick::rigs::factory(profile))
+}
+
+/// The campaign's rig failed: say which fault and where, print the summary of the tasks that
+/// finished and the command that carries the campaign on.
+fn ended_by_fault(dir: &Path, f: &RigFaultEnd, json: bool) -> anyhow::Result<ExitCode> {
+    eprintln!("ffpick: campaign ended: {f}");
+    let rec = records::open(dir).with_context(|| format!("open {}", dir.display()))?;
+    let summary = rec.summary();
+    if json {
+        println!("{}", summary.to_json_line());
+    } else {
+        print!("{}", summary.to_text(&title(&rec.profile)));
+        println!("record: {}", dir.display());
+    }
+    eprintln!(
+        "finished {} of {} tasks; once the rig is fixed, carry on with: ffpick campaign --resume {}",
+        rec.tasks.len(),
+        rec.manifest.trials,
+        dir.display()
+    );
+    Ok(ExitCode::FAILURE)
+}
+
+/// The summary's heading: the object and the condition.
+fn title(profile: &Profile) -> String {
+    let cond = if profile.campaign().estimation {
+        "5-DoF control + estimation"
+    } else {
+        "5-DoF control only"
+    };
+    format!("{} — {cond}", profile.object().name)
 }
 
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
@@ -165,7 +196,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     } else {
         args.jobs.max(1)
     };
-    let (rec, stopped) = records::run_campaign(
+    let run = records::run_campaign(
         &dir,
         start,
         estimator.as_deref(),
@@ -174,20 +205,18 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         &control,
         &mut on_task,
         &|_, _| {},
-    )?;
+    );
+    let (rec, stopped) = match run {
+        Err(records::RecordError::Campaign(CampaignError::RigFault(f))) => {
+            return ended_by_fault(&dir, &f, args.json);
+        }
+        r => r?,
+    };
     let summary = rec.summary();
     if args.json {
         println!("{}", summary.to_json_line());
     } else {
-        let cond = if profile.campaign().estimation {
-            "5-DoF control + estimation"
-        } else {
-            "5-DoF control only"
-        };
-        print!(
-            "{}",
-            summary.to_text(&format!("{} — {cond}", profile.object().name))
-        );
+        print!("{}", summary.to_text(&title(&profile)));
         println!("record: {}", dir.display());
     }
     if stopped {

@@ -60,6 +60,13 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "{}",
             s.to_text(&format!("{} — {cond}", rec.profile.object().name))
         );
+        if let Some(e) = records::ended(&args.dir) {
+            println!("  campaign ended: {} at {}", e.reason, e.utc);
+            println!(
+                "  carry on with: ffpick campaign --resume {}",
+                args.dir.display()
+            );
+        }
         if !rec.tasks.is_empty() {
             let n = rec.tasks.len() as f64;
             let mut line = String::from("  mean phase times [s]:");

@@ -19,6 +19,7 @@
 //! arm holds) for that long, and a pause over the 400 ms WDT would stop the arm.
 
 mod link;
+mod robot_loop;
 
 use super::HwError;
 use super::bcap::BcapError;
@@ -28,12 +29,13 @@ use super::tk01::Tk01Stream;
 use crate::pose::Pose;
 use crate::profile::Profile;
 use crate::rig::{Arm, Gripper, LinkHealth, Rig, RigError, SensorStream};
-use crate::safety::{Limits, Tracker};
+use crate::safety::Limits;
 use crate::sensor::{Sample, Tk01};
 use crate::sync::lock;
-use link::{FreshHalt, HALT_BUDGET, LinkGuard, check_reported};
+use link::{FreshHalt, LinkGuard, check_reported};
+use robot_loop::RobotLoop;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{Receiver, Sender, channel};
+use std::sync::mpsc::{Sender, channel};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -188,7 +190,9 @@ impl CobottaRig {
             let (shared, stop) = (shared.clone(), stop.clone());
             std::thread::Builder::new()
                 .name("cobotta".into())
-                .spawn(move || robot_loop(session, shared, rx, stop, watchdog, lim, halt))
+                .spawn(move || {
+                    RobotLoop::new(session, shared, rx, stop, watchdog, lim, halt).run()
+                })
                 .map_err(|e| HwError::Net(e.to_string()))?
         };
         Ok(CobottaRig {
@@ -260,156 +264,6 @@ impl CobottaRig {
         }
         self.stream.stop();
         result
-    }
-}
-
-#[allow(clippy::too_many_arguments)]
-fn robot_loop(
-    mut session: Session,
-    shared: Arc<Mutex<Shared>>,
-    rx: Receiver<Cmd>,
-    stop: Arc<AtomicBool>,
-    watchdog: Duration,
-    lim: Limits,
-    fresh: Arc<FreshHalt>,
-) -> Session {
-    let mut next = Instant::now();
-    let backstop = (watchdog * 5).max(Duration::from_millis(100));
-    let mut hand_done = 0u64;
-    let mut cycle = 0u64;
-    // The set-points actually sent, limited per 8 ms slave cycle: the guard limits per 5 ms
-    // sensor cycle, so one slave cycle may carry two of its steps.
-    let mut sent: Option<Tracker> = None;
-    let fail = |session: &mut Session, why: String| {
-        tracing::error!("COBOTTA: {why}");
-        {
-            let mut g = lock(&shared);
-            g.fault.get_or_insert(why);
-            g.setpoint = None;
-        }
-        if session.client.broken().is_some() || session.client.watch().was_cut() {
-            session.client.close();
-            fresh.run(HALT_BUDGET);
-        } else if let Err(e) = session.emergency_halt(HALT_BUDGET) {
-            tracing::error!("COBOTTA: Robot_Halt failed: {e}");
-        }
-    };
-    loop {
-        if stop.load(Ordering::Relaxed) || signals::stop_requested() {
-            fail(&mut session, "stopped by the operator".into());
-            // Keep the session for teardown; wait for Shutdown.
-            let _ = rx.recv();
-            return session;
-        }
-        // Commands first, so a halt is never delayed by a cycle.
-        while let Ok(cmd) = rx.try_recv() {
-            let r = match cmd {
-                Cmd::Shutdown => return session,
-                Cmd::Halt => {
-                    // Stop now, then take slave mode again so the rig stays usable (the
-                    // controller may leave slave mode on a halt).
-                    lock(&shared).setpoint = None;
-                    sent = None;
-                    session.halt().and_then(|()| session.enter_slave())
-                }
-                Cmd::OpenTo {
-                    width_mm,
-                    speed_pct,
-                } => {
-                    hand_done += 1;
-                    session.hand_move_a(width_mm, speed_pct)
-                }
-                Cmd::Grip { force_pct } => {
-                    hand_done += 1;
-                    session.hand_move_h(force_pct, true)
-                }
-            };
-            if let Err(e) = r {
-                fail(&mut session, e.to_string());
-                let _ = rx.recv();
-                return session;
-            }
-        }
-        let (setpoint, measured, busy, last_sample_at) = {
-            let g = lock(&shared);
-            (g.setpoint, g.measured, g.jaws_busy, g.last_sample_at)
-        };
-        let target = setpoint.unwrap_or(measured);
-        // Still travelling but nobody reads the sensors (the caller hangs): stop before the hand
-        // runs blind. A guarded caller never sends a far set-point, so this is the backstop for
-        // unguarded use; the primary watchdog is the sample-time one in `safety`.
-        if setpoint.is_some()
-            && measured.step_mm(&target) > 1.0
-            && last_sample_at.elapsed() > backstop
-        {
-            fail(
-                &mut session,
-                format!(
-                    "sensor watchdog: no sample consumed for {:.0} ms while moving; arm halted",
-                    last_sample_at.elapsed().as_secs_f64() * 1e3
-                ),
-            );
-            let _ = rx.recv();
-            return session;
-        }
-        let tracker = sent.get_or_insert_with(|| Tracker::new(measured));
-        let (out, _) = tracker.step(&target, &lim);
-        if let Err(e) = lim.check_target(&out) {
-            fail(&mut session, format!("slave set-point refused: {e}"));
-            let _ = rx.recv();
-            return session;
-        }
-        // Always send: the controller's WDT expects a packet at least every 400 ms.
-        match session.slv_move(&out) {
-            Ok(m) => {
-                tracker.commit(out, lim.period_s);
-                if let Some(m) = m {
-                    if let Err(why) = check_reported(&lim, &m) {
-                        fail(&mut session, why);
-                        let _ = rx.recv();
-                        return session;
-                    }
-                    lock(&shared).measured = m;
-                }
-                lock(&shared).slave_cycles += 1;
-            }
-            Err(e) => {
-                fail(&mut session, e.to_string());
-                let _ = rx.recv();
-                return session;
-            }
-        }
-        cycle += 1;
-        if busy && cycle.is_multiple_of(HAND_POLL_CYCLES) {
-            let polled = (|| {
-                let busy = session
-                    .controller_execute("HandBusyState", super::bcap::Variant::bstr(""))?
-                    .first()
-                    .and_then(super::bcap::Variant::as_f64)
-                    .map(|v| v != 0.0)
-                    .unwrap_or(false);
-                Ok::<_, BcapError>((busy, session.hand_cur_pos()?))
-            })();
-            match polled {
-                Ok((b, w)) => {
-                    let mut g = lock(&shared);
-                    g.jaws_busy = b || g.hand_issued != hand_done;
-                    g.jaw_width = w;
-                }
-                Err(e) => {
-                    fail(&mut session, e.to_string());
-                    let _ = rx.recv();
-                    return session;
-                }
-            }
-        }
-        next += SLAVE_CYCLE;
-        let now = Instant::now();
-        if next > now {
-            std::thread::sleep(next - now);
-        } else {
-            next = now;
-        }
     }
 }
 

@@ -99,6 +99,40 @@ pub struct SummaryFile {
     pub complete: bool,
     pub finished_unix_s: u64,
     pub summary: Summary,
+    /// Why the last run ended before its end, when its rig failed (absent in older records and
+    /// when the run finished or was stopped).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ended: Option<Ended>,
+}
+
+/// How a run ended early: the rig's fault, in which task, where the hand was, and when.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Ended {
+    /// `rig fault: <the rig's words> (task N, hand at (x, y, z) mm …)`.
+    pub reason: String,
+    #[serde(flatten)]
+    pub fault: crate::campaign::RigFaultEnd,
+    pub unix_s: u64,
+    pub utc: String,
+}
+
+impl Ended {
+    pub fn new(fault: crate::campaign::RigFaultEnd) -> Ended {
+        let unix_s = unix_now();
+        Ended {
+            reason: fault.to_string(),
+            fault,
+            unix_s,
+            utc: utc_timestamp(unix_s),
+        }
+    }
+}
+
+/// How the record's last run ended early, if its summary says so (`None` for records without a
+/// summary or written before this was recorded).
+pub fn ended(dir: &Path) -> Option<Ended> {
+    let text = traces::read_bounded(&dir.join(SUMMARY_FILE), 1 << 20).ok()?;
+    serde_json::from_str::<SummaryFile>(&text).ok()?.ended
 }
 
 /// A record read back from disk.
@@ -279,10 +313,21 @@ impl TaskSink for Writer {
 
 /// Write `summary.json` for the tasks now in the record.
 pub fn write_summary(dir: &Path, summary: &Summary, complete: bool) -> Result<(), RecordError> {
+    write_summary_ended(dir, summary, complete, None)
+}
+
+/// [`write_summary`] with how the run ended early.
+pub fn write_summary_ended(
+    dir: &Path,
+    summary: &Summary,
+    complete: bool,
+    ended: Option<Ended>,
+) -> Result<(), RecordError> {
     let file = SummaryFile {
         complete,
         finished_unix_s: unix_now(),
         summary: summary.clone(),
+        ended,
     };
     let text = serde_json::to_string_pretty(&file).map_err(|e| io(dir, e))?;
     write_atomic(&dir.join(SUMMARY_FILE), format!("{text}\n").as_bytes())
@@ -423,9 +468,14 @@ pub fn run_campaign(
         &mut sink,
         &keep_traces,
     );
-    // Whatever happened, the summary matches the tasks on disk.
+    // Whatever happened, the summary matches the tasks on disk, and says which rig fault ended
+    // the run.
     let after = open(dir)?;
-    write_summary(dir, &after.summary(), after.is_complete())?;
+    let ended = match &result {
+        Err(crate::campaign::CampaignError::RigFault(f)) => Some(Ended::new((**f).clone())),
+        _ => None,
+    };
+    write_summary_ended(dir, &after.summary(), after.is_complete(), ended)?;
     if let Some(e) = trace_error
         .into_inner()
         .unwrap_or_else(std::sync::PoisonError::into_inner)

@@ -80,7 +80,12 @@ pub enum Action {
     Count(Option<u32>),
     /// Ask for the count of the newest unlabelled move-and-stop of the campaign.
     LabelAttempt,
+    /// Try again to open the rig that failed to open (controller off, port missing, …).
+    OpenRig,
 }
+
+/// What the rig line shows after the rig failed to open (the Live pane's `o` tries again).
+pub const NO_RIG: &str = "no rig";
 
 /// Picked samples per press of the Capture pane's pick key.
 pub const PICK_CAPTURE_SAMPLES: u32 = 10;
@@ -122,6 +127,9 @@ pub enum Command {
         attempt: u32,
         count: u32,
     },
+    /// Open the rig again after it failed to open (the rig worker); answered by `RigReady` or
+    /// `JobEnded { job: Rig }` with the whole reason.
+    OpenRig,
     /// Halt the rig, flush, shut down; the worker answers `WorkerStopped`.
     Shutdown,
 }

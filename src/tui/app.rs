@@ -306,6 +306,17 @@ pub fn update(app: &mut App, action: Action) {
                 app.outbox.push(Command::DiscardLast);
             }
         }
+        Action::OpenRig => {
+            if app.rig.as_deref() == Some(NO_RIG) {
+                app.rig = None;
+                app.outbox.push(Command::OpenRig);
+                app.notice("opening the rig…");
+            } else if app.rig.is_none() {
+                app.error("the rig is being opened");
+            } else {
+                app.error("the rig is open");
+            }
+        }
         Action::TryPick => {
             if app.rig_busy() {
                 app.error("the rig is busy (capture, pick or campaign running)");

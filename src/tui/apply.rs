@@ -134,12 +134,17 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
                         };
                     }
                 }
-                Job::Rig => app.rig = Some("no rig".to_string()),
+                Job::Rig => app.rig = Some(super::app::NO_RIG.to_string()),
                 Job::Save | Job::Label => {}
             }
             if let Some(e) = error {
                 tracing::warn!("ui: {} failed: {e}", job.name());
-                app.error(format!("{}: {e}", job.name()));
+                let retry = if job == Job::Rig {
+                    " — press o on the Live pane to try again"
+                } else {
+                    ""
+                };
+                app.error(format!("{}: {e}{retry}", job.name()));
             }
         }
         AppEvent::Tried(line) => {

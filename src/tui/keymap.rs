@@ -105,6 +105,7 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
         Pane::Live => match key.code {
             KeyCode::Char('c') => Some(Action::CycleChannel),
             KeyCode::Char('t') => Some(Action::TryPick),
+            KeyCode::Char('o') => Some(Action::OpenRig),
             _ => None,
         },
         Pane::Gains => match key.code {

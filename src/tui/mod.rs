@@ -16,6 +16,7 @@ pub mod event;
 pub mod keymap;
 pub mod pacing;
 pub mod real;
+pub mod repeats;
 pub mod rig_handle;
 pub mod run;
 pub mod services;

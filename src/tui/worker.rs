@@ -3,6 +3,7 @@
 
 use super::app::Command;
 use super::event::{AppEvent, Job};
+use super::repeats::Repeats;
 use super::rig_handle::{SharedRig, TappedRig};
 use super::services::{CampaignCtx, Services};
 use super::shared::{LiveProfile, ModelSlot, RunControl};
@@ -93,6 +94,35 @@ pub fn spawn_rig_worker(
         .spawn(move || rig_worker(sh, commands))
 }
 
+/// Open the rig of `profile` and say so (`RigReady`, or `JobEnded { job: Rig }` with the whole
+/// reason); `None` when it failed (the Live pane's `o` asks again).
+fn open_rig(sh: &Shared, profile: &Profile) -> Option<SharedRig> {
+    let send = |ev: AppEvent| {
+        let _ = sh.events.send(ev);
+    };
+    match shown(guarded("opening the rig", || {
+        sh.services.open_rig(profile)
+    })) {
+        Ok(r) => {
+            send(AppEvent::RigReady {
+                describe: r.describe(),
+            });
+            Some(SharedRig::new(TappedRig::new(
+                r,
+                sh.events.clone(),
+                sh.control.clone(),
+            )))
+        }
+        Err(e) => {
+            send(AppEvent::JobEnded {
+                job: Job::Rig,
+                error: Some(e),
+            });
+            None
+        }
+    }
+}
+
 fn rig_worker(sh: Shared, commands: Receiver<Command>) {
     // Shared with the count question of a picked capture, which waits on it for the answer.
     let commands = Mutex::new(commands);
@@ -119,32 +149,13 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
         Ok(None) => {}
         Err(e) => send(AppEvent::Notice(format!("no model yet: {e}"))),
     }
-    let rig = match shown(guarded("opening the rig", || {
-        sh.services.open_rig(&profile)
-    })) {
-        Ok(r) => {
-            send(AppEvent::RigReady {
-                describe: r.describe(),
-            });
-            Some(SharedRig::new(TappedRig::new(
-                r,
-                sh.events.clone(),
-                sh.control.clone(),
-            )))
-        }
-        Err(e) => {
-            send(AppEvent::JobEnded {
-                job: Job::Rig,
-                error: Some(e),
-            });
-            None
-        }
-    };
+    let mut rig = open_rig(&sh, &profile);
     // A real sensor link streams continuously (reading it paces the loop); a simulated one
     // is polled slowly while idle so that idling costs next to nothing.
     let stream_idle = profile.rig().kind == crate::profile::RigKind::Cobotta;
     send(AppEvent::Phase("idle".into()));
     let mut tries = 0u64;
+    let mut repeats = Repeats::default();
     loop {
         let timeout = if stream_idle {
             Duration::ZERO
@@ -156,7 +167,7 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
             Ok(c) => c,
             Err(RecvTimeoutError::Timeout) => {
                 if let Some(r) = rig.as_ref() {
-                    idle_sample(&mut r.lock(), &sh);
+                    idle_sample(&mut r.lock(), &sh, &mut repeats);
                 }
                 continue;
             }
@@ -164,6 +175,12 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
         };
         match cmd {
             Command::Shutdown => break,
+            Command::OpenRig => {
+                if rig.is_none() {
+                    rig = open_rig(&sh, &sh.profile.get());
+                    send(AppEvent::Phase("idle".into()));
+                }
+            }
             // The file-jobs thread's; never routed here.
             Command::Train
             | Command::TrainFromCampaign
@@ -289,9 +306,14 @@ fn ask_count(sh: &Shared, commands: &Mutex<Receiver<Command>>) -> Option<u32> {
     }
 }
 
-fn idle_sample(r: &mut TappedRig, sh: &Shared) {
+/// One idle sample; a failing read is reported once per run of the same error (it repeats
+/// every [`IDLE_POLL`] while the fault lasts), with a count when it ends.
+fn idle_sample(r: &mut TappedRig, sh: &Shared, repeats: &mut Repeats) {
     match r.next_sample() {
         Ok(_) => {
+            if let Some(line) = repeats.end() {
+                let _ = sh.events.send(AppEvent::Notice(line));
+            }
             if !matches!(
                 sh.profile.get().rig().kind,
                 crate::profile::RigKind::Cobotta
@@ -301,7 +323,9 @@ fn idle_sample(r: &mut TappedRig, sh: &Shared) {
         }
         Err(RigError::Stopped) => {}
         Err(e) => {
-            let _ = sh.events.send(AppEvent::Notice(format!("sensor: {e}")));
+            for line in repeats.line(&format!("sensor: {e}")) {
+                let _ = sh.events.send(AppEvent::Notice(line));
+            }
             std::thread::sleep(IDLE_POLL);
         }
     }
