@@ -227,10 +227,22 @@ fn every_controller_fault_ends_the_campaign_halted_with_its_record_intact() {
         assert!(!status.success(), "{name}: exit {status}");
         // The fault's own message; on a loaded machine the guard's sensor watchdog may trip
         // first (the arm is halted either way, which is checked below).
-        let last = err.lines().last().unwrap_or("");
+        let said = err
+            .lines()
+            .find(|l| l.starts_with("ffpick: campaign ended: rig fault: "))
+            .unwrap_or("");
         assert!(
-            (last.starts_with("ffpick: task 0: robot:") && last.contains(says))
-                || last.starts_with("ffpick: task 0: sensor watchdog: no fresh sample"),
+            (said.contains("rig fault: robot:") && said.contains(says))
+                || said.contains("rig fault: sensor watchdog: no fresh sample"),
+            "{name}: {err}"
+        );
+        assert!(said.contains("(task 1, hand at ("), "{name}: {said}");
+        assert!(
+            err.contains(&format!(
+                "finished 0 of 1000 tasks; once the rig is fixed, carry on with: ffpick campaign \
+                 --resume {}",
+                out.display()
+            )),
             "{name}: {err}"
         );
         let log = server.log();
@@ -243,5 +255,8 @@ fn every_controller_fault_ends_the_campaign_halted_with_its_record_intact() {
         );
         let rec = ffpick::records::open(&out).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(rec.tasks.is_empty(), "{name}: {} tasks", rec.tasks.len());
+        let ended = ffpick::records::ended(&out).unwrap_or_else(|| panic!("{name}: no ended"));
+        assert_eq!(ended.fault.task, 0, "{name}");
+        assert!(ended.reason.starts_with("rig fault: "), "{name}: {ended:?}");
     }
 }
