@@ -46,6 +46,8 @@ enum Command {
     Sim(cli::sim::Args),
     /// Serve a virtual COBOTTA (b-CAP + TK-01 pseudo-terminals) backed by the simulation.
     SimCobotta(cli::sim_cobotta::Args),
+    /// Check a real cell: controller, b-CAP session, arm, gripper, TK-01 ports and frames, reach.
+    Doctor(cli::doctor::Args),
 }
 
 fn main() -> ExitCode {
@@ -76,6 +78,7 @@ fn main() -> ExitCode {
         Command::Tune(a) => cli::tune::run(a),
         Command::Sim(a) => cli::sim::run(a),
         Command::SimCobotta(a) => cli::sim_cobotta::run(a),
+        Command::Doctor(a) => cli::doctor::run(a),
     };
     match result {
         Ok(code) => code,

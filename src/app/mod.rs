@@ -7,6 +7,7 @@
 
 pub mod campaign;
 pub mod capture;
+pub mod doctor;
 pub mod profile;
 pub mod train;
 

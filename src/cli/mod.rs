@@ -5,6 +5,7 @@ pub mod campaign;
 pub mod capture;
 pub mod check;
 pub mod dataset;
+pub mod doctor;
 pub mod estimate;
 pub mod logging;
 pub mod replay;

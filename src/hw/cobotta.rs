@@ -349,7 +349,7 @@ impl Session {
 
 /// Service_Start, Controller_Connect and Controller_GetRobot: the controller's and the arm's
 /// handles, each the integer first value of its reply.
-fn open_handles(
+pub(super) fn open_handles(
     c: &mut BcapClient,
     controller_host: &str,
 ) -> Result<(Variant, Variant), BcapError> {

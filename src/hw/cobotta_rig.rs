@@ -190,9 +190,7 @@ impl CobottaRig {
             let (shared, stop) = (shared.clone(), stop.clone());
             std::thread::Builder::new()
                 .name("cobotta".into())
-                .spawn(move || {
-                    RobotLoop::new(session, shared, rx, stop, watchdog, lim, halt).run()
-                })
+                .spawn(move || RobotLoop::new(session, shared, rx, stop, watchdog, lim, halt).run())
                 .map_err(|e| HwError::Net(e.to_string()))?
         };
         Ok(CobottaRig {

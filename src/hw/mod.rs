@@ -5,6 +5,7 @@
 pub mod bcap;
 pub mod cobotta;
 pub mod cobotta_rig;
+pub mod probe;
 pub mod pty;
 pub mod signals;
 pub mod tk01;

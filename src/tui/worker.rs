@@ -100,9 +100,7 @@ fn open_rig(sh: &Shared, profile: &Profile) -> Option<SharedRig> {
     let send = |ev: AppEvent| {
         let _ = sh.events.send(ev);
     };
-    match shown(guarded("opening the rig", || {
-        sh.services.open_rig(profile)
-    })) {
+    match shown(guarded("opening the rig", || sh.services.open_rig(profile))) {
         Ok(r) => {
             send(AppEvent::RigReady {
                 describe: r.describe(),

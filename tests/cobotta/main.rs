@@ -12,6 +12,7 @@ mod cobotta_cli;
 mod cobotta_faults;
 mod cobotta_sim;
 mod cobotta_virtual;
+mod doctor;
 mod serial_tk01;
 mod sim_cobotta_links;
 mod virtual_cobotta_server;

@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod cobotta;
+pub mod doctor;
 pub mod fake_rig;
 pub mod phases;
 pub mod pile_rig;
