@@ -87,11 +87,22 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         }
     }
     println!("Ctrl-C to stop.");
+    // Say when the world falls behind real time (at most every 5 s), so a client's watchdog
+    // trip can be told from this server pausing its frames.
+    let mut said = server.lateness().slips;
+    let mut last_said = std::time::Instant::now();
     while !ffpick::hw::signals::stop_requested() {
         std::thread::sleep(Duration::from_millis(50));
+        let late = server.lateness();
+        if late.slips > said && last_said.elapsed() >= Duration::from_secs(5) {
+            println!("virtual COBOTTA late: {late}");
+            said = late.slips;
+            last_said = std::time::Instant::now();
+        }
     }
+    let late = server.lateness();
     drop(server);
     unlink();
-    println!("virtual COBOTTA stopped");
+    println!("virtual COBOTTA stopped; lateness: {late}");
     Ok(ExitCode::SUCCESS)
 }

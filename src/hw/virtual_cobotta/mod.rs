@@ -130,7 +130,40 @@ struct State {
     slave_targets: std::collections::VecDeque<Pose>,
     samples: u64,
     period_s: f64,
+    lateness: Lateness,
 }
+
+/// How far the virtual COBOTTA's world fell behind real time. The stepper never bursts to catch
+/// up (a reader would only see the newest frame of a burst): time it could not keep is given up,
+/// the world slows, and the TK-01 frames pause. A client's sensor watchdog that trips while
+/// `worst_gap_ms` here is under its limit was the client's own lateness, not the server's.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Lateness {
+    /// Times the stepper was more than one sensor period late and gave the time up.
+    pub slips: u64,
+    /// Real time given up in all, ms (the world is this far behind the wall clock, × speed).
+    pub behind_ms: f64,
+    /// The longest single slip, ms.
+    pub worst_slip_ms: f64,
+    /// The longest real-time gap between two frames written, ms.
+    pub worst_gap_ms: f64,
+    /// Frames written more than twice the sensor period after the previous one.
+    pub long_gaps: u64,
+}
+
+impl std::fmt::Display for Lateness {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} slips, {:.1} ms behind real time in all, worst slip {:.1} ms; longest frame gap \
+             {:.1} ms, {} gaps over two periods",
+            self.slips, self.behind_ms, self.worst_slip_ms, self.worst_gap_ms, self.long_gaps
+        )
+    }
+}
+
+/// A slip this long (in sensor periods) is logged: two of them can trip a 20 ms watchdog.
+const LOGGED_SLIP_PERIODS: f64 = 2.0;
 
 impl State {
     /// Log an event, bounded in line length and count (the oldest lines go first).
@@ -199,6 +232,7 @@ impl VirtualCobotta {
             slave_targets: std::collections::VecDeque::new(),
             samples: 0,
             period_s,
+            lateness: Lateness::default(),
         }));
         let stop = Arc::new(AtomicBool::new(false));
         let mut threads = Vec::new();
@@ -257,6 +291,11 @@ impl VirtualCobotta {
             .unwrap_or_default()
     }
 
+    /// How far the world has fallen behind real time so far.
+    pub fn lateness(&self) -> Lateness {
+        self.state.lock().map(|s| s.lateness).unwrap_or_default()
+    }
+
     /// Sensor samples produced so far.
     pub fn samples(&self) -> u64 {
         self.state.lock().map(|s| s.samples).unwrap_or(0)
@@ -295,6 +334,7 @@ fn stepper(
     let tick = Duration::from_secs_f64(period_s / opts.speed.max(1e-3));
     let wdt = opts.wdt.div_f64(opts.speed.max(1e-3));
     let mut next = Instant::now();
+    let mut last_frame: Option<Instant> = None;
     while !stop.load(Ordering::Relaxed) {
         {
             let Ok(mut s) = state.lock() else { return };
@@ -326,6 +366,15 @@ fn stepper(
             match s.rig.next_sample() {
                 Ok(sample) => {
                     s.samples += 1;
+                    let now = Instant::now();
+                    if let Some(gap) = last_frame.map(|t| now - t) {
+                        let l = &mut s.lateness;
+                        l.worst_gap_ms = l.worst_gap_ms.max(gap.as_secs_f64() * 1e3);
+                        if gap > tick * 2 {
+                            l.long_gaps += 1;
+                        }
+                    }
+                    last_frame = Some(now);
                     drop(s);
                     for (i, pty) in ptys.iter_mut().enumerate() {
                         pty.send(format_frame(&sample.fingers[i]).as_bytes());
@@ -343,7 +392,28 @@ fn stepper(
         } else if now - next > tick {
             // Behind (descheduled, or the world is slower than real time): do not burst to catch
             // up — the reader would only see the newest frame of a burst. The world slows instead.
+            note_slip(&state, now - next, tick);
             next = now;
         }
+    }
+}
+
+/// Count a slip of `late` real time (and log a long one, with the world time it happened at).
+fn note_slip(state: &Mutex<State>, late: Duration, tick: Duration) {
+    let Ok(mut s) = state.lock() else { return };
+    let ms = late.as_secs_f64() * 1e3;
+    let world_s = s.samples as f64 * s.period_s;
+    let l = &mut s.lateness;
+    l.slips += 1;
+    l.behind_ms += ms;
+    l.worst_slip_ms = l.worst_slip_ms.max(ms);
+    let (slips, behind) = (l.slips, l.behind_ms);
+    if late.as_secs_f64() >= LOGGED_SLIP_PERIODS * tick.as_secs_f64() {
+        let line = format!(
+            "late: physics fell {ms:.1} ms behind real time at world {world_s:.3} s \
+             (slip {slips}, {behind:.1} ms in all)"
+        );
+        tracing::warn!("virtual COBOTTA: {line}");
+        s.note(line);
     }
 }
