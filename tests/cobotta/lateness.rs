@@ -14,6 +14,7 @@ fn a_stalled_world_is_counted_and_logged_with_how_far_it_fell_behind() {
         inner: KinematicRig::new(&base, KinematicRig::home(&base)),
         at: 20,
         stall: Duration::from_millis(60),
+        every: None,
         samples: 0,
     };
     let (server, _p) = serve(&base, Box::new(stalled), Options::default(), |_| {});

@@ -17,3 +17,4 @@ mod lateness;
 mod serial_tk01;
 mod sim_cobotta_links;
 mod virtual_cobotta_server;
+mod watchdog_campaign;
