@@ -48,6 +48,9 @@ enum Command {
     SimCobotta(cli::sim_cobotta::Args),
     /// Check a real cell: controller, b-CAP session, arm, gripper, TK-01 ports and frames, reach.
     Doctor(cli::doctor::Args),
+    /// Run the same tasks directly on the simulation and through the virtual COBOTTA (scored from
+    /// its truth) and print both, task by task.
+    VsDirect(cli::vs_direct::Args),
 }
 
 fn main() -> ExitCode {
@@ -79,6 +82,7 @@ fn main() -> ExitCode {
         Command::Sim(a) => cli::sim::run(a),
         Command::SimCobotta(a) => cli::sim_cobotta::run(a),
         Command::Doctor(a) => cli::doctor::run(a),
+        Command::VsDirect(a) => cli::vs_direct::run(a),
     };
     match result {
         Ok(code) => code,

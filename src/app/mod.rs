@@ -10,6 +10,7 @@ pub mod capture;
 pub mod doctor;
 pub mod profile;
 pub mod train;
+pub mod vs_direct;
 
 use crate::dataset::{CaptureError, DATASETS_DIR, Dataset, DatasetError};
 use crate::estimate::EstimateError;

@@ -16,6 +16,7 @@ pub mod sim_ringing;
 pub mod train;
 pub mod tui;
 pub mod tune;
+pub mod vs_direct;
 
 /// Load a profile, with the file named in any error.
 pub fn load_profile(path: &std::path::Path) -> anyhow::Result<ffpick::profile::Profile> {

@@ -60,6 +60,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             "{}",
             s.to_text(&format!("{} — {cond}", rec.profile.object().name))
         );
+        if let Some(from) = &m.scored_from {
+            println!("  scored from {from} (a side channel no real controller has)");
+        }
         if let Some(e) = records::ended(&args.dir) {
             println!("  campaign ended: {} at {}", e.reason, e.utc);
             println!(

@@ -71,6 +71,10 @@ pub struct Manifest {
     /// Wall-clock start, seconds since the Unix epoch, and the same in UTC.
     pub created_unix_s: u64,
     pub created_utc: String,
+    /// Where the true outcomes came from when the rig itself knows none (a campaign through
+    /// the virtual COBOTTA: "virtual-cobotta truth", a side channel no real controller has).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scored_from: Option<String>,
 }
 
 impl Manifest {
@@ -89,6 +93,7 @@ impl Manifest {
             rig,
             created_unix_s: now,
             created_utc: utc_timestamp(now),
+            scored_from: None,
         }
     }
 }

@@ -163,9 +163,20 @@ impl SimRig {
     }
 
     fn restart(&mut self, task_seed: u64) {
+        self.restart_with_hand_at(task_seed, &self.start_pose(task_seed));
+    }
+
+    /// Start task `task_seed` (the settled pile restored, the noise reseeded) with the hand at
+    /// `hand` instead of the task's start pose: the virtual COBOTTA's world starts each task
+    /// where its arm is, since nothing may teleport a real arm.
+    pub fn begin_task_with_hand_at(&mut self, task_seed: u64, hand: &Pose) {
+        self.restart_with_hand_at(task_seed, hand);
+    }
+
+    fn restart_with_hand_at(&mut self, task_seed: u64, hand: &Pose) {
         self.world = self.pile.to_world(&self.sim);
         self.bolts = self.pile.bolts.clone();
-        let start = self.start_pose(task_seed).to_isometry();
+        let start = hand.to_isometry();
         self.hand = Hand::insert(
             &mut self.world,
             &self.finger,

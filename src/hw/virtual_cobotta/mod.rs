@@ -12,6 +12,7 @@
 
 mod dispatch;
 mod serve;
+pub mod truth;
 
 pub use dispatch::parse_move;
 
@@ -289,6 +290,13 @@ impl VirtualCobotta {
             .lock()
             .map(|s| s.slave_targets.iter().copied().collect())
             .unwrap_or_default()
+    }
+
+    /// The side channel to the world's truth (a real controller has none): see [`truth`].
+    pub fn truth_channel(&self) -> truth::TruthChannel {
+        truth::TruthChannel {
+            state: self.state.clone(),
+        }
     }
 
     /// How far the world has fallen behind real time so far.
