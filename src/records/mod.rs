@@ -386,6 +386,8 @@ pub fn latest_estimation(root: &Path, object: &str) -> Result<Option<PathBuf>, R
 }
 
 /// How [`run_campaign`] begins.
+// Made once per campaign run: the size of the manifest it carries does not matter.
+#[allow(clippy::large_enum_variant)]
 pub enum Start<'a> {
     /// A new record in an empty (or missing) folder.
     New {
