@@ -16,5 +16,6 @@ mod doctor;
 mod lateness;
 mod serial_tk01;
 mod sim_cobotta_links;
+mod truth_scoring;
 mod virtual_cobotta_server;
 mod watchdog_campaign;
