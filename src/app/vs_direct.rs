@@ -266,5 +266,17 @@ pub fn compare_text(v: &VsDirect, title: &str) -> String {
             .collect::<String>()
     );
     let _ = writeln!(out, "virtual COBOTTA lateness: {}", v.lateness);
+    // The COBOTTA path's task times are host time (frame arrivals): time the virtual world gave
+    // up (it ran slower than real time) is in them, and is no cost of the interfaces.
+    if !v.cobotta.tasks.is_empty() {
+        let n = v.cobotta.tasks.len() as f64;
+        let given_up_s = v.lateness.behind_ms / 1e3 / n;
+        let _ = writeln!(
+            out,
+            "cobotta mean task time less the world's lateness: {:.2} s ({:+.2} s against direct)",
+            c.mean_task_time_s - given_up_s,
+            c.mean_task_time_s - given_up_s - d.mean_task_time_s
+        );
+    }
     out
 }

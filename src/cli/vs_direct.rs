@@ -18,6 +18,9 @@ pub struct Args {
     /// Campaign seed (default: the profile's campaign.seed).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Change one profile value, SECTION.KEY=VALUE (as `campaign --set`; repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
     /// 5-DoF control only (no count model needed).
     #[arg(long)]
     pub no_estimation: bool,
@@ -40,7 +43,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     if let Some(w) = args.watchdog_ms {
         anyhow::ensure!(w.is_finite() && w > 0.0, "--watchdog-ms must be positive");
     }
-    let profile = super::load_profile(&args.profile)?.edited(|r| {
+    let profile = super::load_profile_set(&args.profile, &args.set)?.edited(|r| {
         if let Some(t) = args.trials {
             r.campaign.trials = t;
         }

@@ -13,6 +13,7 @@ mod cobotta_faults;
 mod cobotta_sim;
 mod cobotta_virtual;
 mod doctor;
+mod grip_width;
 mod lateness;
 mod serial_tk01;
 mod sim_cobotta_links;

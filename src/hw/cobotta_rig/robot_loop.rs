@@ -36,6 +36,9 @@ pub(super) struct RobotLoop {
     /// The set-points actually sent, limited per 8 ms slave cycle: the guard limits per 5 ms
     /// sensor cycle, so one slave cycle may carry two of its steps.
     pub(super) sent: Option<Tracker>,
+    /// The jaws are in force mode (HandMoveH): they close again whenever the held object slips,
+    /// with the controller no longer busy, so their width is read all the while.
+    pub(super) gripping: bool,
 }
 
 impl RobotLoop {
@@ -59,6 +62,7 @@ impl RobotLoop {
             hand_done: 0,
             cycle: 0,
             sent: None,
+            gripping: false,
         }
     }
 
@@ -134,10 +138,12 @@ impl RobotLoop {
                     speed_pct,
                 } => {
                     self.hand_done += 1;
+                    self.gripping = false;
                     s.hand_move_a(width_mm, speed_pct)
                 }
                 Cmd::Grip { force_pct } => {
                     self.hand_done += 1;
+                    self.gripping = true;
                     s.hand_move_h(force_pct, true)
                 }
             };
@@ -181,13 +187,19 @@ impl RobotLoop {
         Ok(())
     }
 
-    /// While the jaws move, every few cycles: are they still busy, and how wide are they.
+    /// While the jaws move, every few cycles: are they still busy, and how wide are they; while
+    /// they grip, how wide (a bolt that slides out lets them shut, the lift's check reads it).
     fn poll_hand(&mut self) -> Result<(), String> {
         let busy = lock(&self.shared).jaws_busy;
-        if !busy || !self.cycle.is_multiple_of(HAND_POLL_CYCLES) {
+        if !(busy || self.gripping) || !self.cycle.is_multiple_of(HAND_POLL_CYCLES) {
             return Ok(());
         }
         let s = &mut self.session;
+        if !busy {
+            let w = s.hand_cur_pos().map_err(|e| e.to_string())?;
+            lock(&self.shared).jaw_width = w;
+            return Ok(());
+        }
         let polled = (|| {
             let busy = s
                 .controller_execute("HandBusyState", Variant::bstr(""))?
