@@ -498,6 +498,28 @@ mod tests {
     use super::*;
 
     #[test]
+    fn records_from_before_scored_from_and_ended_still_load() {
+        let m: Manifest = serde_json::from_str(
+            r#"{"program":"ffpick","version":"0.1.0","seed":1,"trials":2,"estimation":false,
+                "model_hash":null,"profile_hash":"ab","profile_source":"p.toml","rig":"sim",
+                "created_unix_s":0,"created_utc":"1970-01-01T00:00:00Z"}"#,
+        )
+        .unwrap();
+        assert_eq!(m.scored_from, None);
+        assert!(!serde_json::to_string(&m).unwrap().contains("scored_from"));
+        let file = SummaryFile {
+            complete: true,
+            finished_unix_s: 0,
+            summary: summarize(std::iter::empty()),
+            ended: None,
+        };
+        let text = serde_json::to_string(&file).unwrap();
+        assert!(!text.contains("\"ended\":"), "{text}");
+        let back: SummaryFile = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, file);
+    }
+
+    #[test]
     fn torn_tail_is_not_a_task() {
         for (text, keep) in [
             (&b"a\nb\nc"[..], 4),
