@@ -20,6 +20,10 @@ pub struct Args {
     /// What backs the arm: "sim" (the physics simulation) or "kinematic" (no bolts, no contacts).
     #[arg(long, default_value = "sim")]
     pub backing: String,
+    /// Step the world at real-time priority (for the kinematic backing: its frames then keep
+    /// time on a busy host, so a watchdog trip is the client's).
+    #[arg(long)]
+    pub realtime: bool,
 }
 
 /// The rig behind the virtual controller, guarded (`rigs::open_backing`).
@@ -47,6 +51,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         profile.period_s(),
         Options {
             speed: args.speed,
+            realtime: args.realtime,
             ..Options::default()
         },
     )?;

@@ -7,6 +7,7 @@ pub mod cobotta;
 pub mod cobotta_rig;
 pub mod probe;
 pub mod pty;
+pub mod realtime;
 pub mod signals;
 pub mod tk01;
 pub mod virtual_cobotta;

@@ -186,7 +186,10 @@ impl Tk01Stream {
             threads.push(
                 std::thread::Builder::new()
                     .name(format!("tk01-{}", i + 1))
-                    .spawn(move || reader_loop(i, r, tk, epoch, shared, stop))
+                    .spawn(move || {
+                        let _ = super::realtime::raise_current_thread("TK-01 reader");
+                        reader_loop(i, r, tk, epoch, shared, stop)
+                    })
                     .expect("spawn a thread"),
             );
         }

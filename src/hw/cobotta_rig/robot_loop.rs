@@ -69,6 +69,7 @@ impl RobotLoop {
     /// Run until Shutdown; after a fault, halt, then keep the session for teardown and wait
     /// for Shutdown. Returns the session.
     pub(super) fn run(mut self) -> Session {
+        let _ = crate::hw::realtime::raise_current_thread("COBOTTA robot");
         let mut next = Instant::now();
         let why = loop {
             match self.cycle_once() {

@@ -74,6 +74,9 @@ pub struct Options {
     pub speed: f64,
     pub wdt: Duration,
     pub faults: FaultPlan,
+    /// Run the stepper at real-time priority (see [`crate::hw::realtime`]): for a light backing
+    /// (kinematic), so that its frames keep time on a busy host and only the client can be late.
+    pub realtime: bool,
 }
 
 impl Default for Options {
@@ -82,6 +85,7 @@ impl Default for Options {
             speed: 1.0,
             wdt: Duration::from_millis(400),
             faults: FaultPlan::default(),
+            realtime: false,
         }
     }
 }
@@ -339,6 +343,9 @@ fn stepper(
     opts: Options,
     stop: Arc<AtomicBool>,
 ) {
+    if opts.realtime {
+        let _ = super::realtime::raise_current_thread("virtual COBOTTA stepper");
+    }
     let tick = Duration::from_secs_f64(period_s / opts.speed.max(1e-3));
     let wdt = opts.wdt.div_f64(opts.speed.max(1e-3));
     let mut next = Instant::now();
