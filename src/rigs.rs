@@ -32,6 +32,9 @@ pub fn open(profile: &Profile) -> Result<Box<dyn Rig>, OpenRigError> {
         RigKind::Cobotta => {
             let rig = crate::hw::CobottaRig::connect(profile)
                 .map_err(|source| OpenRigError::Cobotta { file, source })?;
+            // The opening thread runs the pipeline on this rig: late, it skips frames and the
+            // sensor watchdog trips (measured: docs/notebook/2026-12-24-cobotta-loop.md).
+            let _ = crate::hw::realtime::raise_current_thread("pipeline");
             Box::new(Guarded::new(rig, profile))
         }
     })

@@ -135,6 +135,7 @@ fn through_cobotta(
                 source,
             }
         })?;
+        let _ = crate::hw::realtime::raise_current_thread("pipeline");
         let lim = Limits {
             watchdog_ms,
             ..Limits::from_profile(&client)
