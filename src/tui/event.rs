@@ -1,7 +1,7 @@
 //! Everything that reaches the UI thread arrives as one [`AppEvent`] on one channel: keys from the
 //! input thread, samples and job results from the workers.
 
-use super::view::{CapturedView, DatasetView, TaskLine, TrainView};
+use super::view::{CapturedView, DatasetView, PickProgress, TaskLine, TrainView};
 use crate::pipeline::{AttemptOutcome, TaskOutcome};
 use crate::pose::Pose;
 use crate::profile::Profile;
@@ -65,7 +65,15 @@ pub enum AppEvent {
     },
     Dataset(DatasetView),
     Captured(CapturedView),
+    /// A picked capture added a sample (`p` on the Capture pane).
+    PickProgress(PickProgress),
     Trained(TrainView),
+    /// The model the profile names was loaded at start-up: its hash, and what its training
+    /// note says (`None`: it has none).
+    ModelLoaded {
+        hash: String,
+        note: Option<TrainView>,
+    },
     /// The single pick of `TryPick` ended.
     Tried(TaskLine),
     CampaignStarted {
@@ -74,12 +82,24 @@ pub enum AppEvent {
         estimation: bool,
     },
     /// Task `index` (0-based) of the campaign ended with `outcome`, as recorded.
-    /// `wall_s`: wall-clock seconds since the campaign started (for the ETA).
+    /// `wall_s`: wall-clock seconds since the campaign started, paused time excluded (for the
+    /// ETA).
     CampaignTask {
         index: u32,
         outcome: Box<TaskOutcome>,
         wall_s: f64,
     },
+    /// The campaign carries on a record that already held `done` tasks (sent after
+    /// `CampaignStarted`, before those tasks are replayed as `CampaignTask`s).
+    CampaignResumed {
+        done: u64,
+    },
+    /// Seconds the campaign has run, paused time excluded (about once a second).
+    CampaignClock {
+        active_s: f64,
+    },
+    /// The incomplete records of this profile's object (at start-up and after each campaign).
+    Incomplete(Vec<crate::app::campaign::Incomplete>),
     CampaignFinished {
         dir: PathBuf,
         stopped: bool,

@@ -82,6 +82,15 @@ pub struct CapturedView {
     pub trace: Trace,
 }
 
+/// How far a capture from blind picks has come: picked samples added of those asked for, and
+/// per class (0, 1, 2+) so far.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct PickProgress {
+    pub added: u32,
+    pub of: u32,
+    pub classes: [u32; 3],
+}
+
 /// Result of one training run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrainView {
@@ -94,6 +103,11 @@ pub struct TrainView {
     pub gamma: f64,
     pub model_path: String,
     pub model_hash: String,
+    /// Accuracy on the held-out picked samples (`None`: the dataset has none held out).
+    pub picked_accuracy: Option<f64>,
+    /// The dataset it was trained on, and when (UTC), as its training note says.
+    pub dataset: String,
+    pub trained_at: String,
 }
 
 /// One finished campaign task.
