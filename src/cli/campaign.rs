@@ -156,6 +156,21 @@ fn ended_by_fault(dir: &Path, f: &RigFaultEnd, json: bool) -> anyhow::Result<Exi
     Ok(ExitCode::FAILURE)
 }
 
+/// One progress line per finished task.
+fn print_task(trials: u32, t: &TaskRecord) {
+    let placed = t
+        .outcome
+        .placed_true
+        .map_or("?".to_string(), |n| n.to_string());
+    eprintln!(
+        "task {:>4}/{trials}: {:<15} placed {placed}  {:>5.1} s  {} attempt(s)",
+        t.index + 1,
+        ffpick::app::campaign::end_name(&t.outcome.end),
+        t.outcome.time_s,
+        t.outcome.attempts.len(),
+    );
+}
+
 pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
     if let Some(Action::Merge(m)) = args.action.take() {
         return merge(m);
@@ -229,19 +244,7 @@ pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
         ffpick::hw::signals::on_stop(move || c.stop())
     };
     let trials = profile.campaign().trials;
-    let mut on_task = |t: &TaskRecord| {
-        let placed = t
-            .outcome
-            .placed_true
-            .map_or("?".to_string(), |n| n.to_string());
-        eprintln!(
-            "task {:>4}/{trials}: {:<15} placed {placed}  {:>5.1} s  {} attempt(s)",
-            t.index + 1,
-            ffpick::app::campaign::end_name(&t.outcome.end),
-            t.outcome.time_s,
-            t.outcome.attempts.len(),
-        );
-    };
+    let mut on_task = |t: &TaskRecord| print_task(trials, t);
     // The COBOTTA takes one b-CAP connection and there is one arm: tasks run one after another.
     let jobs = if profile.rig().kind == RigKind::Cobotta {
         1
