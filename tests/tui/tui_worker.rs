@@ -59,6 +59,8 @@ struct Fake {
     answers: Mutex<Vec<Option<u32>>>,
     shut: Arc<AtomicBool>,
     tasks_run: AtomicU32,
+    /// Opens of the rig to refuse before one succeeds.
+    refuse_opens: AtomicU32,
 }
 
 impl Fake {
@@ -84,6 +86,13 @@ impl Fake {
 
 impl Services for Fake {
     fn open_rig(&self, _: &Profile) -> Result<Box<dyn Rig>, AppError> {
+        if self.refuse_opens.load(Ordering::SeqCst) > 0 {
+            self.refuse_opens.fetch_sub(1, Ordering::SeqCst);
+            return Err(AppError::Io {
+                path: "/dev/ttyUSB0".into(),
+                reason: "no such file or directory".into(),
+            });
+        }
         Ok(fake_rig(Pose::at(250.0, -60.0, 45.0), self.shut.clone()))
     }
     fn dataset(&self, _: &Profile) -> Result<DatasetView, AppError> {
@@ -198,9 +207,13 @@ struct Harness {
 
 impl Harness {
     fn new() -> Harness {
+        Harness::with(Fake::default())
+    }
+
+    fn with(fake: Fake) -> Harness {
         let (tx, rx) = mpsc::channel();
         let app = App::new(Profile::load("profiles/m6-sim.toml").unwrap());
-        let fake = Arc::new(Fake::default());
+        let fake = Arc::new(fake);
         let sh = Shared {
             services: fake.clone(),
             profile: app.live_profile.clone(),
@@ -420,4 +433,40 @@ fn at_one_times_the_tap_holds_samples_to_wall_time() {
         wall >= 0.2 - 1e-3,
         "{wall} s of wall time for 0.2 s of rig time"
     );
+}
+
+#[test]
+fn a_rig_that_failed_to_open_opens_on_the_live_panes_o() {
+    let mut h = Harness::with(Fake {
+        refuse_opens: AtomicU32::new(1),
+        ..Fake::default()
+    });
+    h.until("the refusal", |a| a.rig.as_deref() == Some("no rig"));
+    assert!(
+        h.app.live.last.is_none(),
+        "no samples without a rig: {:?}",
+        h.app.live.last
+    );
+    let said = match &h.app.status {
+        Some(ffpick::tui::app::Status::Error(e)) => e.clone(),
+        other => panic!("{other:?}"),
+    };
+    assert!(
+        said.contains("/dev/ttyUSB0: no such file or directory")
+            && said.ends_with("press o on the Live pane to try again"),
+        "{said}"
+    );
+    h.key('1');
+    h.key('o');
+    h.until("the rig", |a| a.rig.as_deref() == Some("fake rig"));
+    h.until("idle samples", |a| a.live.last.is_some());
+    h.key('o');
+    assert!(
+        matches!(&h.app.status, Some(ffpick::tui::app::Status::Error(e)) if e == "the rig is open"),
+        "{:?}",
+        h.app.status
+    );
+    h.key('q');
+    h.until("the shutdown", |a| a.exit);
+    assert!(h.fake.shut.load(Ordering::SeqCst));
 }
