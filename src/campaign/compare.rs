@@ -133,7 +133,7 @@ fn paired_success(a: &[TaskRecord], b: &[TaskRecord], target: f64) -> Option<Pai
     let pairs: Vec<(bool, bool)> = a
         .iter()
         .zip(b)
-        .filter_map(|(x, y)| Some((x.outcome.placed_true? == 1, y.outcome.placed_true? == 1)))
+        .filter_map(|(x, y)| Some((x.outcome.success()?, y.outcome.success()?)))
         .collect();
     if pairs.is_empty() {
         return None;
@@ -247,6 +247,7 @@ mod tests {
                 end: TaskEnd::Placed,
                 time_s,
                 link: None,
+                bin_check: None,
                 phase_times: Default::default(),
                 attempts: vec![Attempt::default(); attempts],
                 placed_true: Some(placed),

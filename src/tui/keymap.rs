@@ -35,14 +35,16 @@ pub const HELP: &[(&str, &str, &str)] = &[
     ),
     ("Capture", "b", "class to capture: plan, 0, 1, 2 bolts"),
     ("Capture", "o", "pose to capture: any, 1 … 4"),
-    ("Capture", "x / Backspace", "discard the last sample"),
+    ("Capture", "x / Backspace", "discard the last sample (asks)"),
+    ("Capture", "u", "undo the last discard"),
     ("Capture", "p", "10 samples from blind picks (labelled)"),
     ("Capture", "c", "trace channel"),
     (
         "Train",
         "t / Enter",
-        "retrain in the background, swap the model in",
+        "retrain (asks; the old model is kept)",
     ),
+    ("Train", "b", "roll the model back to the one before"),
     ("Train", "l", "add the last campaign's picks, retrain"),
     ("Campaign", "n", "number of tasks"),
     ("Campaign", "e", "with / without estimation"),
@@ -60,6 +62,11 @@ pub const HELP: &[(&str, &str, &str)] = &[
         "count",
         "0 1 2 / Esc",
         "bolts held (2 = two or more) / skip",
+    ),
+    (
+        "bin",
+        "0 1 2 / Enter / Esc",
+        "real rig: bolts in the output bin / unverified / skip",
     ),
     ("question", "y / n", "answer (Esc = no)"),
 ];
@@ -80,6 +87,18 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
         return match key.code {
             KeyCode::Char('y') | KeyCode::Char('Y') => Some(Action::Confirm(true)),
             KeyCode::Char('n') | KeyCode::Char('N') | KeyCode::Esc => Some(Action::Confirm(false)),
+            _ => None,
+        };
+    }
+    if let Some(super::app::CountPrompt::Bin { .. }) = app.count_prompt {
+        use crate::bin_check::BinAnswer;
+        return match key.code {
+            KeyCode::Char(c @ '0'..='2') => {
+                Some(Action::Bin(BinAnswer::Count(u32::from(c as u8 - b'0'))))
+            }
+            KeyCode::Enter => Some(Action::Bin(BinAnswer::Accept)),
+            KeyCode::Esc => Some(Action::Bin(BinAnswer::Skip)),
+            KeyCode::Char('q') => Some(Action::Quit),
             _ => None,
         };
     }
@@ -148,6 +167,7 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
         Pane::Capture => match key.code {
             KeyCode::Char(' ') | KeyCode::Char('n') => Some(Action::CaptureNext),
             KeyCode::Char('x') | KeyCode::Backspace => Some(Action::CaptureDiscard),
+            KeyCode::Char('u') => Some(Action::UndoDiscard),
             KeyCode::Char('p') => Some(Action::CapturePicks),
             KeyCode::Char('c') => Some(Action::CycleChannel),
             KeyCode::Char('b') => Some(Action::CaptureClass),
@@ -157,6 +177,7 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
         Pane::Train => match key.code {
             KeyCode::Char('t') | KeyCode::Enter => Some(Action::Retrain),
             KeyCode::Char('l') => Some(Action::RetrainFromCampaign),
+            KeyCode::Char('b') => Some(Action::RollbackModel),
             _ => None,
         },
         Pane::Campaign => match key.code {

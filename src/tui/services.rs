@@ -34,7 +34,13 @@ pub struct CampaignCtx {
     /// For `CampaignStarted`, `CampaignTask`, `CampaignFinished`, `Phase` and `AttemptEnded`
     /// events.
     pub events: Sender<AppEvent>,
+    /// A real rig: asks the technician what landed in the output bin after each task (task
+    /// index from 0, the pipeline's own reading) and waits for the answer.
+    pub ask_bin: Option<Arc<BinAsker>>,
 }
+
+/// See [`CampaignCtx::ask_bin`].
+pub type BinAsker = dyn Fn(u64, u32) -> crate::bin_check::BinAnswer + Send + Sync;
 
 pub trait Services: Send + Sync + 'static {
     fn open_rig(&self, profile: &Profile) -> Result<Box<dyn Rig>, AppError>;
@@ -53,6 +59,19 @@ pub trait Services: Send + Sync + 'static {
 
     /// Remove the newest sample; returns its id and the dataset after.
     fn discard_last(&self, profile: &Profile) -> Result<(String, DatasetView), AppError>;
+
+    /// Put the most recently discarded sample back; what came back and the dataset after.
+    fn undo_discard(&self, _profile: &Profile) -> Result<(String, DatasetView), AppError> {
+        Err(AppError::Unavailable("undoing a discard"))
+    }
+
+    /// Put the model file's previous version back and load it; what was done and the model.
+    fn rollback_model(
+        &self,
+        _profile: &Profile,
+    ) -> Result<(String, Arc<dyn CountEstimator>), AppError> {
+        Err(AppError::Unavailable("model rollback"))
+    }
 
     /// The model file the profile names, if there is one.
     fn load_model(&self, profile: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, AppError>;

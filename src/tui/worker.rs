@@ -122,7 +122,7 @@ fn open_rig(sh: &Shared, profile: &Profile) -> Option<SharedRig> {
 struct RigWorker {
     sh: Shared,
     /// Shared with the count question of a picked capture, which waits on it for the answer.
-    commands: Mutex<Receiver<Command>>,
+    commands: Arc<Mutex<Receiver<Command>>>,
     /// `None` when it failed to open (every rig job then ends with that error).
     rig: Option<SharedRig>,
     /// A real sensor link streams continuously (reading it paces the loop); a simulated one
@@ -204,7 +204,7 @@ impl RigWorker {
         RigWorker {
             stream_idle: profile.rig().kind == crate::profile::RigKind::Cobotta,
             sh,
-            commands: Mutex::new(commands),
+            commands: Arc::new(Mutex::new(commands)),
             rig,
             tries: 0,
             repeats: Repeats::default(),
@@ -220,11 +220,13 @@ impl RigWorker {
             // Handled by the loop; the file-jobs thread's commands are never routed here.
             Command::Shutdown
             | Command::Train
+            | Command::RollbackModel
             | Command::TrainFromCampaign
             | Command::SaveProfile { .. }
             | Command::LabelAttempt { .. } => {}
-            // An answer after its capture ended (the capture waits for it while it runs).
-            Command::PickCount(_) => {}
+            // An answer after its capture (or campaign task) ended; they wait for it while
+            // they run.
+            Command::PickCount(_) | Command::BinAnswer(_) => {}
             Command::CapturePicks { samples } => {
                 let mut ask = || ask_count(sh, &self.commands);
                 let events = sh.events.clone();
@@ -255,7 +257,8 @@ impl RigWorker {
                     },
                 );
             }
-            Command::DiscardLast => self.discard(&p),
+            Command::DiscardLast => self.discard(&p, false),
+            Command::UndoDiscard => self.discard(&p, true),
             Command::Capture { count, pose } => rig_job(
                 sh,
                 rig,
@@ -294,6 +297,12 @@ impl RigWorker {
                 seed,
                 resume,
             } => {
+                let ask_bin = (p.rig().kind != crate::profile::RigKind::Sim).then(|| {
+                    let (sh, commands) = (sh.clone(), self.commands.clone());
+                    Arc::new(move |task: u64, pipeline: u32| {
+                        ask_bin(&sh, &commands, task, pipeline)
+                    }) as Arc<super::services::BinAsker>
+                });
                 let ctx = CampaignCtx {
                     trials,
                     estimation,
@@ -303,6 +312,7 @@ impl RigWorker {
                     model: sh.model.clone(),
                     control: sh.control.clone(),
                     events: sh.events.clone(),
+                    ask_bin,
                 };
                 rig_job(
                     sh,
@@ -317,11 +327,23 @@ impl RigWorker {
         }
     }
 
-    fn discard(&self, p: &Profile) {
-        let r = shown(guarded("discarding", || self.sh.services.discard_last(p)));
+    /// Discard the newest sample, or with `undo` put the last discarded one back.
+    fn discard(&self, p: &Profile, undo: bool) {
+        let s = &self.sh.services;
+        let r = shown(guarded("discarding", || {
+            if undo {
+                s.undo_discard(p)
+            } else {
+                s.discard_last(p)
+            }
+        }));
         let error = match r {
             Ok((id, d)) => {
-                self.send(AppEvent::Notice(format!("discarded {id}")));
+                self.send(AppEvent::Notice(if undo {
+                    id
+                } else {
+                    format!("discarded {id}")
+                }));
                 self.send(AppEvent::Dataset(d));
                 None
             }
@@ -367,6 +389,29 @@ fn ask_count(sh: &Shared, commands: &Mutex<Receiver<Command>>) -> Option<u32> {
     }
 }
 
+/// Ask the UI what landed in the output bin after campaign task `task` and wait for the answer
+/// on the rig worker's command channel (the campaign holds the worker, between two tasks). A
+/// quit stops the campaign.
+fn ask_bin(
+    sh: &Shared,
+    commands: &Mutex<Receiver<Command>>,
+    task: u64,
+    pipeline: u32,
+) -> crate::bin_check::BinAnswer {
+    use crate::bin_check::BinAnswer;
+    let _ = sh.events.send(AppEvent::AskBin { task, pipeline });
+    let commands = crate::sync::lock(commands);
+    loop {
+        match commands.recv_timeout(IDLE_POLL) {
+            Ok(Command::BinAnswer(a)) => return a,
+            Ok(Command::Shutdown) | Err(RecvTimeoutError::Disconnected) => return BinAnswer::Stop,
+            Ok(other) => tracing::warn!("campaign waits for the bin count; dropped {other:?}"),
+            Err(RecvTimeoutError::Timeout) if sh.control.is_aborted() => return BinAnswer::Stop,
+            Err(RecvTimeoutError::Timeout) => {}
+        }
+    }
+}
+
 /// One idle sample; a failing read is reported once per run of the same error (it repeats
 /// every [`IDLE_POLL`] while the fault lasts), with a count when it ends.
 fn idle_sample(r: &mut TappedRig, sh: &Shared, repeats: &mut Repeats) {
@@ -400,6 +445,8 @@ pub enum TrainRequest {
     Dataset,
     /// Add the newest estimation campaign's picks to the dataset first.
     LastCampaign,
+    /// Put the previous model back and swap it in.
+    Rollback,
     /// Write the edited profile to `path`.
     SaveProfile {
         profile: Box<Profile>,
@@ -427,6 +474,7 @@ impl TrainRequest {
         match cmd {
             Command::Train => Ok(TrainRequest::Dataset),
             Command::TrainFromCampaign => Ok(TrainRequest::LastCampaign),
+            Command::RollbackModel => Ok(TrainRequest::Rollback),
             Command::SaveProfile {
                 profile,
                 path,
@@ -513,13 +561,27 @@ pub fn spawn_trainer<T: Into<TrainRequest> + Send + 'static>(
                         });
                         if r.is_ok() {
                             let _ = sh.events.send(AppEvent::Notice(format!(
-                                "task {} attempt {attempt}: {count} bolt(s), in {}",
-                                task + 1,
+                                "task {task} attempt {attempt}: {count} bolt(s), in {}",
                                 record.display()
                             )));
                         }
                         let _ = sh.events.send(AppEvent::JobEnded {
                             job: Job::Label,
+                            error: shown(r).err(),
+                        });
+                        continue;
+                    }
+                    TrainRequest::Rollback => {
+                        let r = guarded("rolling back", || sh.services.rollback_model(&p));
+                        let r = r.map(|(msg, model)| {
+                            let hash = model.model_hash();
+                            let note = sh.services.model_note(&p, &hash);
+                            sh.model.set(model);
+                            let _ = sh.events.send(AppEvent::ModelLoaded { hash, note });
+                            let _ = sh.events.send(AppEvent::Notice(msg));
+                        });
+                        let _ = sh.events.send(AppEvent::JobEnded {
+                            job: Job::Train,
                             error: shown(r).err(),
                         });
                         continue;

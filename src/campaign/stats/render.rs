@@ -36,6 +36,12 @@ struct JsonSummary {
     unfamiliar: u64,
     too_heavy: u64,
     intervals: Intervals,
+    /// Real rigs: tasks scored by the technician's count and tasks left unverified (absent for
+    /// a simulated rig, whose every task has the sim's truth).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    verified: Option<u64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    unverified: Option<u64>,
 }
 
 impl Landings {
@@ -102,7 +108,14 @@ impl Summary {
             unfamiliar: self.unfamiliar,
             too_heavy: self.too_heavy,
             intervals: self.intervals,
+            verified: self.real_rig().then_some(self.verified),
+            unverified: self.real_rig().then_some(self.unverified),
         }
+    }
+
+    /// Some task had no sim truth: a real rig's campaign, scored by the technician.
+    fn real_rig(&self) -> bool {
+        self.verified + self.unverified > 0
     }
 
     /// A Table II row plus the confusion matrix, as plain text.
@@ -126,6 +139,13 @@ impl Summary {
         ));
         if let Some(line) = self.intervals.to_text() {
             out.push_str(&line);
+        }
+        if self.real_rig() {
+            out.push_str(&format!(
+                "  scored by the technician's count: {} of {} tasks; {} unverified (not in the \
+                 success rate)\n",
+                self.verified, self.trials, self.unverified
+            ));
         }
         out.push_str(&format!(
             "  ended: {} placed, {} out of attempts, {} out of time, {} rig faults\n",
