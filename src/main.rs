@@ -52,6 +52,11 @@ enum Command {
     Identify(cli::identify::Args),
     /// Serve a virtual COBOTTA (b-CAP + TK-01 pseudo-terminals) backed by the simulation.
     SimCobotta(cli::sim_cobotta::Args),
+    /// Check a real cell: controller, b-CAP session, arm, gripper, TK-01 ports and frames, reach.
+    Doctor(cli::doctor::Args),
+    /// Run the same tasks directly on the simulation and through the virtual COBOTTA (scored from
+    /// its truth) and print both, task by task.
+    VsDirect(cli::vs_direct::Args),
 }
 
 fn main() -> ExitCode {
@@ -85,6 +90,8 @@ fn main() -> ExitCode {
         Command::SimCobotta(a) => cli::sim_cobotta::run(a),
         Command::Sensors(a) => cli::sensors::run(a),
         Command::Identify(a) => cli::identify::run(a),
+        Command::Doctor(a) => cli::doctor::run(a),
+        Command::VsDirect(a) => cli::vs_direct::run(a),
     };
     match result {
         Ok(code) => code,

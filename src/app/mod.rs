@@ -7,9 +7,11 @@
 
 pub mod campaign;
 pub mod capture;
+pub mod doctor;
 pub mod identify;
 pub mod profile;
 pub mod train;
+pub mod vs_direct;
 
 use crate::dataset::{CaptureError, DATASETS_DIR, Dataset, DatasetError};
 use crate::estimate::EstimateError;

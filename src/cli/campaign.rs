@@ -4,12 +4,12 @@
 use anyhow::Context;
 use ffpick::app::Workspace;
 use ffpick::campaign::shard::Shard;
-use ffpick::campaign::{CampaignControl, RigFactory, TaskRecord};
+use ffpick::campaign::{CampaignControl, CampaignError, RigFactory, RigFaultEnd, TaskRecord};
 use ffpick::counting::CountEstimator;
 use ffpick::profile::{Profile, RigKind};
 use ffpick::records::{self, Start};
 use ffpick::rig::Rig;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 
@@ -142,6 +142,44 @@ pub fn rig_factory(profile: &Profile) -> anyhow::Result<Box<RigFactory<'static>>
     Ok(ffpick::rigs::factory(profile))
 }
 
+/// The campaign's rig failed: say which fault and where, print the summary of the tasks that
+/// finished and the command that carries the campaign on.
+fn ended_by_fault(dir: &Path, f: &RigFaultEnd, json: bool) -> anyhow::Result<ExitCode> {
+    eprintln!("ffpick: campaign ended: {f}");
+    let rec = records::open(dir).with_context(|| format!("open {}", dir.display()))?;
+    let summary = rec.summary();
+    if json {
+        println!("{}", summary.to_json_line());
+    } else {
+        print!("{}", summary.to_text(&condition_label(&rec.profile)));
+        println!("record: {}", dir.display());
+    }
+    eprintln!(
+        "finished {} of {} tasks; once the rig is fixed, carry on with: ffpick campaign --resume {}",
+        rec.tasks.len(),
+        rec.manifest.trials,
+        dir.display()
+    );
+    Ok(ExitCode::FAILURE)
+}
+
+/// One progress line per finished task.
+fn print_task(trials: u32, t: &TaskRecord) {
+    let placed = match (t.outcome.placed(), t.outcome.bin_check) {
+        (Some(n), _) => n.to_string(),
+        (None, Some(c)) => format!("{} (unverified)", c.placed),
+        (None, None) => "?".to_string(),
+    };
+    // Numbered from 0, as in the record, labels.jsonl and `dataset label --task`.
+    eprintln!(
+        "task {:>4} of {trials}: {:<15} placed {placed}  {:>5.1} s  {} attempt(s)",
+        t.index,
+        ffpick::app::campaign::end_name(&t.outcome.end),
+        t.outcome.time_s,
+        t.outcome.attempts.len(),
+    );
+}
+
 pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
     if let Some(Action::Merge(m)) = args.action.take() {
         return merge(m);
@@ -224,28 +262,14 @@ pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
         anyhow::bail!("--answers scores a real rig's tasks; the simulation knows what landed");
     }
     let trials = profile.campaign().trials;
-    let mut on_task = |t: &TaskRecord| {
-        let placed = match (t.outcome.placed(), t.outcome.bin_check) {
-            (Some(n), _) => n.to_string(),
-            (None, Some(c)) => format!("{} (unverified)", c.placed),
-            (None, None) => "?".to_string(),
-        };
-        // Numbered from 0, as in the record, labels.jsonl and `dataset label --task`.
-        eprintln!(
-            "task {:>4} of {trials}: {:<15} placed {placed}  {:>5.1} s  {} attempt(s)",
-            t.index,
-            ffpick::app::campaign::end_name(&t.outcome.end),
-            t.outcome.time_s,
-            t.outcome.attempts.len(),
-        );
-    };
+    let mut on_task = |t: &TaskRecord| print_task(trials, t);
     // The COBOTTA takes one b-CAP connection and there is one arm: tasks run one after another.
     let jobs = if profile.rig().kind == RigKind::Cobotta {
         1
     } else {
         args.jobs.max(1)
     };
-    let (rec, stopped) = records::run_campaign(
+    let run = records::run_campaign(
         &dir,
         start,
         estimator.as_deref(),
@@ -254,7 +278,13 @@ pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
         &control,
         &mut on_task,
         &|_, _| {},
-    )?;
+    );
+    let (rec, stopped) = match run {
+        Err(records::RecordError::Campaign(CampaignError::RigFault(f))) => {
+            return ended_by_fault(&dir, &f, args.json);
+        }
+        r => r?,
+    };
     let summary = rec.labelled_summary()?;
     if args.json {
         println!("{}", summary.to_json_line());

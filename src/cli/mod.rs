@@ -7,6 +7,7 @@ pub mod capture;
 pub mod check;
 pub mod compare;
 pub mod dataset;
+pub mod doctor;
 pub mod estimate;
 pub mod identify;
 pub mod logging;
@@ -19,6 +20,7 @@ pub mod sim_ringing;
 pub mod train;
 pub mod tui;
 pub mod tune;
+pub mod vs_direct;
 
 /// Load a profile, with the file named in any error.
 pub fn load_profile(path: &std::path::Path) -> anyhow::Result<ffpick::profile::Profile> {

@@ -20,6 +20,10 @@ pub struct Args {
     /// What backs the arm: "sim" (the physics simulation) or "kinematic" (no bolts, no contacts).
     #[arg(long, default_value = "sim")]
     pub backing: String,
+    /// Step the world at real-time priority (for the kinematic backing: its frames then keep
+    /// time on a busy host, so a watchdog trip is the client's).
+    #[arg(long)]
+    pub realtime: bool,
 }
 
 /// The rig behind the virtual controller, guarded (`rigs::open_backing`).
@@ -47,6 +51,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         profile.period_s(),
         Options {
             speed: args.speed,
+            realtime: args.realtime,
             ..Options::default()
         },
     )?;
@@ -92,12 +97,23 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         }
     }
     println!("Ctrl-C to stop.");
+    // Say when the world falls behind real time (at most every 5 s), so a client's watchdog
+    // trip can be told from this server pausing its frames.
+    let mut said = server.lateness().slips;
+    let mut last_said = std::time::Instant::now();
     while !ffpick::hw::signals::stop_requested() {
         std::thread::sleep(Duration::from_millis(50));
+        let late = server.lateness();
+        if late.slips > said && last_said.elapsed() >= Duration::from_secs(5) {
+            println!("virtual COBOTTA late: {late}");
+            said = late.slips;
+            last_said = std::time::Instant::now();
+        }
     }
+    let late = server.lateness();
     drop(server);
     unlink();
     drop(held);
-    println!("virtual COBOTTA stopped");
+    println!("virtual COBOTTA stopped; lateness: {late}");
     Ok(ExitCode::SUCCESS)
 }

@@ -36,6 +36,8 @@ pub enum FileKind {
     Labels,
     /// The training note beside a model (`<model>.train.json`, ≈ 1 KB).
     TrainingNote,
+    /// A campaign record's `summary.json` (≈ 5 KB).
+    Summary,
 }
 
 impl FileKind {
@@ -51,6 +53,7 @@ impl FileKind {
             FileKind::Tasks => 256 << 20,
             FileKind::Labels => 4 << 20,
             FileKind::TrainingNote => 1 << 20,
+            FileKind::Summary => 1 << 20,
         }
     }
 
@@ -66,6 +69,7 @@ impl FileKind {
             FileKind::Tasks => "task file",
             FileKind::Labels => "label file",
             FileKind::TrainingNote => "training note",
+            FileKind::Summary => "record summary",
         }
     }
 }

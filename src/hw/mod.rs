@@ -5,7 +5,9 @@
 pub mod bcap;
 pub mod cobotta;
 pub mod cobotta_rig;
+pub mod probe;
 pub mod pty;
+pub mod realtime;
 pub mod signals;
 pub mod tk01;
 pub mod virtual_cobotta;

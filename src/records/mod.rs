@@ -89,6 +89,10 @@ pub struct Manifest {
     /// Wall-clock start, seconds since the Unix epoch, and the same in UTC.
     pub created_unix_s: u64,
     pub created_utc: String,
+    /// Where the true outcomes came from when the rig itself knows none (a campaign through
+    /// the virtual COBOTTA: "virtual-cobotta truth", a side channel no real controller has).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scored_from: Option<String>,
     /// The share of the campaign's tasks this record runs (`ffpick campaign --shard K/N`);
     /// absent for a whole campaign.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -111,6 +115,7 @@ impl Manifest {
             rig,
             created_unix_s: now,
             created_utc: utc_timestamp(now),
+            scored_from: None,
             shard: None,
         }
     }
@@ -122,6 +127,41 @@ pub struct SummaryFile {
     pub complete: bool,
     pub finished_unix_s: u64,
     pub summary: Summary,
+    /// Why the last run ended before its end, when its rig failed (absent in older records and
+    /// when the run finished or was stopped).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ended: Option<Ended>,
+}
+
+/// How a run ended early: the rig's fault, in which task, where the hand was, and when.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Ended {
+    /// `rig fault: <the rig's words> (task N, hand at (x, y, z) mm …)`.
+    pub reason: String,
+    #[serde(flatten)]
+    pub fault: crate::campaign::RigFaultEnd,
+    pub unix_s: u64,
+    pub utc: String,
+}
+
+impl Ended {
+    pub fn new(fault: crate::campaign::RigFaultEnd) -> Ended {
+        let unix_s = unix_now();
+        Ended {
+            reason: fault.to_string(),
+            fault,
+            unix_s,
+            utc: utc_timestamp(unix_s),
+        }
+    }
+}
+
+/// How the record's last run ended early, if its summary says so (`None` for records without a
+/// summary or written before this was recorded).
+pub fn ended(dir: &Path) -> Option<Ended> {
+    let text =
+        crate::fsio::read_text(&dir.join(SUMMARY_FILE), crate::fsio::FileKind::Summary).ok()?;
+    serde_json::from_str::<SummaryFile>(&text).ok()?.ended
 }
 
 /// A record read back from disk.
@@ -350,10 +390,21 @@ impl TaskSink for Writer {
 
 /// Write `summary.json` for the tasks now in the record.
 pub fn write_summary(dir: &Path, summary: &Summary, complete: bool) -> Result<(), RecordError> {
+    write_summary_ended(dir, summary, complete, None)
+}
+
+/// [`write_summary`] with how the run ended early.
+pub fn write_summary_ended(
+    dir: &Path,
+    summary: &Summary,
+    complete: bool,
+    ended: Option<Ended>,
+) -> Result<(), RecordError> {
     let file = SummaryFile {
         complete,
         finished_unix_s: unix_now(),
         summary: summary.clone(),
+        ended,
     };
     let text = serde_json::to_string_pretty(&file).map_err(|e| bad(dir, e))?;
     write_atomic(&dir.join(SUMMARY_FILE), format!("{text}\n").as_bytes())
@@ -482,9 +533,14 @@ pub fn run_campaign(
         &mut sink,
         &keep_traces,
     );
-    // Whatever happened, the summary matches the tasks on disk.
+    // Whatever happened, the summary matches the tasks on disk, and says which rig fault ended
+    // the run.
     let after = open(dir)?;
-    write_summary(dir, &after.summary(), after.is_complete())?;
+    let ended = match &result {
+        Err(crate::campaign::CampaignError::RigFault(f)) => Some(Ended::new((**f).clone())),
+        _ => None,
+    };
+    write_summary_ended(dir, &after.summary(), after.is_complete(), ended)?;
     if let Some(e) = trace_error
         .into_inner()
         .unwrap_or_else(std::sync::PoisonError::into_inner)
@@ -498,6 +554,28 @@ pub fn run_campaign(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn records_from_before_scored_from_and_ended_still_load() {
+        let m: Manifest = serde_json::from_str(
+            r#"{"program":"ffpick","version":"0.1.0","seed":1,"trials":2,"estimation":false,
+                "model_hash":null,"profile_hash":"ab","profile_source":"p.toml","rig":"sim",
+                "created_unix_s":0,"created_utc":"1970-01-01T00:00:00Z"}"#,
+        )
+        .unwrap();
+        assert_eq!(m.scored_from, None);
+        assert!(!serde_json::to_string(&m).unwrap().contains("scored_from"));
+        let file = SummaryFile {
+            complete: true,
+            finished_unix_s: 0,
+            summary: summarize(std::iter::empty()),
+            ended: None,
+        };
+        let text = serde_json::to_string(&file).unwrap();
+        assert!(!text.contains("\"ended\":"), "{text}");
+        let back: SummaryFile = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, file);
+    }
 
     #[test]
     fn torn_tail_is_not_a_task() {

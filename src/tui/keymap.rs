@@ -152,6 +152,7 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
             KeyCode::Char('c') => Some(Action::CycleChannel),
             KeyCode::Char('t') => Some(Action::TryPick),
             KeyCode::Char('z') => Some(Action::ClearMarks),
+            KeyCode::Char('o') => Some(Action::OpenRig),
             _ => None,
         },
         Pane::Gains => match key.code {

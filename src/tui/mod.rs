@@ -17,6 +17,7 @@ pub mod keymap;
 pub mod library_services;
 pub mod messages;
 pub mod pacing;
+pub mod repeats;
 pub mod rig_handle;
 pub mod run;
 pub mod services;

@@ -32,6 +32,7 @@ pub fn update(app: &mut App, action: Action) {
         Action::CaptureNext | Action::CaptureDiscard | Action::CapturePicks => capture(app, action),
         Action::CaptureClass | Action::CapturePose => choose(app, action),
         Action::TryPick => try_pick(app),
+        Action::OpenRig => open_rig(app),
         Action::Retrain | Action::RetrainFromCampaign => train(app, action),
         Action::CampaignSetTrials
         | Action::CampaignToggleEstimation
@@ -280,6 +281,19 @@ fn choose(app: &mut App, action: Action) {
         Some((n, p)) => crate::app::capture::describe(n, p),
     };
     app.notice(format!("Space captures {what}"));
+}
+
+/// Ask the rig worker to open the rig again, if it failed to open.
+fn open_rig(app: &mut App) {
+    if app.rig.as_deref() == Some(super::app::NO_RIG) {
+        app.rig = None;
+        app.outbox.push(Command::OpenRig);
+        app.notice("opening the rig…");
+    } else if app.rig.is_none() {
+        app.error("the rig is being opened");
+    } else {
+        app.error("the rig is open");
+    }
 }
 
 fn try_pick(app: &mut App) {

@@ -3,6 +3,7 @@
 
 use super::app::Command;
 use super::event::{AppEvent, Job};
+use super::repeats::Repeats;
 use super::rig_handle::{SharedRig, TappedRig};
 use super::services::{CampaignCtx, Services};
 use super::shared::{LiveProfile, ModelSlot, RunControl};
@@ -93,6 +94,30 @@ pub fn spawn_rig_worker(
         .spawn(move || rig_worker(sh, commands))
 }
 
+/// Open the rig of `profile` and say so (`RigReady`, or `JobEnded { job: Rig }` with the whole
+/// reason); `None` when it failed (the Live pane's `o` asks again).
+fn open_rig(sh: &Shared, profile: &Profile) -> Option<SharedRig> {
+    match shown(guarded("opening the rig", || sh.services.open_rig(profile))) {
+        Ok(r) => {
+            let _ = sh.events.send(AppEvent::RigReady {
+                describe: r.describe(),
+            });
+            Some(SharedRig::new(TappedRig::new(
+                r,
+                sh.events.clone(),
+                sh.control.clone(),
+            )))
+        }
+        Err(e) => {
+            let _ = sh.events.send(AppEvent::JobEnded {
+                job: Job::Rig,
+                error: Some(e),
+            });
+            None
+        }
+    }
+}
+
 /// The rig worker's state between commands.
 struct RigWorker {
     sh: Shared,
@@ -105,6 +130,8 @@ struct RigWorker {
     stream_idle: bool,
     /// Single picks so far, for their seeds.
     tries: u64,
+    /// The idle sensor error repeating every poll, shown once with a count.
+    repeats: Repeats,
 }
 
 fn rig_worker(sh: Shared, commands: Receiver<Command>) {
@@ -120,7 +147,7 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
             Ok(c) => c,
             Err(RecvTimeoutError::Timeout) => {
                 if let Some(r) = w.rig.as_ref() {
-                    idle_sample(&mut r.lock(), &w.sh);
+                    idle_sample(&mut r.lock(), &w.sh, &mut w.repeats);
                 }
                 continue;
             }
@@ -171,27 +198,7 @@ impl RigWorker {
             Ok(None) => {}
             Err(e) => send(AppEvent::Notice(format!("no model yet: {e}"))),
         }
-        let rig = match shown(guarded("opening the rig", || {
-            sh.services.open_rig(&profile)
-        })) {
-            Ok(r) => {
-                send(AppEvent::RigReady {
-                    describe: r.describe(),
-                });
-                Some(SharedRig::new(TappedRig::new(
-                    r,
-                    sh.events.clone(),
-                    sh.control.clone(),
-                )))
-            }
-            Err(e) => {
-                send(AppEvent::JobEnded {
-                    job: Job::Rig,
-                    error: Some(e),
-                });
-                None
-            }
-        };
+        let rig = open_rig(&sh, &profile);
         send(AppEvent::Incomplete(sh.services.incomplete(&profile)));
         send(AppEvent::Phase("idle".into()));
         RigWorker {
@@ -200,6 +207,7 @@ impl RigWorker {
             commands: Arc::new(Mutex::new(commands)),
             rig,
             tries: 0,
+            repeats: Repeats::default(),
         }
     }
 
@@ -262,6 +270,12 @@ impl RigWorker {
                     self.send(AppEvent::Dataset(d));
                 },
             ),
+            Command::OpenRig => {
+                if self.rig.is_none() {
+                    self.rig = open_rig(sh, &p);
+                    self.send(AppEvent::Phase("idle".into()));
+                }
+            }
             Command::TryPick => {
                 self.tries += 1;
                 let seed = crate::rng::Rng::derive(p.campaign().seed ^ TRY_SALT, self.tries);
@@ -398,9 +412,14 @@ fn ask_bin(
     }
 }
 
-fn idle_sample(r: &mut TappedRig, sh: &Shared) {
+/// One idle sample; a failing read is reported once per run of the same error (it repeats
+/// every [`IDLE_POLL`] while the fault lasts), with a count when it ends.
+fn idle_sample(r: &mut TappedRig, sh: &Shared, repeats: &mut Repeats) {
     match r.next_sample() {
         Ok(_) => {
+            if let Some(line) = repeats.end() {
+                let _ = sh.events.send(AppEvent::Notice(line));
+            }
             if !matches!(
                 sh.profile.get().rig().kind,
                 crate::profile::RigKind::Cobotta
@@ -410,7 +429,9 @@ fn idle_sample(r: &mut TappedRig, sh: &Shared) {
         }
         Err(RigError::Stopped) => {}
         Err(e) => {
-            let _ = sh.events.send(AppEvent::Notice(format!("sensor: {e}")));
+            for line in repeats.line(&format!("sensor: {e}")) {
+                let _ = sh.events.send(AppEvent::Notice(line));
+            }
             std::thread::sleep(IDLE_POLL);
         }
     }

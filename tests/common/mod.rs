@@ -4,11 +4,13 @@
 #![allow(dead_code)]
 
 pub mod cobotta;
+pub mod doctor;
 pub mod fake_rig;
 pub mod finger_world;
 pub mod phases;
 pub mod pile_rig;
 pub mod seating;
+pub mod slow_rig;
 
 use ffpick::movestop::move_and_stop;
 use ffpick::profile::Profile;
