@@ -3,7 +3,7 @@
 //! The layers, innermost first (each uses only the ones above it in this list):
 //!
 //! - **Pure core** — no terminal, serial, network or physics: [`pose`], [`rng`], [`hashing`],
-//!   [`sync`] (the poison-tolerant lock), [`sensor`], [`trapezoid`], [`profile`] (also reads its
+//!   [`sync`] (the poison-tolerant lock), [`halt`] (the halt-now request), [`sensor`], [`trapezoid`], [`profile`] (also reads its
 //!   TOML file), [`control`], [`grasp`], [`motion`], [`movestop`], [`trace`], [`counting`],
 //!   [`estimate`] (also reads and writes its model file), [`pipeline`], [`campaign`] (runner and
 //!   Table II statistics), [`safety`].
@@ -28,6 +28,7 @@ pub mod counting;
 pub mod dataset;
 pub mod estimate;
 pub mod grasp;
+pub mod halt;
 pub mod hashing;
 pub mod hw;
 pub mod motion;

@@ -23,6 +23,9 @@ pub enum RigError {
     Unsupported(&'static str),
     #[error("stopped by the operator")]
     Stopped,
+    /// Halt now (the operator's key or `HaltFlag::request`): the arm was stopped at once.
+    #[error("halted by the operator (halt now)")]
+    Halted,
     #[error("simulation: {0}")]
     Sim(String),
 }
@@ -166,6 +169,14 @@ pub trait Rig: SensorStream + Arm + Gripper + Send {
     fn shutdown(&mut self) -> Result<(), RigError> {
         self.halt()
     }
+
+    /// Also halt the arm on every request of `flag`, from a thread of the rig's own if it has one
+    /// (the COBOTTA's robot thread, so a halt does not wait for the caller's next call).
+    fn watch_halt(&mut self, _flag: &crate::halt::HaltFlag) {}
+
+    /// Forget a latched fault (the safety guard's) so the hand can be moved away from where it
+    /// halted, e.g. retracted; the world and the task are left as they are. No-op by default.
+    fn clear_fault(&mut self) {}
 }
 
 // `Box<dyn Rig>` is a rig too, so `Guarded<Box<dyn Rig>>` works for any rig chosen at run time.
@@ -184,7 +195,7 @@ crate::forward_rig!(impl[T: Rig + ?Sized] Box<T> => **self);
 /// | `SensorStream` | `next_sample`, `link_health`                                    |
 /// | `Arm`          | `servo`, `pose`, `halt`                                         |
 /// | `Gripper`      | `open_to`, `grip`, `jaw_width`, `jaws_busy`                     |
-/// | `Rig`          | `describe`, `begin_task`, `stage_grasp`, `ground_truth`, `between_tips`, `shutdown` |
+/// | `Rig`          | `describe`, `begin_task`, `stage_grasp`, `ground_truth`, `between_tips`, `shutdown`, `watch_halt`, `clear_fault` |
 ///
 /// Inside an impl block it writes methods of that impl:
 ///
@@ -277,6 +288,8 @@ macro_rules! forward_rig {
         $crate::forward_rig!(@name $r ground_truth);
         $crate::forward_rig!(@name $r between_tips);
         $crate::forward_rig!(@name $r shutdown);
+        $crate::forward_rig!(@name $r watch_halt);
+        $crate::forward_rig!(@name $r clear_fault);
     };
     // One method each, with the trait's signature.
     (@name $r:tt next_sample) => {
@@ -386,6 +399,20 @@ macro_rules! forward_rig {
             #[allow(unused_imports)]
             use $crate::rig::Rig as _;
             $crate::forward_rig!(@recv self $r).shutdown()
+        }
+    };
+    (@name $r:tt watch_halt) => {
+        fn watch_halt(&mut self, flag: &$crate::halt::HaltFlag) {
+            #[allow(unused_imports)]
+            use $crate::rig::Rig as _;
+            $crate::forward_rig!(@recv self $r).watch_halt(flag)
+        }
+    };
+    (@name $r:tt clear_fault) => {
+        fn clear_fault(&mut self) {
+            #[allow(unused_imports)]
+            use $crate::rig::Rig as _;
+            $crate::forward_rig!(@recv self $r).clear_fault()
         }
     };
     // The inner rig; `$s` is the `self` of the method being written. Method-call syntax so that

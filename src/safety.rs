@@ -7,10 +7,13 @@
 //!   never jumped to. A step's size is [`Pose::step_mm`], the metric motion uses too;
 //! - runs a sensor watchdog on sample time: while the arm moves, a gap of more than
 //!   `safety.watchdog_ms` between fresh samples (or a repeated sample) halts the arm, and the
-//!   error stays latched until the next [`Rig::begin_task`].
+//!   error stays latched until the next [`Rig::begin_task`] (or [`Rig::clear_fault`], to retract);
+//! - halts the arm at the next call of any kind once its [`HaltFlag`] is requested (halt now,
+//!   from any thread), answering that call with [`RigError::Halted`].
 //!
 //! Pure logic: time comes only from the samples, so it is deterministic on the simulated rig.
 
+use crate::halt::{HaltFlag, HaltWatch};
 use crate::pose::Pose;
 use crate::profile::Profile;
 use crate::rig::{Arm, GraspPose, Gripper, Rig, RigError, SensorStream};
@@ -110,6 +113,8 @@ pub struct Guarded<R: Rig> {
     servoed_this_cycle: bool,
     last: Option<(u64, f64)>,
     fault: Option<RigError>,
+    /// Its own halt flag's watch first, then those of [`Rig::watch_halt`].
+    halt: Vec<HaltWatch>,
     pub stats: GuardStats,
 }
 
@@ -118,7 +123,9 @@ impl<R: Rig> Guarded<R> {
         Guarded::with_limits(inner, Limits::from_profile(profile))
     }
 
-    pub fn with_limits(inner: R, lim: Limits) -> Guarded<R> {
+    pub fn with_limits(mut inner: R, lim: Limits) -> Guarded<R> {
+        let halt = HaltFlag::new();
+        inner.watch_halt(&halt);
         Guarded {
             inner,
             lim,
@@ -128,7 +135,31 @@ impl<R: Rig> Guarded<R> {
             servoed_this_cycle: false,
             last: None,
             fault: None,
+            halt: vec![halt.watch()],
             stats: GuardStats::default(),
+        }
+    }
+
+    /// The flag whose request halts this rig now (hand it to a key handler on another thread).
+    pub fn halt_flag(&self) -> HaltFlag {
+        self.halt[0].flag().clone()
+    }
+
+    /// A latched fault, or a halt request not yet acted on (which halts the arm now).
+    fn blocked(&mut self) -> Result<(), RigError> {
+        // Every watch is taken, so one request is answered once.
+        let halted = self.halt.iter_mut().fold(false, |any, w| w.take() | any);
+        if halted {
+            self.resync();
+            if let Err(e) = self.inner.halt() {
+                tracing::error!("halt now failed: {e}");
+            }
+            tracing::warn!("safety: halted by the operator");
+            return Err(RigError::Halted);
+        }
+        match &self.fault {
+            Some(e) => Err(e.clone()),
+            None => Ok(()),
         }
     }
 
@@ -190,9 +221,7 @@ impl<R: Rig> Guarded<R> {
 
 impl<R: Rig> SensorStream for Guarded<R> {
     fn next_sample(&mut self) -> Result<Sample, RigError> {
-        if let Some(e) = &self.fault {
-            return Err(e.clone());
-        }
+        self.blocked()?;
         // No new set-point this cycle: keep tracking the last one.
         if !self.servoed_this_cycle && self.tracker.is_some() {
             self.forward()?;
@@ -223,9 +252,7 @@ impl<R: Rig> SensorStream for Guarded<R> {
 
 impl<R: Rig> Arm for Guarded<R> {
     fn servo(&mut self, target: Pose) -> Result<(), RigError> {
-        if let Some(e) = &self.fault {
-            return Err(e.clone());
-        }
+        self.blocked()?;
         if let Err(e) = self.lim.check_target(&target) {
             self.stats.refused += 1;
             return Err(e);
@@ -250,21 +277,28 @@ impl<R: Rig> Arm for Guarded<R> {
 
 impl<R: Rig> Gripper for Guarded<R> {
     fn open_to(&mut self, width_mm: f64, speed_mm_s: f64) -> Result<(), RigError> {
-        if let Some(e) = &self.fault {
-            return Err(e.clone());
-        }
+        self.blocked()?;
         self.inner.open_to(width_mm, speed_mm_s)
     }
     fn grip(&mut self, force_n: f64, speed_mm_s: f64) -> Result<(), RigError> {
-        if let Some(e) = &self.fault {
-            return Err(e.clone());
-        }
+        self.blocked()?;
         self.inner.grip(force_n, speed_mm_s)
     }
     crate::forward_rig!(self.inner => jaw_width, jaws_busy);
 }
 
 impl<R: Rig> Rig for Guarded<R> {
+    fn clear_fault(&mut self) {
+        self.fault = None;
+        self.resync();
+        self.last = None;
+        self.inner.clear_fault();
+    }
+    /// Requests of `flag` halt this rig too (besides its own, [`Guarded::halt_flag`]).
+    fn watch_halt(&mut self, flag: &HaltFlag) {
+        self.halt.push(flag.watch());
+        self.inner.watch_halt(flag);
+    }
     fn begin_task(&mut self, task_seed: u64) -> Result<(), RigError> {
         self.fault = None;
         self.resync();

@@ -60,6 +60,8 @@ struct Shared {
     /// When the main thread last took a sample (robot-thread watchdog).
     last_sample_at: Instant,
     slave_cycles: u64,
+    /// Halt-now requests the robot thread acts on at the start of its next slave cycle.
+    halts: Vec<crate::halt::HaltWatch>,
 }
 
 pub struct CobottaRig {
@@ -154,6 +156,7 @@ impl CobottaRig {
             fault: None,
             last_sample_at: Instant::now(),
             slave_cycles: 0,
+            halts: Vec::new(),
         }));
         let stop = Arc::new(AtomicBool::new(false));
         let (tx, rx) = channel();
@@ -301,8 +304,12 @@ fn robot_loop(
             let _ = rx.recv();
             return session;
         }
-        // Commands first, so a halt is never delayed by a cycle.
-        while let Ok(cmd) = rx.try_recv() {
+        // Halt now and commands first, so a halt is never delayed by a cycle.
+        let halt_now = lock(&shared)
+            .halts
+            .iter_mut()
+            .fold(false, |any, w| w.take() | any);
+        for cmd in halt_now.then_some(Cmd::Halt).into_iter().chain(rx.try_iter()) {
             let r = match cmd {
                 Cmd::Shutdown => return session,
                 Cmd::Halt => {
@@ -489,6 +496,12 @@ impl Rig for CobottaRig {
 
     fn shutdown(&mut self) -> Result<(), RigError> {
         self.close()
+    }
+
+    /// The robot thread checks `flag` every slave cycle: a request halts the arm within one
+    /// 8 ms cycle even while the caller is busy elsewhere.
+    fn watch_halt(&mut self, flag: &crate::halt::HaltFlag) {
+        lock(&self.shared).halts.push(flag.watch());
     }
 }
 

@@ -110,7 +110,7 @@ mod tests {
             self.calls.push("shutdown".into());
             Ok(())
         }
-        crate::forward_rig!(self.rig => describe, ground_truth, between_tips);
+        crate::forward_rig!(self.rig => describe, ground_truth, between_tips, watch_halt, clear_fault);
     }
 
     #[test]

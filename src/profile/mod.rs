@@ -95,6 +95,10 @@ impl Profile {
     pub fn campaign(&self) -> &CampaignSection {
         &self.raw.campaign
     }
+    /// The `[cell]` table, its defaults when absent.
+    pub fn cell(&self) -> CellSection {
+        self.raw.cell.clone().unwrap_or_default()
+    }
     pub fn raw(&self) -> &RawProfile {
         &self.raw
     }

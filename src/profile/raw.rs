@@ -36,6 +36,15 @@ where
     d.deserialize_seq(Exact::<T, N>(PhantomData))
 }
 
+/// [`exact`] for an optional array.
+fn exact_opt<'de, D, T, const N: usize>(d: D) -> Result<Option<[T; N]>, D::Error>
+where
+    D: Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    exact(d).map(Some)
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawProfile {
@@ -49,6 +58,9 @@ pub struct RawProfile {
     pub rig: RigSection,
     pub safety: SafetySection,
     pub campaign: CampaignSection,
+    /// Moving the arm by hand and the taught home pose (absent: the defaults below).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell: Option<CellSection>,
 }
 
 /// The picked part (paper Table I).
@@ -466,4 +478,38 @@ pub struct CampaignSection {
     pub max_attempts: u32,
     /// Time budget per task, s.
     pub task_budget_s: f64,
+}
+
+/// The technician's moves (`ffpick move`, `ffpick teach`): jog, retract, home.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CellSection {
+    /// Speed of every jog, retract, home and teach move, mm/s (at most 25).
+    #[serde(default = "default_jog_speed_mm_s")]
+    pub jog_speed_mm_s: f64,
+    /// The taught home pose's hand position in the base frame, mm (absent: over the pick bin's
+    /// centre, `control.approach_height_mm` above its rim).
+    #[serde(
+        default,
+        deserialize_with = "exact_opt",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub home_mm: Option<[f64; 3]>,
+    /// The hand's yaw at home, degrees (absent: the pick bin's `yaw_deg`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub home_rz_deg: Option<f64>,
+}
+
+impl Default for CellSection {
+    fn default() -> CellSection {
+        CellSection {
+            jog_speed_mm_s: default_jog_speed_mm_s(),
+            home_mm: None,
+            home_rz_deg: None,
+        }
+    }
+}
+
+fn default_jog_speed_mm_s() -> f64 {
+    10.0
 }

@@ -78,6 +78,8 @@ pub const REACH_BOX_MM: ([f64; 3], [f64; 3]) = ([-342.5, -342.5, -100.0], [342.5
 /// ISO 10218-1's reduced speed for collaborative operation, mm/s: the guard never forwards a
 /// faster set-point.
 pub const COLLABORATIVE_SPEED_MM_S: f64 = 250.0;
+/// Fastest jog, retract or home move a technician beside the arm gets, mm/s.
+pub const MAX_JOG_SPEED_MM_S: f64 = 25.0;
 /// About 1 g: more than the arm can follow with a payload, so a higher limit limits nothing.
 pub const MAX_ACCEL_MM_S2: f64 = 10_000.0;
 /// The sensor watchdog's longest allowed gap: at the collaborative speed the hand runs 12.5 mm
@@ -466,6 +468,19 @@ impl RawProfile {
                 fmt_f(a),
                 "must not exceed safety.max_accel_mm_s2",
             );
+        }
+
+        if let Some(cell) = &self.cell {
+            c.within("cell.jog_speed_mm_s", cell.jog_speed_mm_s, 0.1, MAX_JOG_SPEED_MM_S);
+            if let Some(h) = cell.home_mm {
+                for (i, v) in h.iter().enumerate() {
+                    let (lo, hi) = (sf.workspace_min_mm[i], sf.workspace_max_mm[i]);
+                    c.within(&format!("cell.home_mm[{i}]"), *v, lo, hi);
+                }
+            }
+            if let Some(rz) = cell.home_rz_deg {
+                c.within("cell.home_rz_deg", rz, -180.0, 180.0);
+            }
         }
 
         let cp = &self.campaign;
