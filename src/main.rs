@@ -44,6 +44,8 @@ enum Command {
     Bench(cli::bench::Args),
     /// Run one simulated move-and-stop or blind pick and write its trace.
     Sim(cli::sim::Args),
+    /// Move the arm once: home, retract, by dx,dy,dz, open or close the jaws.
+    Move(cli::motion::Args),
     /// Serve a virtual COBOTTA (b-CAP + TK-01 pseudo-terminals) backed by the simulation.
     SimCobotta(cli::sim_cobotta::Args),
 }
@@ -76,6 +78,7 @@ fn main() -> ExitCode {
         Command::Tune(a) => cli::tune::run(a),
         Command::Sim(a) => cli::sim::run(a),
         Command::SimCobotta(a) => cli::sim_cobotta::run(a),
+        Command::Move(a) => cli::motion::run(a),
     };
     match result {
         Ok(code) => code,

@@ -7,6 +7,7 @@
 
 pub mod campaign;
 pub mod capture;
+pub mod motion;
 pub mod profile;
 pub mod train;
 

@@ -7,6 +7,7 @@ pub mod check;
 pub mod dataset;
 pub mod estimate;
 pub mod logging;
+pub mod motion;
 pub mod replay;
 pub mod report;
 pub mod sim;

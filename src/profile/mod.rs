@@ -10,7 +10,7 @@ pub use error::ProfileError;
 pub use raw::*;
 pub use validate::{
     BCAP_KEEPALIVE_CAP_MAX_MS, BCAP_TIMEOUT_MAX_MS, COLLABORATIVE_SPEED_MM_S, MAX_ACCEL_MM_S2,
-    REACH_BOX_MM, WATCHDOG_MAX_MS,
+    MAX_JOG_SPEED_MM_S, REACH_BOX_MM, WATCHDOG_MAX_MS,
 };
 
 use std::path::{Path, PathBuf};
