@@ -2,7 +2,7 @@
 //! technician on the COBOTTA, or taken from blind picks. One seed scheme, one retry rule and one
 //! `held` record, so the CLI and the TUI write the same bytes for the same dataset index.
 
-use super::{AppError, Workspace};
+use super::{AppError, Workspace, motion};
 use crate::dataset::{self, CaptureError, Dataset, Labels, Origin, Plan, SampleMeta};
 use crate::profile::{Profile, RigKind};
 use crate::records;
@@ -91,7 +91,7 @@ pub fn capture_sample(
     let origin = origin_for(profile);
     let (trace, pose, seed) = match origin {
         Origin::Staged => staged(rig, profile, ds, count, pose, on_retry)?,
-        _ => (dataset::technician_sample(rig, profile)?, pose, None),
+        _ => (placed(rig, profile)?, pose, None),
     };
     let mut labels = Labels::new(profile, count, pose, &rig.describe()).with_origin(origin);
     labels.seed = seed;
@@ -138,8 +138,24 @@ fn staged(
     })
 }
 
-/// COBOTTA: open the fingers for the technician to place the next sample's bolts.
+/// The technician's sample, its move-and-stop from [`motion::capture_start`] over the taught
+/// pick bin: a hand left elsewhere (over the output bin after a pick) closes on what it was
+/// given and goes there first, so the 100 mm move never starts from wherever the hand is.
+fn placed(rig: &mut dyn Rig, profile: &Profile) -> Result<Trace, AppError> {
+    if rig.pose().step_mm(&motion::capture_start(profile)) > AT_START_MM {
+        motion::close(rig, profile)?;
+        motion::to_capture_start(rig, profile)?;
+    }
+    Ok(dataset::technician_sample(rig, profile)?)
+}
+
+/// A hand this close to the capture start is there, mm (step metric).
+const AT_START_MM: f64 = 1.0;
+
+/// COBOTTA: go to the capture start over the pick bin and open the fingers for the technician
+/// to place the next sample's bolts.
 pub fn open_for_placing(rig: &mut dyn Rig, profile: &Profile) -> Result<(), AppError> {
+    motion::to_capture_start(rig, profile)?;
     let g = profile.grasp();
     rig.open_to(g.open_width_mm, g.close_speed_mm_s)?;
     dataset::wait_jaws(rig, profile)?;

@@ -250,7 +250,11 @@ mod tests {
     use crate::safety::Guarded;
 
     fn profile() -> Profile {
-        Profile::load(concat!(env!("CARGO_MANIFEST_DIR"), "/profiles/m6-cobotta.toml")).unwrap()
+        Profile::load(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/profiles/m6-cobotta.toml"
+        ))
+        .unwrap()
     }
 
     #[test]
@@ -268,7 +272,10 @@ mod tests {
         assert_eq!(path.len(), 2);
         assert_eq!((path[0].x, path[0].y, path[0].z), (250.0, -60.0, 45.0));
         assert_eq!((path[0].rx, path[0].ry), (22.0, -3.0));
-        assert_eq!((path[1].rx, path[1].ry, path[1].rz, path[1].z), (0.0, 0.0, 4.0, 45.0));
+        assert_eq!(
+            (path[1].rx, path[1].ry, path[1].rz, path[1].z),
+            (0.0, 0.0, 4.0, 45.0)
+        );
         // Already above and level: nothing to do.
         assert!(retract_path(&p, Pose::at(250.0, 0.0, 90.0)).is_empty());
     }
@@ -302,7 +309,10 @@ mod tests {
         let e = move_by(&mut rig, &p, [0.0, 0.0, -500.0]).unwrap_err();
         assert!(e.to_string().contains("outside the workspace box"), "{e}");
         assert_eq!(rig.pose(), before);
-        assert_eq!(rig.stats.refused, 0, "refused before any set-point went out");
+        assert_eq!(
+            rig.stats.refused, 0,
+            "refused before any set-point went out"
+        );
     }
 
     #[test]
@@ -317,11 +327,19 @@ mod tests {
                 });
             })
             .unwrap();
-        assert_eq!(home_pose(&p), Pose { rz: 10.0, ..Pose::at(200.0, 0.0, 150.0) });
+        assert_eq!(
+            home_pose(&p),
+            Pose {
+                rz: 10.0,
+                ..Pose::at(200.0, 0.0, 150.0)
+            }
+        );
         let s = capture_start(&p);
         // Half the 100 mm move back from the bin centre along the turned bin's x.
         let (sn, cs) = 10f64.to_radians().sin_cos();
-        assert!((s.x - (240.0 - 50.0 * cs)).abs() < 1e-9 && (s.y - (-50.0 - 50.0 * sn)).abs() < 1e-9);
+        assert!(
+            (s.x - (240.0 - 50.0 * cs)).abs() < 1e-9 && (s.y - (-50.0 - 50.0 * sn)).abs() < 1e-9
+        );
         assert_eq!((s.z, s.rz), (47.0, 10.0));
         // Over the output bin at rest: up is not needed, across at the higher height, down.
         let over_out = Pose::at(250.0, 70.0, 60.0);

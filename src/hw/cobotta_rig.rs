@@ -309,15 +309,24 @@ fn robot_loop(
             .halts
             .iter_mut()
             .fold(false, |any, w| w.take() | any);
-        for cmd in halt_now.then_some(Cmd::Halt).into_iter().chain(rx.try_iter()) {
+        for cmd in halt_now
+            .then_some(Cmd::Halt)
+            .into_iter()
+            .chain(rx.try_iter())
+        {
             let r = match cmd {
                 Cmd::Shutdown => return session,
                 Cmd::Halt => {
                     // Stop now, then take slave mode again so the rig stays usable (the
-                    // controller may leave slave mode on a halt).
+                    // controller may leave slave mode on a halt). Slave mode resumes from where
+                    // the arm stopped, not from the last reply's pose a cycle behind it.
                     lock(&shared).setpoint = None;
                     sent = None;
-                    session.halt().and_then(|()| session.enter_slave())
+                    session.halt().and_then(|()| {
+                        let m = session.hand_pose()?;
+                        lock(&shared).measured = m;
+                        session.enter_slave()
+                    })
                 }
                 Cmd::OpenTo {
                     width_mm,

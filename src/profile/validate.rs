@@ -471,7 +471,12 @@ impl RawProfile {
         }
 
         if let Some(cell) = &self.cell {
-            c.within("cell.jog_speed_mm_s", cell.jog_speed_mm_s, 0.1, MAX_JOG_SPEED_MM_S);
+            c.within(
+                "cell.jog_speed_mm_s",
+                cell.jog_speed_mm_s,
+                0.1,
+                MAX_JOG_SPEED_MM_S,
+            );
             if let Some(h) = cell.home_mm {
                 for (i, v) in h.iter().enumerate() {
                     let (lo, hi) = (sf.workspace_min_mm[i], sf.workspace_max_mm[i]);

@@ -6,6 +6,7 @@ mod common;
 
 mod bcap_client;
 mod bcap_codec;
+mod cell_motion;
 mod cobotta_campaign;
 mod cobotta_chaos;
 mod cobotta_cli;

@@ -8,6 +8,7 @@ pub mod fake_rig;
 pub mod phases;
 pub mod pile_rig;
 pub mod seating;
+pub mod world;
 
 use ffpick::movestop::move_and_stop;
 use ffpick::profile::Profile;
