@@ -9,6 +9,7 @@ pub mod campaign;
 pub mod capture;
 pub mod motion;
 pub mod profile;
+pub mod teach;
 pub mod train;
 
 use crate::dataset::{CaptureError, DATASETS_DIR, Dataset, DatasetError};
