@@ -46,6 +46,8 @@ enum Command {
     Sim(cli::sim::Args),
     /// Move the arm once: home, retract, by dx,dy,dz, open or close the jaws.
     Move(cli::motion::Args),
+    /// Teach the cell from the arm (bin corners, floors, home, workspace) into a new profile.
+    Teach(cli::teach::Args),
     /// Serve a virtual COBOTTA (b-CAP + TK-01 pseudo-terminals) backed by the simulation.
     SimCobotta(cli::sim_cobotta::Args),
 }
@@ -79,6 +81,7 @@ fn main() -> ExitCode {
         Command::Sim(a) => cli::sim::run(a),
         Command::SimCobotta(a) => cli::sim_cobotta::run(a),
         Command::Move(a) => cli::motion::run(a),
+        Command::Teach(a) => cli::teach::run(a),
     };
     match result {
         Ok(code) => code,

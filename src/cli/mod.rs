@@ -13,6 +13,7 @@ pub mod report;
 pub mod sim;
 pub mod sim_cobotta;
 pub mod sim_ringing;
+pub mod teach;
 pub mod train;
 pub mod tui;
 pub mod tune;

@@ -55,12 +55,14 @@ pub fn new_world(sim: &SimRigSection) -> PhysicsWorld {
     w
 }
 
-/// The table top (z = 0) and the walls of both bins.
+/// The table top (at the lower bin floor, `center_mm[2]`: z = 0 in the shipped profiles) and the
+/// walls of both bins. The bins stand on the table: their floor is its top.
 pub fn add_static_geometry(w: &mut PhysicsWorld, bins: [&BinSection; 2]) {
     let groups = InteractionGroups::new(G_STATIC, Group::ALL, InteractionTestMode::And);
     let cx = (bins[0].center_mm[0] + bins[1].center_mm[0]) / 2.0;
     let cy = (bins[0].center_mm[1] + bins[1].center_mm[1]) / 2.0;
-    let table = w.insert_body(RigidBodyBuilder::fixed().translation(v3(cx, cy, -5.0)));
+    let top = bins[0].center_mm[2].min(bins[1].center_mm[2]);
+    let table = w.insert_body(RigidBodyBuilder::fixed().translation(v3(cx, cy, top - 5.0)));
     let c = ColliderBuilder::cuboid(500.0, 500.0, 5.0)
         .friction(0.5)
         .collision_groups(groups)

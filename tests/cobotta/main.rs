@@ -7,6 +7,7 @@ mod common;
 mod bcap_client;
 mod bcap_codec;
 mod cell_motion;
+mod cell_teach;
 mod cobotta_campaign;
 mod cobotta_chaos;
 mod cobotta_cli;

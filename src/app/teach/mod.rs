@@ -214,12 +214,22 @@ pub fn descend_to_contact(rig: &mut dyn Rig, profile: &Profile) -> Result<Pose, 
     let _ = at;
     let here = rig.pose();
     motion::follow(rig, profile, &[from], motion::jog_speed(profile))?;
+    let clipped = bottom.z <= lim.workspace_min_mm[2];
     contact.ok_or_else(|| AppError::Io {
         path: "teach".into(),
-        reason: format!(
-            "no contact down to z {:.1} mm (the hand stopped at {here}): is the bin under the hand?",
-            bottom.z
-        ),
+        reason: if clipped {
+            format!(
+                "no contact down to the workspace box's floor, z {:.1} mm (safety.workspace_min_mm; \
+                 the hand stopped at {here}): lower it to find a deeper bin floor",
+                bottom.z
+            )
+        } else {
+            format!(
+                "no contact down to z {:.1} mm (the hand stopped at {here}): is the bin under the \
+                 hand?",
+                bottom.z
+            )
+        },
     })
 }
 
@@ -267,4 +277,40 @@ pub fn taught(base: &Profile, pts: &Points, grow_box: bool) -> Result<Profile, A
         })?;
     }
     Ok(p)
+}
+
+/// A taught profile ready to be shown and written.
+#[derive(Debug, Clone)]
+pub struct Proposal {
+    pub profile: Profile,
+    /// The new profile's text: the base's, taught keys edited.
+    pub text: String,
+    /// [`write::diff`] of the base's text → `text`.
+    pub diff: String,
+    /// What does not fit the new workspace box ([`geometry::misfits`]); empty when all fits.
+    pub misfits: Vec<String>,
+}
+
+/// What `pts` make of `base` (whose file text is `base_text`), written `# taught {date}`.
+pub fn propose(
+    base: &Profile,
+    base_text: &str,
+    pts: &Points,
+    grow_box: bool,
+    date: &str,
+) -> Result<Proposal, AppError> {
+    let new = taught(base, pts, grow_box)?;
+    let text = write::edit_text(base_text, base, &new, date)?;
+    let profile = Profile::from_toml(&text, &base.source)?;
+    Ok(Proposal {
+        diff: write::diff(base_text, &text),
+        misfits: geometry::misfits(&profile),
+        profile,
+        text,
+    })
+}
+
+/// Today's date for `# taught` comments (`SOURCE_DATE_EPOCH` fixes it, as for labels).
+pub fn today() -> String {
+    crate::clock::label_timestamp()[..10].to_string()
 }

@@ -129,12 +129,12 @@ pub fn diff(old: &str, new: &str) -> String {
         if i < a.len() && j < b.len() && a[i] == b[j] {
             i += 1;
             j += 1;
-        } else if j < b.len() && (i == a.len() || l[i][j + 1] >= l[i + 1][j]) {
-            out += &format!("+{:>4} {}\n", j + 1, b[j]);
-            j += 1;
-        } else {
+        } else if i < a.len() && (j == b.len() || l[i + 1][j] >= l[i][j + 1]) {
             out += &format!("-     {}\n", a[i]);
             i += 1;
+        } else {
+            out += &format!("+{:>4} {}\n", j + 1, b[j]);
+            j += 1;
         }
     }
     out
