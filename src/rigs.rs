@@ -3,6 +3,7 @@
 //! the same checks on every rig. Nothing else constructs a rig that moves. [`kinematic`] is the
 //! physics-free arm for tests and the virtual COBOTTA.
 
+pub mod first_run;
 pub mod kinematic;
 
 use crate::profile::{Profile, RigKind};

@@ -438,7 +438,10 @@ pub struct CobottaRigSection {
     pub baud: u32,
     /// Frame format of the TK-01 stream: "csv" = one ASCII line `t1,t2,d` per sample.
     pub frame: String,
-    /// ExtSpeed [speed, accel, decel] in %.
+    /// The controller's external speed override, `ExtSpeed` [speed, accel, decel] in % (1–100),
+    /// sent once at connect. It scales the controller's own moves (`Robot_Move`); ffpick moves in
+    /// slave mode, whose set-points it does not scale: to slow every pick and move-and-stop use a
+    /// dry run (`--dry-run PCT`).
     #[serde(deserialize_with = "exact")]
     pub ext_speed_pct: [f64; 3],
     /// b-CAP reply timeout, ms: the longest silence the client waits for an answer.
@@ -498,6 +501,10 @@ pub struct CellSection {
     /// The hand's yaw at home, degrees (absent: the pick bin's `yaw_deg`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub home_rz_deg: Option<f64>,
+    /// Set by a dry run (`--dry-run PCT`): every move of this profile runs at this % of its
+    /// speed, the move-and-stop's too, so its records are rehearsals, not measurements.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dry_run_pct: Option<f64>,
 }
 
 impl Default for CellSection {
@@ -506,6 +513,7 @@ impl Default for CellSection {
             jog_speed_mm_s: default_jog_speed_mm_s(),
             home_mm: None,
             home_rz_deg: None,
+            dry_run_pct: None,
         }
     }
 }

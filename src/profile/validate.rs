@@ -486,6 +486,9 @@ impl RawProfile {
             if let Some(rz) = cell.home_rz_deg {
                 c.within("cell.home_rz_deg", rz, -180.0, 180.0);
             }
+            if let Some(pct) = cell.dry_run_pct {
+                c.within("cell.dry_run_pct", pct, 1.0, 100.0);
+            }
         }
 
         let cp = &self.campaign;
