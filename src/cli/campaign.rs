@@ -48,6 +48,17 @@ pub struct Args {
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
+    /// First run: every move at PCT % of its speed, the move-and-stop too; the record is marked
+    /// a rehearsal, not a measurement.
+    #[arg(long, value_name = "PCT")]
+    pub dry_run: Option<f64>,
+    /// First run: stop before each phase, say where the next move goes, wait for Enter (`a` and
+    /// Enter aborts and retracts).
+    #[arg(long)]
+    pub step: bool,
+    /// First run: everything but closing the jaws.
+    #[arg(long)]
+    pub air: bool,
 }
 
 /// The count estimator a profile asks for (none for 5-DoF-only campaigns).
@@ -123,8 +134,17 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             })?
         }
     };
+    let profile = match (args.dry_run, &args.resume) {
+        (Some(pct), None) => ffpick::rigs::first_run::dry_run(&profile, pct)?,
+        _ => profile,
+    };
+    if let Some(label) = ffpick::rigs::first_run::dry_run_label(&profile) {
+        eprintln!("ffpick campaign: {label}");
+    }
     let estimator = load_estimator(&profile)?;
-    let factory = rig_factory(&profile)?;
+    let gate = args.step.then(|| super::first_run::step_gate(&profile));
+    let factory =
+        ffpick::rigs::first_run::wrap_factory(rig_factory(&profile)?, args.air, gate.clone());
     let (dir, start) = match &args.resume {
         Some(dir) => (dir.clone(), Start::Resume),
         None => {
@@ -165,7 +185,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     } else {
         args.jobs.max(1)
     };
-    let (rec, stopped) = records::run_campaign(
+    let observe = |_: u64, e: &ffpick::pipeline::Event| {
+        if let Some(g) = &gate {
+            g.observe(e);
+        }
+    };
+    let ran = records::run_campaign(
         &dir,
         start,
         estimator.as_deref(),
@@ -173,8 +198,12 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         jobs,
         &control,
         &mut on_task,
-        &|_, _| {},
-    )?;
+        &observe,
+    );
+    if ran.is_err() && args.step {
+        super::first_run::retract_after_abort(&profile);
+    }
+    let (rec, stopped) = ran?;
     let summary = rec.summary();
     if args.json {
         println!("{}", summary.to_json_line());

@@ -6,6 +6,7 @@ pub mod capture;
 pub mod check;
 pub mod dataset;
 pub mod estimate;
+pub mod first_run;
 pub mod logging;
 pub mod motion;
 pub mod replay;

@@ -56,6 +56,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
             m.model_hash.as_deref().unwrap_or("-"),
             m.created_utc
         );
+        if let Some(label) = ffpick::rigs::first_run::dry_run_label(&rec.profile) {
+            println!("  {label}");
+        }
         print!(
             "{}",
             s.to_text(&format!("{} — {cond}", rec.profile.object().name))

@@ -62,7 +62,12 @@ impl Args {
             self.output_floor,
             self.home,
         ];
-        Step::ALL.into_iter().zip(on).filter(|(_, o)| *o).map(|(s, _)| s).collect()
+        Step::ALL
+            .into_iter()
+            .zip(on)
+            .filter(|(_, o)| *o)
+            .map(|(s, _)| s)
+            .collect()
     }
 }
 
@@ -71,7 +76,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let base = super::load_profile(&args.profile)?;
     let base_text = std::fs::read_to_string(&args.profile)
         .with_context(|| format!("read {}", args.profile.display()))?;
-    let points_file = args.points.clone().unwrap_or_else(|| teach::points_path(&args.out));
+    let points_file = args
+        .points
+        .clone()
+        .unwrap_or_else(|| teach::points_path(&args.out));
     let mut pts = Points::load(&points_file)?;
     let steps = args.steps();
     if !steps.is_empty() {

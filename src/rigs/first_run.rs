@@ -24,7 +24,9 @@ pub fn dry_run(profile: &Profile, pct: f64) -> Result<Profile, ProfileError> {
     let f = pct / 100.0;
     profile.edited(|r| {
         let k = &mut r.control;
-        for g in [&mut k.kx, &mut k.ky, &mut k.kyd, &mut k.kz, &mut k.krx, &mut k.krz] {
+        for g in [
+            &mut k.kx, &mut k.ky, &mut k.kyd, &mut k.kz, &mut k.krx, &mut k.krz,
+        ] {
             *g *= f;
         }
         k.max_step_mm *= f;
@@ -81,7 +83,10 @@ impl<R: Rig> Arm for Air<R> {
 impl<R: Rig> Gripper for Air<R> {
     fn grip(&mut self, _force_n: f64, _speed_mm_s: f64) -> Result<(), RigError> {
         self.skipped += 1;
-        tracing::info!("air run: close skipped, jaws stay at {:.1} mm", self.inner.jaw_width());
+        tracing::info!(
+            "air run: close skipped, jaws stay at {:.1} mm",
+            self.inner.jaw_width()
+        );
         Ok(())
     }
     crate::forward_rig!(self.inner => open_to, jaw_width, jaws_busy);
@@ -119,7 +124,10 @@ pub fn next_move(profile: &Profile, phase: Phase, hand: Pose, start: Option<Pose
     let p = |q: Pose| format!("({:.1}, {:.1}, {:.1}) mm", q.x, q.y, q.z);
     match phase {
         Phase::Approach => match start {
-            Some(s) => format!("open the jaws, move to the start point {} over the pick bin", p(s)),
+            Some(s) => format!(
+                "open the jaws, move to the start point {} over the pick bin",
+                p(s)
+            ),
             None => "open the jaws, move over the pick bin".into(),
         },
         Phase::Descent => format!(
@@ -250,6 +258,27 @@ impl<R: Rig> Rig for Stepped<R> {
     crate::forward_rig!(self.inner => Rig);
 }
 
+/// `factory`'s rigs wrapped for an air run and/or a step run (the guard stays innermost).
+pub fn wrap_factory(
+    factory: Box<crate::campaign::RigFactory<'static>>,
+    air: bool,
+    gate: Option<Arc<StepGate>>,
+) -> Box<crate::campaign::RigFactory<'static>> {
+    if !air && gate.is_none() {
+        return factory;
+    }
+    Box::new(move || {
+        let mut rig = factory()?;
+        if air {
+            rig = Box::new(Air::new(rig));
+        }
+        if let Some(g) = &gate {
+            rig = Box::new(Stepped::new(rig, g.clone()));
+        }
+        Ok(rig)
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -257,7 +286,11 @@ mod tests {
     use crate::safety::Guarded;
 
     fn profile(name: &str) -> Profile {
-        Profile::load(format!("{}/profiles/{name}.toml", env!("CARGO_MANIFEST_DIR"))).unwrap()
+        Profile::load(format!(
+            "{}/profiles/{name}.toml",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap()
     }
 
     #[test]

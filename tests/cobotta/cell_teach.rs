@@ -60,7 +60,11 @@ fn teach_points(client: &Profile, world: &Profile) -> teach::Points {
     use teach::Step::*;
     let bins = [
         (&world.rig().bin, [Corner1, Corner2, Corner3], Floor),
-        (&world.rig().output_bin, [OutputCorner1, OutputCorner2, OutputCorner3], OutputFloor),
+        (
+            &world.rig().output_bin,
+            [OutputCorner1, OutputCorner2, OutputCorner3],
+            OutputFloor,
+        ),
     ];
     for (bin, [c1, c2, c3], floor) in bins {
         for (step, (a, b)) in [(c1, (-1.0, -1.0)), (c2, (1.0, 1.0)), (c3, (1.0, -1.0))] {
@@ -97,12 +101,27 @@ fn placed(profile: &Profile, world: &Profile) -> (u32, usize) {
         ..Default::default()
     };
     let control = CampaignControl::new();
-    campaign::run(profile, None, &factory, opts, &control, &mut records, &|_, _| {}).unwrap();
+    campaign::run(
+        profile,
+        None,
+        &factory,
+        opts,
+        &control,
+        &mut records,
+        &|_, _| {},
+    )
+    .unwrap();
     for r in &records {
-        eprintln!("task {}: {:?} placed {:?}", r.index, r.outcome.end, r.outcome.placed_true);
+        eprintln!(
+            "task {}: {:?} placed {:?}",
+            r.index, r.outcome.end, r.outcome.placed_true
+        );
     }
     let bolts = records.iter().filter_map(|r| r.outcome.placed_true).sum();
-    let one = records.iter().filter(|r| r.outcome.success() == Some(true)).count();
+    let one = records
+        .iter()
+        .filter(|r| r.outcome.success() == Some(true))
+        .count();
     (bolts, one)
 }
 

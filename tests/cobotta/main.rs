@@ -6,6 +6,7 @@ mod common;
 
 mod bcap_client;
 mod bcap_codec;
+mod cell_first_run;
 mod cell_motion;
 mod cell_teach;
 mod cobotta_campaign;
