@@ -80,6 +80,10 @@ pub enum Action {
     Count(Option<u32>),
     /// Ask for the count of the newest unlabelled move-and-stop of the campaign.
     LabelAttempt,
+    /// Stop the arm at once, whatever runs (the TUI stays open).
+    HaltNow,
+    /// Straight up to the approach height, then level the hand.
+    Retract,
 }
 
 /// Picked samples per press of the Capture pane's pick key.
@@ -122,6 +126,8 @@ pub enum Command {
         attempt: u32,
         count: u32,
     },
+    /// Retract the hand (the rig worker).
+    Retract,
     /// Halt the rig, flush, shut down; the worker answers `WorkerStopped`.
     Shutdown,
 }
@@ -143,6 +149,8 @@ pub struct Input {
 pub enum Confirm {
     Overwrite(PathBuf),
     QuitWhileBusy,
+    /// After a fault or a halt: retract before anything else moves?
+    Retract,
 }
 
 impl Confirm {
@@ -151,6 +159,10 @@ impl Confirm {
             Confirm::Overwrite(p) => format!("{} exists. Overwrite it? (y/n)", p.display()),
             Confirm::QuitWhileBusy => {
                 "A job is running. Abandon the task in flight and quit? (y/n)".to_string()
+            }
+            Confirm::Retract => {
+                "The hand stopped where it was. Retract it (straight up, then level)? (y/n)"
+                    .to_string()
             }
         }
     }

@@ -204,11 +204,16 @@ impl App {
 
 /// Apply one user action.
 pub fn update(app: &mut App, action: Action) {
+    // Halt now goes through whatever question is open.
+    if matches!(action, Action::HaltNow) {
+        return super::cell::halt_now(app);
+    }
     if let Some(c) = app.confirm.take() {
         if let Action::Confirm(yes) = action {
             match (c, yes) {
                 (Confirm::Overwrite(p), true) => app.save_to(p, true),
                 (Confirm::QuitWhileBusy, true) => app.quit(),
+                (Confirm::Retract, true) => super::cell::retract(app),
                 (_, false) => app.notice("cancelled"),
             }
         } else {
@@ -428,6 +433,8 @@ pub fn update(app: &mut App, action: Action) {
             }
             _ => app.notice("no move-and-stop to label (the rig's ground truth labels them)"),
         },
+        Action::HaltNow => super::cell::halt_now(app),
+        Action::Retract => super::cell::retract(app),
         Action::CampaignStop => {
             if app.campaign.active() {
                 app.control.stop();

@@ -140,6 +140,7 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
             if let Some(e) = error {
                 tracing::warn!("ui: {} failed: {e}", job.name());
                 app.error(format!("{}: {e}", job.name()));
+                super::cell::offer_retract(app, job, &e);
             }
         }
         AppEvent::Tried(line) => {

@@ -11,6 +11,8 @@ pub const HELP: &[(&str, &str, &str)] = &[
     ("any", "?", "this help (Esc closes)"),
     ("any", "q / Ctrl-C", "quit: halt the rig, flush records"),
     ("any", "r", "sim: 1× real time / as fast as possible"),
+    ("any", "h", "HALT NOW: stop the arm at once, any job"),
+    ("any", "R", "retract: up to the approach height, level"),
     ("Live", "c", "chart channel (t11…d2, l2)"),
     ("Live", "t", "try one pick with the current gains"),
     ("Gains", "Up Down / k j", "select a value"),
@@ -57,6 +59,10 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
             _ => Action::Quit,
         });
     }
+    // Halt now works in every mode but typing (a question, the help, any pane, any job).
+    if key.code == KeyCode::Char('h') && app.input.is_none() {
+        return Some(Action::HaltNow);
+    }
     if app.confirm.is_some() {
         return match key.code {
             KeyCode::Char('y') | KeyCode::Char('Y') => Some(Action::Confirm(true)),
@@ -96,6 +102,7 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
         KeyCode::Char(d @ '1'..='5') => Some(Action::Goto(Pane::ALL[(d as u8 - b'1') as usize])),
         KeyCode::Esc => Some(Action::Cancel),
         KeyCode::Char('r') => Some(Action::TogglePace),
+        KeyCode::Char('R') => Some(Action::Retract),
         _ => None,
     };
     if global.is_some() {

@@ -12,6 +12,7 @@ pub mod action;
 pub mod app;
 pub mod apply;
 pub mod binmap;
+pub mod cell;
 pub mod event;
 pub mod keymap;
 pub mod pacing;

@@ -68,9 +68,21 @@ pub struct RunControl {
     /// Hand samples on no faster than rig time passes (watch a simulated pick at 1×).
     realtime: Arc<AtomicBool>,
     on_abort: Arc<Mutex<Option<AbortHook>>>,
+    /// Halt now: the rig (its guard, and the COBOTTA's robot thread) watches it.
+    halt: crate::halt::HaltFlag,
 }
 
 impl RunControl {
+    /// Halt now, from the UI thread, whatever job holds the rig: the arm stops at the rig's next
+    /// cycle and a running campaign stops (it can be resumed).
+    pub fn halt_now(&self) {
+        self.halt.request();
+        self.stop();
+    }
+    /// The flag the rig watches ([`crate::rig::Rig::watch_halt`]).
+    pub fn halt_flag(&self) -> &crate::halt::HaltFlag {
+        &self.halt
+    }
     pub fn pause(&self, on: bool) {
         self.paused.store(on, Ordering::SeqCst);
     }

@@ -122,7 +122,8 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
     let rig = match shown(guarded("opening the rig", || {
         sh.services.open_rig(&profile)
     })) {
-        Ok(r) => {
+        Ok(mut r) => {
+            r.watch_halt(sh.control.halt_flag());
             send(AppEvent::RigReady {
                 describe: r.describe(),
             });
@@ -217,6 +218,17 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
                         send(AppEvent::Captured(c));
                         send(AppEvent::Dataset(d));
                     },
+                );
+            }
+            Command::Retract => {
+                let p = sh.profile.get();
+                rig_job(
+                    &sh,
+                    rig.as_ref(),
+                    Job::Try,
+                    Some("retract".into()),
+                    |h| crate::app::motion::retract(h, &p),
+                    |m| send(AppEvent::Notice(format!("retracted to {}", m.to))),
                 );
             }
             Command::TryPick => {

@@ -7,6 +7,7 @@ mod common;
 mod tui_common;
 
 mod tui_campaign_row;
+mod tui_cell;
 mod tui_e2e;
 mod tui_keys;
 mod tui_snapshots;
