@@ -29,6 +29,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
                  the move shakes loose there can fall outside the bin"
             );
         }
+        for m in ffpick::app::teach::geometry::misfits(&profile) {
+            println!("# note: workspace: {m} (`ffpick teach --box` grows it around the cell)");
+        }
         print!("{}", profile.to_toml());
     }
     Ok(ExitCode::SUCCESS)

@@ -7,6 +7,7 @@ mod common;
 mod bench_cli;
 mod campaign_cli;
 mod campaign_records;
+mod cell_cli;
 mod cli_profiles;
 mod dataset_manifest;
 mod estimate_dataset;
