@@ -3,10 +3,12 @@
 //! a sink strictly in task-index order — so the record is the same for any number of workers and
 //! an interrupted campaign resumes by skipping the tasks already written.
 
+pub mod compare;
 pub mod plot;
+pub mod shard;
 mod stats;
 
-pub use stats::{Confusion, Outcomes, Placed, Summary, Tally, summarize};
+pub use stats::{Confusion, Intervals, Outcomes, Placed, Summary, Tally, intervals, summarize};
 
 use crate::counting::CountEstimator;
 use crate::pipeline::{Event, PipelineError, TaskOutcome, run_task};
