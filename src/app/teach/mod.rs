@@ -115,7 +115,8 @@ pub struct Points {
 }
 
 fn to_arr(p: Pose) -> [f64; 6] {
-    let r = |v: f64| (v * 1000.0).round() / 1000.0;
+    // + 0.0 writes -0.0 as 0.0.
+    let r = |v: f64| (v * 1000.0).round() / 1000.0 + 0.0;
     [r(p.x), r(p.y), r(p.z), r(p.rx), r(p.ry), r(p.rz)]
 }
 
