@@ -84,6 +84,8 @@ pub enum Action {
     HaltNow,
     /// Straight up to the approach height, then level the hand.
     Retract,
+    /// A key of the Cell overlay (`m`).
+    Cell(super::cell::CellKey),
 }
 
 /// Picked samples per press of the Capture pane's pick key.
@@ -126,8 +128,8 @@ pub enum Command {
         attempt: u32,
         count: u32,
     },
-    /// Retract the hand (the rig worker).
-    Retract,
+    /// Move, teach or write the taught profile (the rig worker).
+    Cell(super::cell::CellCommand),
     /// Halt the rig, flush, shut down; the worker answers `WorkerStopped`.
     Shutdown,
 }
@@ -151,6 +153,8 @@ pub enum Confirm {
     QuitWhileBusy,
     /// After a fault or a halt: retract before anything else moves?
     Retract,
+    /// Write the taught profile (its diff is on the Cell overlay) to this file?
+    WriteTaught(PathBuf),
 }
 
 impl Confirm {
@@ -159,6 +163,12 @@ impl Confirm {
             Confirm::Overwrite(p) => format!("{} exists. Overwrite it? (y/n)", p.display()),
             Confirm::QuitWhileBusy => {
                 "A job is running. Abandon the task in flight and quit? (y/n)".to_string()
+            }
+            Confirm::WriteTaught(p) => {
+                format!(
+                    "Write the taught profile (diff on the Cell overlay) to {}? (y/n)",
+                    p.display()
+                )
             }
             Confirm::Retract => {
                 "The hand stopped where it was. Retract it (straight up, then level)? (y/n)"

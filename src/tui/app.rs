@@ -35,6 +35,8 @@ pub struct App {
     pub quitting: bool,
     /// The run loop may leave.
     pub exit: bool,
+    /// The Cell overlay: jog, teach.
+    pub cell: super::cell::CellState,
 }
 
 /// Nudge step of each gain (same unit as the gain).
@@ -92,6 +94,7 @@ impl App {
             outbox: Vec::new(),
             quitting: false,
             exit: false,
+            cell: Default::default(),
         }
     }
 
@@ -214,6 +217,7 @@ pub fn update(app: &mut App, action: Action) {
                 (Confirm::Overwrite(p), true) => app.save_to(p, true),
                 (Confirm::QuitWhileBusy, true) => app.quit(),
                 (Confirm::Retract, true) => super::cell::retract(app),
+                (Confirm::WriteTaught(p), true) => super::cell::confirm_write(app, p),
                 (_, false) => app.notice("cancelled"),
             }
         } else {
@@ -435,6 +439,7 @@ pub fn update(app: &mut App, action: Action) {
         },
         Action::HaltNow => super::cell::halt_now(app),
         Action::Retract => super::cell::retract(app),
+        Action::Cell(k) => super::cell::update(app, k),
         Action::CampaignStop => {
             if app.campaign.active() {
                 app.control.stop();

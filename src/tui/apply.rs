@@ -136,6 +136,7 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
                 }
                 Job::Rig => app.rig = Some("no rig".to_string()),
                 Job::Save | Job::Label => {}
+                Job::Cell => app.cell.busy = false,
             }
             if let Some(e) = error {
                 tracing::warn!("ui: {} failed: {e}", job.name());
@@ -143,6 +144,7 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
                 super::cell::offer_retract(app, job, &e);
             }
         }
+        AppEvent::Cell(done) => super::cell::apply(app, done),
         AppEvent::Tried(line) => {
             let text = format!(
                 "{}, {:.1} s, {} att",

@@ -23,6 +23,8 @@ pub enum Job {
     Save,
     /// Writing a technician's count into a campaign record.
     Label,
+    /// A jog, a teach point, the taught profile (the Cell overlay).
+    Cell,
 }
 
 impl Job {
@@ -36,6 +38,7 @@ impl Job {
             Job::Campaign => "campaign",
             Job::Save => "save",
             Job::Label => "label",
+            Job::Cell => "cell",
         }
     }
 }
@@ -64,6 +67,8 @@ pub enum AppEvent {
         outcome: AttemptOutcome,
     },
     Dataset(DatasetView),
+    /// A Cell overlay job finished.
+    Cell(super::cell::CellDone),
     Captured(CapturedView),
     Trained(TrainView),
     /// The single pick of `TryPick` ended.

@@ -2,6 +2,8 @@
 //! tested without a terminal. [`HELP`] lists every binding for the `?` overlay.
 
 use super::app::{Action, App, Pane};
+use super::cell::CellKey;
+use crate::app::motion::JogAxis;
 use crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 
 /// (where, keys, what) — the `?` overlay, in this order.
@@ -13,6 +15,19 @@ pub const HELP: &[(&str, &str, &str)] = &[
     ("any", "r", "sim: 1× real time / as fast as possible"),
     ("any", "h", "HALT NOW: stop the arm at once, any job"),
     ("any", "R", "retract: up to the approach height, level"),
+    ("any", "m", "Cell overlay: jog, gripper, home, teach"),
+    (
+        "Cell",
+        "arrows PgUp/Dn [ ]",
+        "jog x, y, z, rz by the step (s cycles it)",
+    ),
+    ("Cell", "o c H", "open, close the jaws; go home"),
+    (
+        "Cell",
+        "n / Enter / w",
+        "next teach point / record it / diff, write",
+    ),
+    ("Cell", "+ -", "rig.cobotta.ext_speed_pct ±10 %"),
     ("Live", "c", "chart channel (t11…d2, l2)"),
     ("Live", "t", "try one pick with the current gains"),
     ("Gains", "Up Down / k j", "select a value"),
@@ -46,6 +61,31 @@ pub const HELP: &[(&str, &str, &str)] = &[
     ),
     ("question", "y / n", "answer (Esc = no)"),
 ];
+
+/// The keys of the open Cell overlay (the others keep their meaning).
+fn cell_key(code: KeyCode) -> Option<CellKey> {
+    Some(match code {
+        KeyCode::Esc | KeyCode::Char('m') => CellKey::Toggle,
+        KeyCode::Left => CellKey::Jog(JogAxis::X, -1),
+        KeyCode::Right => CellKey::Jog(JogAxis::X, 1),
+        KeyCode::Up => CellKey::Jog(JogAxis::Y, 1),
+        KeyCode::Down => CellKey::Jog(JogAxis::Y, -1),
+        KeyCode::PageUp => CellKey::Jog(JogAxis::Z, 1),
+        KeyCode::PageDown => CellKey::Jog(JogAxis::Z, -1),
+        KeyCode::Char('[') => CellKey::Jog(JogAxis::Rz, -1),
+        KeyCode::Char(']') => CellKey::Jog(JogAxis::Rz, 1),
+        KeyCode::Char('s') => CellKey::NextStep,
+        KeyCode::Char('o') => CellKey::Open,
+        KeyCode::Char('c') => CellKey::Close,
+        KeyCode::Char('H') => CellKey::Home,
+        KeyCode::Char('n') => CellKey::NextPoint,
+        KeyCode::Enter => CellKey::Record,
+        KeyCode::Char('w') => CellKey::Write,
+        KeyCode::Char('+') => CellKey::ExtSpeed(1),
+        KeyCode::Char('-') => CellKey::ExtSpeed(-1),
+        _ => return None,
+    })
+}
 
 pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
     if key.kind == KeyEventKind::Release {
@@ -94,7 +134,13 @@ pub fn map_key(app: &App, key: KeyEvent) -> Option<Action> {
             _ => None,
         };
     }
+    if app.cell.open
+        && let Some(k) = cell_key(key.code)
+    {
+        return Some(Action::Cell(k));
+    }
     let global = match key.code {
+        KeyCode::Char('m') => Some(Action::Cell(CellKey::Toggle)),
         KeyCode::Char('q') => Some(Action::Quit),
         KeyCode::Char('?') => Some(Action::ToggleHelp),
         KeyCode::Tab => Some(Action::NextPane),

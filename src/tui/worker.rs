@@ -220,15 +220,15 @@ fn rig_worker(sh: Shared, commands: Receiver<Command>) {
                     },
                 );
             }
-            Command::Retract => {
+            Command::Cell(cmd) => {
                 let p = sh.profile.get();
                 rig_job(
                     &sh,
                     rig.as_ref(),
-                    Job::Try,
-                    Some("retract".into()),
-                    |h| crate::app::motion::retract(h, &p),
-                    |m| send(AppEvent::Notice(format!("retracted to {}", m.to))),
+                    Job::Cell,
+                    Some("cell".into()),
+                    |h| super::cell::run(h, &p, cmd),
+                    |d| send(AppEvent::Cell(d)),
                 );
             }
             Command::TryPick => {

@@ -3,6 +3,7 @@
 mod binmap;
 mod campaign;
 mod capture;
+mod cell;
 mod gains;
 mod help;
 mod live;
@@ -34,6 +35,9 @@ pub fn draw(f: &mut Frame, app: &App) {
     }
     draw_prompt(f, prompt, app);
     draw_status(f, status, app);
+    if app.cell.open {
+        cell::draw(f, f.area(), app);
+    }
     if app.help {
         help::draw(f, f.area());
     }
