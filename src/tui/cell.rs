@@ -33,8 +33,8 @@ pub fn retract(app: &mut App) {
     app.notice("retracting: straight up to the approach height, then level…");
 }
 
-/// How the rig's errors begin ([`crate::rig::RigError`]'s messages): a job that failed with one
-/// stopped the arm wherever it was.
+/// How the rig's errors read ([`crate::rig::RigError`]'s messages, perhaps behind "task 3: "): a
+/// job that failed with one stopped the arm wherever it was.
 const RIG_FAULTS: [&str; 7] = [
     "sensor link:",
     "sensor watchdog:",
@@ -49,7 +49,7 @@ const RIG_FAULTS: [&str; 7] = [
 /// before anything else moves. A job refused before it moved (no model, …) asks nothing.
 pub fn offer_retract(app: &mut App, job: Job, error: &str) {
     let moving = matches!(job, Job::Capture | Job::Try | Job::Campaign | Job::Cell);
-    if moving && app.confirm.is_none() && RIG_FAULTS.iter().any(|f| error.starts_with(f)) {
+    if moving && app.confirm.is_none() && RIG_FAULTS.iter().any(|f| error.contains(f)) {
         app.confirm = Some(Confirm::Retract);
     }
 }
