@@ -62,6 +62,9 @@ struct Shared {
     slave_cycles: u64,
     /// Halt-now requests the robot thread acts on at the start of its next slave cycle.
     halts: Vec<crate::halt::HaltWatch>,
+    /// The same requests seen by `servo`: taken under this lock, so no set-point issued after a
+    /// request reaches the robot thread.
+    caller_halts: Vec<crate::halt::HaltWatch>,
 }
 
 pub struct CobottaRig {
@@ -157,6 +160,7 @@ impl CobottaRig {
             last_sample_at: Instant::now(),
             slave_cycles: 0,
             halts: Vec::new(),
+            caller_halts: Vec::new(),
         }));
         let stop = Arc::new(AtomicBool::new(false));
         let (tx, rx) = channel();
@@ -446,7 +450,14 @@ impl SensorStream for CobottaRig {
 impl Arm for CobottaRig {
     fn servo(&mut self, target: Pose) -> Result<(), RigError> {
         self.check()?;
-        lock(&self.shared).setpoint = Some(target);
+        let mut g = lock(&self.shared);
+        if g.caller_halts
+            .iter_mut()
+            .fold(false, |any, w| w.take() | any)
+        {
+            return Err(RigError::Halted);
+        }
+        g.setpoint = Some(target);
         Ok(())
     }
 
@@ -510,7 +521,9 @@ impl Rig for CobottaRig {
     /// The robot thread checks `flag` every slave cycle: a request halts the arm within one
     /// 8 ms cycle even while the caller is busy elsewhere.
     fn watch_halt(&mut self, flag: &crate::halt::HaltFlag) {
-        lock(&self.shared).halts.push(flag.watch());
+        let mut g = lock(&self.shared);
+        g.halts.push(flag.watch());
+        g.caller_halts.push(flag.watch());
     }
 }
 

@@ -117,3 +117,33 @@ fn a_step_run_stops_before_each_phase_and_finishes_a_pick() {
     rig.inner.shutdown().unwrap();
     drop(tx);
 }
+
+#[test]
+fn an_air_run_picks_without_ever_closing_the_jaws_inside_the_limits() {
+    let base = one_pick(&cobotta_profile());
+    let sim = Box::new(SimRig::new(&base).unwrap());
+    let (server, served) = serve(&base, sim, Options::default(), |_| {});
+    let mut rig = first_run::Air::new(slack_guarded(&served, SLACK_WATCHDOG_MS));
+    let stop = AtomicBool::new(false);
+    let out = run_task(&mut rig, &served, None, 3, &stop, &mut |_| {}).unwrap();
+    end_ok(&out.end);
+    assert!(rig.skipped >= 1, "the pick closed {} times", rig.skipped);
+    let log = server.log();
+    assert!(
+        log.iter().any(|l| l.contains("HandMoveA")),
+        "the jaws opened"
+    );
+    assert!(
+        !log.iter().any(|l| l.contains("HandMoveH")),
+        "a close reached the controller"
+    );
+    assert_eq!(
+        server
+            .with_rig(|r| r.ground_truth())
+            .flatten()
+            .map(|g| g.held),
+        Some(0)
+    );
+    assert_inside_limits(&server, &served);
+    rig.shutdown().unwrap();
+}
