@@ -85,7 +85,7 @@ pub enum Action {
     /// Straight up to the approach height, then level the hand.
     Retract,
     /// A key of the Cell overlay (`m`).
-    Cell(super::cell::CellKey),
+    Cell(super::cell_state::CellKey),
 }
 
 /// Picked samples per press of the Capture pane's pick key.
@@ -129,7 +129,7 @@ pub enum Command {
         count: u32,
     },
     /// Move, teach or write the taught profile (the rig worker).
-    Cell(super::cell::CellCommand),
+    Cell(super::cell_state::CellCommand),
     /// Halt the rig, flush, shut down; the worker answers `WorkerStopped`.
     Shutdown,
 }

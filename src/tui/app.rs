@@ -36,7 +36,7 @@ pub struct App {
     /// The run loop may leave.
     pub exit: bool,
     /// The Cell overlay: jog, teach.
-    pub cell: super::cell::CellState,
+    pub cell: super::cell_state::CellState,
 }
 
 /// Nudge step of each gain (same unit as the gain).
@@ -95,6 +95,37 @@ impl App {
             quitting: false,
             exit: false,
             cell: Default::default(),
+        }
+    }
+
+    /// Queue a retract for the rig worker (refused while another rig job runs).
+    pub fn retract(&mut self) {
+        if self.rig_busy() {
+            return self.error("the rig is busy: halt it first (h), then retract (R)");
+        }
+        self.outbox
+            .push(Command::Cell(super::cell_state::CellCommand::Retract));
+        self.notice("retracting: straight up to the approach height, then level…");
+    }
+
+    /// What the Cell overlay asks for: a worker command, a message, a question, a new profile.
+    pub fn apply_cell(&mut self, o: super::cell_state::CellOutcome) {
+        if let Some(c) = o.command {
+            self.outbox.push(Command::Cell(c));
+        }
+        if let Some(p) = o.profile {
+            self.profile = p.clone();
+            self.live_profile.set(p);
+            self.gains.unsaved = true;
+        }
+        if let Some(out) = o.confirm_write {
+            self.confirm = Some(Confirm::WriteTaught(out));
+        }
+        if let Some(n) = o.notice {
+            self.notice(n);
+        }
+        if let Some(e) = o.error {
+            self.error(e);
         }
     }
 
@@ -207,17 +238,24 @@ impl App {
 
 /// Apply one user action.
 pub fn update(app: &mut App, action: Action) {
-    // Halt now goes through whatever question is open.
+    // Halt now goes through whatever question is open, straight to the rig's flag (the worker
+    // may be busy): the arm stops at the rig's next cycle and a campaign stops.
     if matches!(action, Action::HaltNow) {
-        return super::cell::halt_now(app);
+        app.control.halt_now();
+        tracing::warn!("ui: halt now");
+        return app.error("HALTED: the arm stopped at once; R retracts it");
     }
     if let Some(c) = app.confirm.take() {
         if let Action::Confirm(yes) = action {
             match (c, yes) {
                 (Confirm::Overwrite(p), true) => app.save_to(p, true),
                 (Confirm::QuitWhileBusy, true) => app.quit(),
-                (Confirm::Retract, true) => super::cell::retract(app),
-                (Confirm::WriteTaught(p), true) => super::cell::confirm_write(app, p),
+                (Confirm::Retract, true) => app.retract(),
+                (Confirm::WriteTaught(p), true) => {
+                    if let Some(c) = super::cell_state::confirm_write(&mut app.cell, p) {
+                        app.outbox.push(Command::Cell(c));
+                    }
+                }
                 (_, false) => app.notice("cancelled"),
             }
         } else {
@@ -437,9 +475,13 @@ pub fn update(app: &mut App, action: Action) {
             }
             _ => app.notice("no move-and-stop to label (the rig's ground truth labels them)"),
         },
-        Action::HaltNow => super::cell::halt_now(app),
-        Action::Retract => super::cell::retract(app),
-        Action::Cell(k) => super::cell::update(app, k),
+        Action::HaltNow => {}
+        Action::Retract => app.retract(),
+        Action::Cell(k) => {
+            let busy = app.rig_busy();
+            let o = super::cell_state::update(&mut app.cell, &app.profile, busy, k);
+            app.apply_cell(o);
+        }
         Action::CampaignStop => {
             if app.campaign.active() {
                 app.control.stop();

@@ -144,7 +144,10 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
                 super::cell::offer_retract(app, job, &e);
             }
         }
-        AppEvent::Cell(done) => super::cell::apply(app, done),
+        AppEvent::Cell(done) => {
+            let o = super::cell_state::apply(&mut app.cell, done);
+            app.apply_cell(o);
+        }
         AppEvent::Tried(line) => {
             let text = format!(
                 "{}, {:.1} s, {} att",

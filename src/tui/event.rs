@@ -68,7 +68,7 @@ pub enum AppEvent {
     },
     Dataset(DatasetView),
     /// A Cell overlay job finished.
-    Cell(super::cell::CellDone),
+    Cell(super::cell_state::CellDone),
     Captured(CapturedView),
     Trained(TrainView),
     /// The single pick of `TryPick` ended.

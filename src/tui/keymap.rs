@@ -2,7 +2,7 @@
 //! tested without a terminal. [`HELP`] lists every binding for the `?` overlay.
 
 use super::app::{Action, App, Pane};
-use super::cell::CellKey;
+use super::cell_state::CellKey;
 use crate::app::motion::JogAxis;
 use crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 

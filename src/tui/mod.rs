@@ -13,6 +13,7 @@ pub mod app;
 pub mod apply;
 pub mod binmap;
 pub mod cell;
+pub mod cell_state;
 pub mod event;
 pub mod keymap;
 pub mod pacing;

@@ -10,7 +10,8 @@ use ffpick::rig::Arm;
 use ffpick::rigs::kinematic::KinematicRig;
 use ffpick::safety::Guarded;
 use ffpick::tui::app::Confirm;
-use ffpick::tui::cell::{self, CellCommand, CellDone};
+use ffpick::tui::cell;
+use ffpick::tui::cell_state::{CellCommand, CellDone, taught_path};
 use ffpick::tui::event::{AppEvent, Job};
 use ffpick::tui::{App, Command, Pane, handle_event};
 
@@ -119,7 +120,7 @@ fn the_cell_overlay_jogs_records_and_writes_through_the_worker() {
     );
     handle_event(&mut a, AppEvent::Cell(done));
     key(&mut a, KeyCode::Char('w'));
-    let out = cell::taught_path(&p.source);
+    let out = taught_path(&p.source);
     assert_eq!(a.confirm, Some(Confirm::WriteTaught(out.clone())));
     key(&mut a, KeyCode::Char('y'));
     assert!(
