@@ -1,9 +1,11 @@
 //! Run profiles: TOML in two steps — serde raw sections (`deny_unknown_fields`), then
 //! [`RawProfile::validate`] into a checked [`Profile`]. Every range error names file, key and value.
 
+pub mod docs;
 mod error;
 mod overrides;
 mod raw;
+pub mod tunables;
 mod validate;
 
 pub use error::ProfileError;

@@ -1,11 +1,11 @@
 //! The seam between the UI workers and the rest of ffpick: opening a rig, capture and datasets,
-//! training, campaigns. `RealServices` (in `tui::real`) wires the library;
+//! training, campaigns. `RealServices` (in `tui::library_services`) wires the library;
 //! tests plug in doubles, so the UI is tested without physics.
 
 use super::event::AppEvent;
 use super::rig_handle::SharedRig;
 use super::shared::{LiveProfile, ModelSlot, RunControl};
-use super::view::{CapturedView, DatasetView, TaskLine, TrainView};
+use super::view::{CapturedView, DatasetView, PickProgress, TaskLine, TrainView};
 use crate::app::AppError;
 use crate::app::profile::Saved;
 use crate::counting::CountEstimator;
@@ -16,10 +16,17 @@ use std::path::Path;
 use std::sync::Arc;
 use std::sync::mpsc::Sender;
 
+/// What a picked capture reports after each sample it adds.
+pub type Progress<'a> = dyn FnMut(PickProgress, Option<CapturedView>) + Send + 'a;
+
 /// What a campaign implementation gets besides the rig.
 pub struct CampaignCtx {
     pub trials: u32,
     pub estimation: bool,
+    /// The campaign seed of a new record (the profile's `campaign.seed` unless changed).
+    pub seed: u64,
+    /// Carry on this incomplete record instead (its own trials, seed and condition).
+    pub resume: Option<std::path::PathBuf>,
     /// Read at every task start: edited gains apply from the next task (or cycle) on.
     pub profile: LiveProfile,
     pub model: ModelSlot,
@@ -50,6 +57,12 @@ pub trait Services: Send + Sync + 'static {
     /// The model file the profile names, if there is one.
     fn load_model(&self, profile: &Profile) -> Result<Option<Arc<dyn CountEstimator>>, AppError>;
 
+    /// What the model of hash `hash` that the profile names was trained from and how it scored,
+    /// from its training note (`None`: no note for it).
+    fn model_note(&self, _profile: &Profile, _hash: &str) -> Option<TrainView> {
+        None
+    }
+
     /// Retrain on the profile's dataset, write the model file, return it.
     fn train(&self, profile: &Profile) -> Result<(TrainView, Arc<dyn CountEstimator>), AppError>;
 
@@ -64,6 +77,7 @@ pub trait Services: Send + Sync + 'static {
 
     /// Capture `samples` picked samples from blind picks, each labelled by the rig's ground
     /// truth or, on a rig without it, by `ask` (the technician's count; `None` skips it).
+    /// `progress` sees each sample as it is added, with its trace when it reads back.
     fn capture_picks(
         &self,
         _rig: &mut dyn Rig,
@@ -71,6 +85,7 @@ pub trait Services: Send + Sync + 'static {
         _samples: u32,
         _control: &RunControl,
         _ask: &mut PickLabeller<'_>,
+        _progress: &mut Progress<'_>,
     ) -> Result<(String, DatasetView), AppError> {
         Err(AppError::Unavailable("capture from picks"))
     }
@@ -87,6 +102,11 @@ pub trait Services: Send + Sync + 'static {
         _events: &Sender<AppEvent>,
     ) -> Result<TaskLine, AppError> {
         Err(AppError::Unavailable("single picks"))
+    }
+
+    /// The incomplete campaign records of this profile's object, for the Campaign pane.
+    fn incomplete(&self, _profile: &Profile) -> Vec<crate::app::campaign::Incomplete> {
+        Vec::new()
     }
 
     /// Run a campaign to its end, a stop, or an abort, writing its record.

@@ -58,7 +58,7 @@ fn a_failed_pick_offers_a_retract_and_yes_sends_it() {
 #[test]
 fn the_cell_overlay_jogs_records_and_writes_through_the_worker() {
     let mut a = App::new(Profile::load("profiles/m6-cobotta.toml").unwrap());
-    key(&mut a, KeyCode::Char('m'));
+    key(&mut a, KeyCode::Char('a'));
     assert!(a.cell.open);
     key(&mut a, KeyCode::Right);
     let jog = |axis, amount| Command::Cell(CellCommand::Jog(Jog { axis, amount }));

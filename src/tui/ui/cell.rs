@@ -1,4 +1,4 @@
-//! The Cell overlay (`m`): hand pose, jog step, teach points and the taught profile's diff.
+//! The Cell overlay (`a`): hand pose, jog step, teach points and the taught profile's diff.
 
 use crate::app::teach::Step;
 use crate::tui::app::App;
@@ -52,9 +52,9 @@ pub fn draw(f: &mut Frame, screen: Rect, app: &App) {
     let area = screen.centered(Constraint::Length(w), Constraint::Length(h));
     f.render_widget(Clear, area);
     let title = if c.busy {
-        " Cell (moving…) — m closes "
+        " Cell (moving…) — a closes "
     } else {
-        " Cell — m closes "
+        " Cell — a closes "
     };
     f.render_widget(
         Paragraph::new(lines).block(Block::bordered().title(title)),
