@@ -571,11 +571,8 @@ pub struct CellSection {
     pub jog_speed_mm_s: f64,
     /// The taught home pose's hand position in the base frame, mm (absent: over the pick bin's
     /// centre, `control.approach_height_mm` above its rim).
-    #[serde(
-        default,
-        deserialize_with = "exact_opt",
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(default, deserialize_with = "exact_opt")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub home_mm: Option<[f64; 3]>,
     /// The hand's yaw at home, degrees (absent: the pick bin's `yaw_deg`).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -177,9 +177,17 @@ mod tests {
             edited.contains("[cell]\nhome_mm = [250.0, 0.0, 120.0]  # taught 2026-12-24"),
             "{edited}"
         );
-        // Untouched keys keep their comments; the output bin did not change.
-        assert!(edited.contains("size_mm = [90.0, 70.0, 40.0]     # assumption: inner size"));
-        assert!(edited.contains("center_mm = [250.0, 70.0, 0.0]   # assumption"));
+        // Untouched keys keep their lines, comments included; the output bin did not change.
+        for key in [
+            "size_mm = [90.0, 70.0, 40.0]",
+            "center_mm = [250.0, 70.0, 0.0]",
+        ] {
+            let line = text.lines().find(|l| l.starts_with(key)).unwrap();
+            assert!(
+                line.contains("# assumption") && edited.contains(line),
+                "{line}"
+            );
+        }
         let d = diff(&text, &edited);
         assert_eq!(d.lines().filter(|l| l.starts_with('+')).count(), 5, "{d}");
         assert_eq!(d.lines().filter(|l| l.starts_with('-')).count(), 2, "{d}");
