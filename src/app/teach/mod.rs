@@ -2,7 +2,7 @@
 //! pick bin's inner corners at the rim (two opposite ones, and a third along its x wall when it is
 //! turned), its floor (a guarded slow descent that stops on the first contact the sensors read),
 //! the output bin likewise, and home — then the taught values are written into a new profile
-//! ([`write`]), each commented `# taught <date>`, with the workspace box grown around them
+//! ([`write`](mod@write)), each commented `# taught <date>`, with the workspace box grown around them
 //! ([`geometry::grown_box`]) on request. The points themselves are kept in a points file beside
 //! the new profile, so a teach can be done one step at a time (`ffpick teach --corner1` …) or from
 //! a whole file (`--points`).
