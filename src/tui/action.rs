@@ -86,6 +86,12 @@ pub enum Action {
     Retract,
     /// A key of the Cell overlay (`a`).
     Cell(super::cell_state::CellKey),
+    /// Put the most recently discarded sample back.
+    UndoDiscard,
+    /// Put the model file's previous version back (the one the last training replaced).
+    RollbackModel,
+    /// The technician's answer to the open output-bin question.
+    Bin(crate::bin_check::BinAnswer),
     /// Open / close the Messages view (every status message, whole).
     ToggleMessages,
     /// Capture pane: the class Space captures next (plan → 0 → 1 → 2 → plan).
@@ -113,7 +119,11 @@ pub enum Command {
         pose: Option<GraspPose>,
     },
     DiscardLast,
+    /// Put the most recently discarded sample back (the rig worker, like a discard).
+    UndoDiscard,
     Train,
+    /// Put the previous model back and swap it in (the file-jobs thread).
+    RollbackModel,
     /// Add the newest estimation campaign to the dataset, then train (the training thread).
     TrainFromCampaign,
     /// Capture picked samples from blind picks (the rig worker).
@@ -148,6 +158,8 @@ pub enum Command {
     },
     /// Move, teach or write the taught profile (the rig worker).
     Cell(super::cell_state::CellCommand),
+    /// The technician's answer for the campaign task waiting on it (the rig worker).
+    BinAnswer(crate::bin_check::BinAnswer),
     /// Halt the rig, flush, shut down; the worker answers `WorkerStopped`.
     Shutdown,
 }
@@ -175,6 +187,10 @@ pub enum Confirm {
     Retract,
     /// Write the taught profile (its diff is on the Cell overlay) to this file?
     WriteTaught(PathBuf),
+    /// Discard the newest sample of this dataset?
+    Discard(String),
+    /// Train and replace the model file at this path (the old one is kept)?
+    ReplaceModel(String),
     /// The chosen cell of the plan is full: capture one more beyond it?
     BeyondPlan {
         count: u32,
@@ -205,6 +221,14 @@ impl Confirm {
                 "The hand stopped where it was. Retract it (straight up, then level)? (y/n)"
                     .to_string()
             }
+            Confirm::Discard(ds) => format!(
+                "Discard the newest sample of dataset {ds}? Its file moves to discarded/; u puts \
+                 it back. (y/n)"
+            ),
+            Confirm::ReplaceModel(m) => format!(
+                "Train and replace the model {m} that the pipeline uses? The old one is kept; b \
+                 rolls back. (y/n)"
+            ),
             Confirm::BeyondPlan { count, pose } => format!(
                 "The plan already has all its samples of {}. Capture one more beyond the plan? \
                  (y/n)",
@@ -231,6 +255,9 @@ pub enum CountPrompt {
         task: u64,
         attempt: u32,
     },
+    /// A real-rig campaign task ended: what landed in the output bin? Enter accepts the
+    /// pipeline's reading (unverified), Esc skips; the campaign waits for the answer.
+    Bin { task: u64, pipeline: u32 },
 }
 
 impl CountPrompt {
@@ -240,9 +267,12 @@ impl CountPrompt {
                 "How many bolts are in the gripper? 0 / 1 / 2+ (Esc skips)".to_string()
             }
             CountPrompt::Attempt { task, attempt, .. } => format!(
-                "Task {} attempt {attempt}: how many bolts were in the gripper? 0 / 1 / 2+ \
-                 (Esc skips)",
-                task + 1
+                "Task {task} attempt {attempt}: how many bolts were in the gripper? 0 / 1 / 2+ \
+                 (Esc skips)"
+            ),
+            CountPrompt::Bin { task, pipeline } => format!(
+                "Task {task}: what landed in the output bin? 0 / 1 / 2+ (Enter: the pipeline's \
+                 {pipeline}, unverified; Esc skips)"
             ),
         }
     }

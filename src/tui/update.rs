@@ -55,6 +55,12 @@ pub fn update(app: &mut App, action: Action) {
             let o = super::cell_state::update(&mut app.cell, &app.profile, busy, k);
             app.apply_cell(o);
         }
+        Action::Bin(answer) => bin(app, answer),
+        Action::UndoDiscard => {
+            app.capture.busy = true;
+            app.outbox.push(Command::UndoDiscard);
+        }
+        Action::RollbackModel => rollback(app),
         _ => global(app, action),
     }
 }
@@ -65,6 +71,7 @@ fn needs_rig(action: Action) -> bool {
         action,
         Action::CaptureNext
             | Action::CaptureDiscard
+            | Action::UndoDiscard
             | Action::CapturePicks
             | Action::TryPick
             | Action::CampaignStart
@@ -103,6 +110,11 @@ fn on_confirm(app: &mut App, action: Action) {
         (Confirm::SoftRange { key, value, .. }, true) => {
             app.set_key(&key, value);
         }
+        (Confirm::Discard(_), true) => {
+            app.capture.busy = true;
+            app.outbox.push(Command::DiscardLast);
+        }
+        (Confirm::ReplaceModel(_), true) => start_training(app, Command::Train),
         (_, false) => app.notice("cancelled"),
     }
 }
@@ -240,8 +252,8 @@ fn capture(app: &mut App, action: Action) {
             if app.capture.dataset.as_ref().is_none_or(|d| d.total == 0) {
                 app.error("nothing to discard");
             } else {
-                app.capture.busy = true;
-                app.outbox.push(Command::DiscardLast);
+                let name = app.capture.dataset.as_ref().map(|d| d.name.clone());
+                app.confirm = Some(Confirm::Discard(name.unwrap_or_default()));
             }
         }
         Action::CapturePicks => {
@@ -300,17 +312,50 @@ fn train(app: &mut App, action: Action) {
         app.notice("training is already running");
         return;
     }
-    let (cmd, what) = match action {
-        Action::RetrainFromCampaign => (
-            Command::TrainFromCampaign,
-            "adding the last campaign's picks, then training…",
-        ),
-        _ => (Command::Train, "training in the background…"),
+    match action {
+        Action::RetrainFromCampaign => start_training(app, Command::TrainFromCampaign),
+        // Replacing the model the pipeline uses is asked first (the old one is kept).
+        _ => {
+            let model = app.profile.estimator().model.clone();
+            app.confirm = Some(Confirm::ReplaceModel(model));
+        }
+    }
+}
+
+fn start_training(app: &mut App, cmd: Command) {
+    let what = match cmd {
+        Command::TrainFromCampaign => "adding the last campaign's picks, then training…",
+        _ => "training in the background…",
     };
     app.train.busy = true;
     app.train.error = None;
     app.outbox.push(cmd);
     app.notice(what);
+}
+
+/// Put the model the last training replaced back.
+fn rollback(app: &mut App) {
+    if app.train.busy {
+        app.notice("training is running");
+        return;
+    }
+    app.train.busy = true;
+    app.outbox.push(Command::RollbackModel);
+    app.notice("putting the previous model back…");
+}
+
+/// The technician's count of the output bin after a real-rig campaign task.
+fn bin(app: &mut App, answer: crate::bin_check::BinAnswer) {
+    match app.count_prompt.take() {
+        Some(CountPrompt::Bin { task, .. }) => {
+            app.outbox.push(Command::BinAnswer(answer));
+            app.notice(match answer {
+                crate::bin_check::BinAnswer::Count(n) => format!("task {task}: {n} in the bin"),
+                _ => format!("task {task}: unverified"),
+            });
+        }
+        other => app.count_prompt = other,
+    }
 }
 
 fn campaign(app: &mut App, action: Action) {
@@ -452,6 +497,7 @@ fn count(app: &mut App, answer: Option<u32>) {
             }
             None => app.notice("not labelled"),
         },
+        Some(p @ CountPrompt::Bin { .. }) => app.count_prompt = Some(p),
         None => {}
     }
 }

@@ -50,6 +50,7 @@ fn run(
         model,
         control: control.clone(),
         events: tx,
+        ask_bin: None,
     };
     let watcher = {
         let control = control.clone();

@@ -105,8 +105,9 @@ fn class_2_pose_3_beyond_a_complete_plan_on_the_sim() {
         .expect("the Last trace is the new sample");
     assert_eq!(shown.id, newest.file);
 
-    // A discard takes it out, and the Last trace with it.
+    // A discard (asked first) takes it out, and the Last trace with it.
     key(&mut app, KeyCode::Char('x'));
+    key(&mut app, KeyCode::Char('y'));
     assert_eq!(
         app.outbox.drain(..).collect::<Vec<_>>(),
         [Command::DiscardLast]
