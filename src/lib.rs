@@ -4,9 +4,9 @@
 //!
 //! - **Pure core** — no terminal, serial, network or physics: [`pose`], [`rng`], [`hashing`],
 //!   [`sync`] (the poison-tolerant lock), [`fsio`] (the bounded reader of outside files, the
-//!   shared `FileError`, advisory locks), [`sensor`], [`trapezoid`], [`profile`] (also reads its
-//!   TOML file), [`control`], [`grasp`], [`motion`], [`movestop`], [`trace`], [`counting`],
-//!   [`bin_check`],
+//!   shared `FileError`, advisory locks), [`halt`] (the halt-now request), [`sensor`],
+//!   [`trapezoid`], [`profile`] (also reads its TOML file), [`control`], [`grasp`], [`motion`],
+//!   [`movestop`], [`trace`], [`counting`], [`bin_check`],
 //!   [`estimate`] (also reads and writes its model file), [`pipeline`], [`campaign`] (runner and
 //!   Table II statistics), [`safety`].
 //! - **Rig traits and wrappers**: [`rig`] (with [`forward_rig!`]); [`rigs`] opens the profile's
@@ -32,6 +32,7 @@ pub mod dataset;
 pub mod estimate;
 pub mod fsio;
 pub mod grasp;
+pub mod halt;
 pub mod hashing;
 pub mod hw;
 pub mod identify;

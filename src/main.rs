@@ -50,6 +50,10 @@ enum Command {
     Sensors(cli::sensors::Args),
     /// Identify the finger (t1, t2, d stiffness, t2 damping) and write a new profile.
     Identify(cli::identify::Args),
+    /// Move the arm once: home, retract, by dx,dy,dz, open or close the jaws.
+    Move(cli::motion::Args),
+    /// Teach the cell from the arm (bin corners, floors, home, workspace) into a new profile.
+    Teach(cli::teach::Args),
     /// Serve a virtual COBOTTA (b-CAP + TK-01 pseudo-terminals) backed by the simulation.
     SimCobotta(cli::sim_cobotta::Args),
     /// Check a real cell: controller, b-CAP session, arm, gripper, TK-01 ports and frames, reach.
@@ -92,6 +96,8 @@ fn main() -> ExitCode {
         Command::Identify(a) => cli::identify::run(a),
         Command::Doctor(a) => cli::doctor::run(a),
         Command::VsDirect(a) => cli::vs_direct::run(a),
+        Command::Move(a) => cli::motion::run(a),
+        Command::Teach(a) => cli::teach::run(a),
     };
     match result {
         Ok(code) => code,

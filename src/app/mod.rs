@@ -9,7 +9,9 @@ pub mod campaign;
 pub mod capture;
 pub mod doctor;
 pub mod identify;
+pub mod motion;
 pub mod profile;
+pub mod teach;
 pub mod train;
 pub mod vs_direct;
 

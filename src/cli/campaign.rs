@@ -52,6 +52,17 @@ pub struct Args {
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
+    /// First run: every move at PCT % of its speed, the move-and-stop too; the record is marked
+    /// a rehearsal, not a measurement.
+    #[arg(long, value_name = "PCT")]
+    pub dry_run: Option<f64>,
+    /// First run: stop before each phase, say where the next move goes, wait for Enter (`a` and
+    /// Enter aborts and retracts).
+    #[arg(long)]
+    pub step: bool,
+    /// First run: everything but closing the jaws.
+    #[arg(long)]
+    pub air: bool,
     /// Real rig: read the technician's answers to "what landed in the output bin?" from this
     /// file (one per line: 0, 1, 2+, an empty line accepts the pipeline's reading unverified, s
     /// skips, q stops) instead of asking on the terminal after each task.
@@ -225,12 +236,21 @@ pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
             })?
         }
     };
+    let profile = match (args.dry_run, &args.resume) {
+        (Some(pct), None) => ffpick::rigs::first_run::dry_run(&profile, pct)?,
+        _ => profile,
+    };
+    if let Some(label) = ffpick::rigs::first_run::dry_run_label(&profile) {
+        eprintln!("ffpick campaign: {label}");
+    }
     let shard = match (&args.resume, args.shard.as_deref()) {
         (None, Some(s)) => Some(Shard::parse(s, profile.campaign().trials)?),
         _ => None,
     };
     let estimator = load_estimator(&profile)?;
-    let factory = rig_factory(&profile)?;
+    let gate = args.step.then(|| super::first_run::step_gate(&profile));
+    let factory =
+        ffpick::rigs::first_run::wrap_factory(rig_factory(&profile)?, args.air, gate.clone());
     let (dir, start) = match &args.resume {
         Some(dir) => (dir.clone(), Start::Resume),
         None => {
@@ -269,6 +289,11 @@ pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
     } else {
         args.jobs.max(1)
     };
+    let observe = |_: u64, e: &ffpick::pipeline::Event| {
+        if let Some(g) = &gate {
+            g.observe(e);
+        }
+    };
     let run = records::run_campaign(
         &dir,
         start,
@@ -277,8 +302,11 @@ pub fn run(mut args: Args) -> anyhow::Result<ExitCode> {
         jobs,
         &control,
         &mut on_task,
-        &|_, _| {},
+        &observe,
     );
+    if run.is_err() && args.step {
+        super::first_run::retract_after_abort(&profile);
+    }
     let (rec, stopped) = match run {
         Err(records::RecordError::Campaign(CampaignError::RigFault(f))) => {
             return ended_by_fault(&dir, &f, args.json);

@@ -62,6 +62,11 @@ struct Shared {
     /// When the main thread last took a sample (robot-thread watchdog).
     last_sample_at: Instant,
     slave_cycles: u64,
+    /// Halt-now requests the robot thread acts on at the start of its next slave cycle.
+    halts: Vec<crate::halt::HaltWatch>,
+    /// The same requests seen by `servo`: taken under this lock, so no set-point issued after a
+    /// request reaches the robot thread.
+    caller_halts: Vec<crate::halt::HaltWatch>,
 }
 
 pub struct CobottaRig {
@@ -158,6 +163,8 @@ impl CobottaRig {
             fault: None,
             last_sample_at: Instant::now(),
             slave_cycles: 0,
+            halts: Vec::new(),
+            caller_halts: Vec::new(),
         }));
         let stop = Arc::new(AtomicBool::new(false));
         let (tx, rx) = channel();
@@ -285,7 +292,14 @@ impl SensorStream for CobottaRig {
 impl Arm for CobottaRig {
     fn servo(&mut self, target: Pose) -> Result<(), RigError> {
         self.check()?;
-        lock(&self.shared).setpoint = Some(target);
+        let mut g = lock(&self.shared);
+        if g.caller_halts
+            .iter_mut()
+            .fold(false, |any, w| w.take() | any)
+        {
+            return Err(RigError::Halted);
+        }
+        g.setpoint = Some(target);
         Ok(())
     }
 
@@ -348,6 +362,14 @@ impl Rig for CobottaRig {
 
     fn shutdown(&mut self) -> Result<(), RigError> {
         self.close()
+    }
+
+    /// The robot thread checks `flag` every slave cycle: a request halts the arm within one
+    /// 8 ms cycle even while the caller is busy elsewhere.
+    fn watch_halt(&mut self, flag: &crate::halt::HaltFlag) {
+        let mut g = lock(&self.shared);
+        g.halts.push(flag.watch());
+        g.caller_halts.push(flag.watch());
     }
 }
 

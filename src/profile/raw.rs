@@ -38,6 +38,15 @@ where
     d.deserialize_seq(Exact::<T, N>(PhantomData))
 }
 
+/// [`exact`] for an optional array.
+fn exact_opt<'de, D, T, const N: usize>(d: D) -> Result<Option<[T; N]>, D::Error>
+where
+    D: Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    exact(d).map(Some)
+}
+
 /// One profile file: every section of a run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -62,6 +71,9 @@ pub struct RawProfile {
     pub safety: SafetySection,
     /// Campaign defaults (paper Table II).
     pub campaign: CampaignSection,
+    /// Moving the arm by hand and the taught home pose (absent: the defaults below).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell: Option<CellSection>,
 }
 
 /// The picked part (paper Table I).
@@ -591,7 +603,10 @@ pub struct CobottaRigSection {
     pub baud: u32,
     /// Frame format of the TK-01 stream: "csv" = one ASCII line `t1,t2,d` per sample.
     pub frame: String,
-    /// ExtSpeed [speed, accel, decel] in %.
+    /// The controller's external speed override, `ExtSpeed` [speed, accel, decel] in % (1–100),
+    /// sent once at connect. It scales the controller's own moves (`Robot_Move`); ffpick moves in
+    /// slave mode, whose set-points it does not scale: to slow every pick and move-and-stop use a
+    /// dry run (`--dry-run PCT`).
     #[serde(deserialize_with = "exact")]
     pub ext_speed_pct: [f64; 3],
     /// b-CAP reply timeout, ms: the longest silence the client waits for an answer.
@@ -638,4 +653,40 @@ pub struct CampaignSection {
     pub max_attempts: u32,
     /// Time budget per task, s.
     pub task_budget_s: f64,
+}
+
+/// The technician's moves (`ffpick move`, `ffpick teach`): jog, retract, home.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CellSection {
+    /// Speed of every jog, retract, home and teach move, mm/s (at most 25).
+    #[serde(default = "default_jog_speed_mm_s")]
+    pub jog_speed_mm_s: f64,
+    /// The taught home pose's hand position in the base frame, mm (absent: over the pick bin's
+    /// centre, `control.approach_height_mm` above its rim).
+    #[serde(default, deserialize_with = "exact_opt")]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub home_mm: Option<[f64; 3]>,
+    /// The hand's yaw at home, degrees (absent: the pick bin's `yaw_deg`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub home_rz_deg: Option<f64>,
+    /// Set by a dry run (`--dry-run PCT`): every move of this profile runs at this % of its
+    /// speed, the move-and-stop's too, so its records are rehearsals, not measurements.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dry_run_pct: Option<f64>,
+}
+
+impl Default for CellSection {
+    fn default() -> CellSection {
+        CellSection {
+            jog_speed_mm_s: default_jog_speed_mm_s(),
+            home_mm: None,
+            home_rz_deg: None,
+            dry_run_pct: None,
+        }
+    }
+}
+
+fn default_jog_speed_mm_s() -> f64 {
+    10.0
 }

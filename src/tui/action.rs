@@ -80,6 +80,12 @@ pub enum Action {
     Count(Option<u32>),
     /// Ask for the count of the newest unlabelled move-and-stop of the campaign.
     LabelAttempt,
+    /// Stop the arm at once, whatever runs (the TUI stays open).
+    HaltNow,
+    /// Straight up to the approach height, then level the hand.
+    Retract,
+    /// A key of the Cell overlay (`a`).
+    Cell(super::cell_state::CellKey),
     /// Put the most recently discarded sample back.
     UndoDiscard,
     /// Put the model file's previous version back (the one the last training replaced).
@@ -158,6 +164,8 @@ pub enum Command {
     /// Open the rig again after it failed to open (the rig worker); answered by `RigReady` or
     /// `JobEnded { job: Rig }` with the whole reason.
     OpenRig,
+    /// Move, teach or write the taught profile (the rig worker).
+    Cell(super::cell_state::CellCommand),
     /// The technician's answer for the campaign task waiting on it (the rig worker).
     BinAnswer(crate::bin_check::BinAnswer),
     /// Halt the rig, flush, shut down; the worker answers `WorkerStopped`.
@@ -183,6 +191,10 @@ pub struct Input {
 pub enum Confirm {
     Overwrite(PathBuf),
     QuitWhileBusy,
+    /// After a fault or a halt: retract before anything else moves?
+    Retract,
+    /// Write the taught profile (its diff is on the Cell overlay) to this file?
+    WriteTaught(PathBuf),
     /// Discard the newest sample of this dataset?
     Discard(String),
     /// Train and replace the model file at this path (the old one is kept)?
@@ -206,6 +218,16 @@ impl Confirm {
             Confirm::Overwrite(p) => format!("{} exists. Overwrite it? (y/n)", p.display()),
             Confirm::QuitWhileBusy => {
                 "A job is running. Abandon the task in flight and quit? (y/n)".to_string()
+            }
+            Confirm::WriteTaught(p) => {
+                format!(
+                    "Write the taught profile (diff on the Cell overlay) to {}? (y/n)",
+                    p.display()
+                )
+            }
+            Confirm::Retract => {
+                "The hand stopped where it was. Retract it (straight up, then level)? (y/n)"
+                    .to_string()
             }
             Confirm::Discard(ds) => format!(
                 "Discard the newest sample of dataset {ds}? Its file moves to discarded/; u puts \

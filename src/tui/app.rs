@@ -42,6 +42,8 @@ pub struct App {
     pub quitting: bool,
     /// The run loop may leave.
     pub exit: bool,
+    /// The Cell overlay: jog, teach.
+    pub cell: super::cell_state::CellState,
 }
 
 /// Where Save proposes to write: `<stem>-tuned.toml` beside the source.
@@ -85,6 +87,38 @@ impl App {
             outbox: Vec::new(),
             quitting: false,
             exit: false,
+            cell: Default::default(),
+        }
+    }
+
+    /// Queue a retract for the rig worker (refused while another rig job runs).
+    pub fn retract(&mut self) {
+        if self.rig_busy() {
+            return self.error("the rig is busy: halt it first (h), then retract (R)");
+        }
+        self.outbox
+            .push(Command::Cell(super::cell_state::CellCommand::Retract));
+        self.notice("retracting: straight up to the approach height, then level…");
+    }
+
+    /// What the Cell overlay asks for: a worker command, a message, a question, a new profile.
+    pub fn apply_cell(&mut self, o: super::cell_state::CellOutcome) {
+        if let Some(c) = o.command {
+            self.outbox.push(Command::Cell(c));
+        }
+        if let Some(p) = o.profile {
+            self.profile = p.clone();
+            self.live_profile.set(p);
+            self.gains.unsaved = true;
+        }
+        if let Some(out) = o.confirm_write {
+            self.confirm = Some(Confirm::WriteTaught(out));
+        }
+        if let Some(n) = o.notice {
+            self.notice(n);
+        }
+        if let Some(e) = o.error {
+            self.error(e);
         }
     }
 

@@ -38,6 +38,10 @@ pub fn apply_event(app: &mut App, ev: AppEvent) {
         | AppEvent::AttemptEnded { .. }
         | AppEvent::CampaignTask { .. }
         | AppEvent::CampaignFinished { .. }) => apply_campaign(app, ev),
+        AppEvent::Cell(done) => {
+            let o = super::cell_state::apply(&mut app.cell, done);
+            app.apply_cell(o);
+        }
         AppEvent::Phase(p) => app.live.phase = p,
         AppEvent::Dataset(d) => {
             tracing::info!("ui: dataset {} ({} samples)", d.name, d.total);
@@ -158,6 +162,7 @@ fn job_ended(app: &mut App, job: Job, error: Option<String>) {
         }
         Job::Rig => app.rig = Some(super::app::NO_RIG.to_string()),
         Job::Save | Job::Label => {}
+        Job::Cell => app.cell.busy = false,
     }
     if let Some(e) = error {
         tracing::warn!("ui: {} failed: {e}", job.name());
@@ -167,6 +172,7 @@ fn job_ended(app: &mut App, job: Job, error: Option<String>) {
             ""
         };
         app.error(format!("{}: {e}{retry}", job.name()));
+        super::cell::offer_retract(app, job, &e);
     }
 }
 

@@ -12,6 +12,8 @@ pub mod action;
 pub mod app;
 pub mod apply;
 pub mod binmap;
+pub mod cell;
+pub mod cell_state;
 pub mod event;
 pub mod keymap;
 pub mod library_services;

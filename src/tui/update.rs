@@ -11,6 +11,13 @@ use crate::rig::GraspPose;
 
 /// Apply one user action.
 pub fn update(app: &mut App, action: Action) {
+    // Halt now goes through whatever question is open, straight to the rig's flag (the worker
+    // may be busy): the arm stops at the rig's next cycle and a campaign stops.
+    if matches!(action, Action::HaltNow) {
+        app.control.halt_now();
+        tracing::warn!("ui: halt now");
+        return app.error("HALTED: the arm stopped at once; R retracts it");
+    }
     if app.confirm.is_some() {
         return on_confirm(app, action);
     }
@@ -43,6 +50,12 @@ pub fn update(app: &mut App, action: Action) {
         | Action::CampaignCycleResume
         | Action::LabelAttempt => campaign(app, action),
         Action::Count(answer) => count(app, answer),
+        Action::Retract => app.retract(),
+        Action::Cell(k) => {
+            let busy = app.rig_busy();
+            let o = super::cell_state::update(&mut app.cell, &app.profile, busy, k);
+            app.apply_cell(o);
+        }
         Action::Bin(answer) => bin(app, answer),
         Action::UndoDiscard => {
             app.capture.busy = true;
@@ -88,6 +101,12 @@ fn on_confirm(app: &mut App, action: Action) {
     match (c, yes) {
         (Confirm::Overwrite(p), true) => app.save_to(p, true),
         (Confirm::QuitWhileBusy, true) => app.quit(),
+        (Confirm::Retract, true) => app.retract(),
+        (Confirm::WriteTaught(p), true) => {
+            if let Some(c) = super::cell_state::confirm_write(&mut app.cell, p) {
+                app.outbox.push(Command::Cell(c));
+            }
+        }
         (Confirm::BeyondPlan { count, pose }, true) => start_capture(app, count, pose),
         (Confirm::SoftRange { key, value, .. }, true) => {
             app.set_key(&key, value);

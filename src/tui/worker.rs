@@ -98,7 +98,8 @@ pub fn spawn_rig_worker(
 /// reason); `None` when it failed (the Live pane's `o` asks again).
 fn open_rig(sh: &Shared, profile: &Profile) -> Option<SharedRig> {
     match shown(guarded("opening the rig", || sh.services.open_rig(profile))) {
-        Ok(r) => {
+        Ok(mut r) => {
+            r.watch_halt(sh.control.halt_flag());
             let _ = sh.events.send(AppEvent::RigReady {
                 describe: r.describe(),
             });
@@ -257,6 +258,14 @@ impl RigWorker {
                     },
                 );
             }
+            Command::Cell(cmd) => rig_job(
+                sh,
+                rig,
+                Job::Cell,
+                Some("cell".into()),
+                |h| super::cell::run(h, &p, cmd),
+                |d| self.send(AppEvent::Cell(d)),
+            ),
             Command::DiscardLast => self.discard(&p, false),
             Command::UndoDiscard => self.discard(&p, true),
             Command::Capture { count, pose } => rig_job(

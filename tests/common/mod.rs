@@ -11,6 +11,7 @@ pub mod phases;
 pub mod pile_rig;
 pub mod seating;
 pub mod slow_rig;
+pub mod world;
 
 use ffpick::movestop::move_and_stop;
 use ffpick::profile::Profile;

@@ -9,6 +9,7 @@ mod tui_common;
 mod tui_campaign_resume;
 mod tui_campaign_row;
 mod tui_capture_choice;
+mod tui_cell;
 mod tui_doc_captures;
 mod tui_e2e;
 mod tui_keys;

@@ -112,7 +112,7 @@ impl RobotLoop {
         if self.stop.load(Ordering::Relaxed) || signals::stop_requested() {
             return Err("stopped by the operator".into());
         }
-        // Commands first, so a halt is never delayed by a cycle.
+        // Halt now and commands first, so a halt is never delayed by a cycle.
         if let Next::Shutdown = self.commands()? {
             return Ok(Next::Shutdown);
         }
@@ -123,16 +123,32 @@ impl RobotLoop {
     }
 
     fn commands(&mut self) -> Result<Next, String> {
-        while let Ok(cmd) = self.rx.try_recv() {
+        // A halt-now request (any thread's `HaltFlag`) is acted on before any queued command.
+        let halt_now = lock(&self.shared)
+            .halts
+            .iter_mut()
+            .fold(false, |any, w| w.take() | any);
+        let cmds: Vec<Cmd> = halt_now
+            .then_some(Cmd::Halt)
+            .into_iter()
+            .chain(self.rx.try_iter())
+            .collect();
+        for cmd in cmds {
             let s = &mut self.session;
             let r = match cmd {
                 Cmd::Shutdown => return Ok(Next::Shutdown),
                 Cmd::Halt => {
                     // Stop now, then take slave mode again so the rig stays usable (the
-                    // controller may leave slave mode on a halt).
+                    // controller may leave slave mode on a halt). Slave mode resumes from where
+                    // the arm stopped, not from the last reply's pose a cycle behind it.
                     lock(&self.shared).setpoint = None;
                     self.sent = None;
-                    s.halt().and_then(|()| s.enter_slave())
+                    let shared = &self.shared;
+                    s.halt().and_then(|()| {
+                        let m = s.hand_pose()?;
+                        lock(shared).measured = m;
+                        s.enter_slave()
+                    })
                 }
                 Cmd::OpenTo {
                     width_mm,

@@ -20,7 +20,7 @@ use checker::Checker;
 use cross::check_cross;
 use motion::{check_control, check_grasp, check_move_stop};
 use physical::{check_finger, check_object, check_sensor};
-use setup::{check_campaign, check_estimator, check_rig, check_safety};
+use setup::{check_campaign, check_cell, check_estimator, check_rig, check_safety};
 use std::path::Path;
 
 /// The box every workspace corner must lie in, base frame, mm: x and y within the COBOTTA's
@@ -30,6 +30,8 @@ pub const REACH_BOX_MM: ([f64; 3], [f64; 3]) = ([-342.5, -342.5, -100.0], [342.5
 /// ISO 10218-1's reduced speed for collaborative operation, mm/s: the guard never forwards a
 /// faster set-point.
 pub const COLLABORATIVE_SPEED_MM_S: f64 = 250.0;
+/// Fastest jog, retract or home move a technician beside the arm gets, mm/s.
+pub const MAX_JOG_SPEED_MM_S: f64 = 25.0;
 /// About 1 g: more than the arm can follow with a payload, so a higher limit limits nothing.
 pub const MAX_ACCEL_MM_S2: f64 = 10_000.0;
 /// The sensor watchdog's longest allowed gap: at the collaborative speed the hand runs 12.5 mm
@@ -57,6 +59,9 @@ impl RawProfile {
         check_estimator(&mut c, &self.estimator);
         check_rig(&mut c, &self.rig);
         check_safety(&mut c, &self.safety);
+        if let Some(cell) = &self.cell {
+            check_cell(&mut c, cell, &self.safety);
+        }
         check_campaign(&mut c, &self.campaign);
         check_cross(&mut c, &self);
         match c.error {

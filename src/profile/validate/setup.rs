@@ -4,7 +4,7 @@
 use super::checker::Checker;
 use super::limits::*;
 use super::{BCAP_KEEPALIVE_CAP_MAX_MS, BCAP_TIMEOUT_MAX_MS, CHANNEL_NAMES};
-use super::{COLLABORATIVE_SPEED_MM_S, MAX_ACCEL_MM_S2, REACH_BOX_MM};
+use super::{COLLABORATIVE_SPEED_MM_S, MAX_ACCEL_MM_S2, MAX_JOG_SPEED_MM_S, REACH_BOX_MM};
 use crate::profile::raw::*;
 
 pub(super) fn check_estimator(c: &mut Checker<'_>, e: &EstimatorSection) {
@@ -139,6 +139,28 @@ pub(super) fn check_safety(c: &mut Checker<'_>, sf: &SafetySection) {
         1.0,
         MAX_ACCEL_MM_S2,
     );
+}
+
+/// The cell's jog speed, home pose (inside the safety box) and dry-run scale.
+pub(super) fn check_cell(c: &mut Checker<'_>, cell: &CellSection, sf: &SafetySection) {
+    c.within(
+        "cell.jog_speed_mm_s",
+        cell.jog_speed_mm_s,
+        0.1,
+        MAX_JOG_SPEED_MM_S,
+    );
+    if let Some(h) = cell.home_mm {
+        for (i, v) in h.iter().enumerate() {
+            let (lo, hi) = (sf.workspace_min_mm[i], sf.workspace_max_mm[i]);
+            c.within(&format!("cell.home_mm[{i}]"), *v, lo, hi);
+        }
+    }
+    if let Some(rz) = cell.home_rz_deg {
+        c.within("cell.home_rz_deg", rz, -180.0, 180.0);
+    }
+    if let Some(pct) = cell.dry_run_pct {
+        c.within("cell.dry_run_pct", pct, 1.0, 100.0);
+    }
 }
 
 pub(super) fn check_campaign(c: &mut Checker<'_>, cp: &CampaignSection) {
