@@ -90,7 +90,7 @@ impl Services for Fake {
             self.refuse_opens.fetch_sub(1, Ordering::SeqCst);
             return Err(AppError::File(ffpick::fsio::FileError::new(
                 "/dev/ttyUSB0",
-                std::io::Error::from(std::io::ErrorKind::NotFound),
+                std::io::Error::new(std::io::ErrorKind::NotFound, "no such file or directory"),
             )));
         }
         Ok(fake_rig(Pose::at(250.0, -60.0, 45.0), self.shut.clone()))
