@@ -82,6 +82,8 @@ fn discard_undo_restores_the_manifest_byte_for_byte() {
     let tr = ffpick::estimate::synthetic::trace(&p, 1, None, 7);
     let added = ds.append(&tr, &Labels::new(&p, 1, None, "test")).unwrap();
     assert_ne!(added.file, newest);
+    // A dataset value that wrote holds the dataset's write lock until it is dropped.
+    drop(ds);
     ok(dataset(&root, "undo-discard"));
     let now = std::fs::read_to_string(dir.join(MANIFEST)).unwrap();
     let files: Vec<String> = now
