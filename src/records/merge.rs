@@ -10,20 +10,9 @@ use super::{
 };
 use std::path::Path;
 
-/// The manifest fields every shard of one campaign shares, with the shard and the start time
-/// blanked.
-fn campaign_identity(m: &Manifest) -> Manifest {
-    Manifest {
-        shard: None,
-        created_unix_s: 0,
-        created_utc: String::new(),
-        ..m.clone()
-    }
-}
-
-/// The first field in which two shards' manifests say they are different campaigns.
+/// The first field in which two shards' manifests say they are different campaigns (the shard
+/// itself and the start time may differ).
 fn differing_field(a: &Manifest, b: &Manifest) -> Option<&'static str> {
-    let (a, b) = (campaign_identity(a), campaign_identity(b));
     [
         ("profile hash", a.profile_hash != b.profile_hash),
         ("campaign seed", a.seed != b.seed),
